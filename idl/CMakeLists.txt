@@ -20,6 +20,9 @@ set(ANTISWING_IDL_FILES
   component_status
   sim_command
   sim_ground_truth
+  allocation_status
+  arming_command
+  mixer_status
 )
 
 find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)

@@ -28,18 +28,22 @@
 #define AS_FIELDS_ComponentStatus(F) F(timestamp_sample) F(timestamp) F(name) F(rate_hz) F(period_mean_s) F(period_max_s) F(period_jitter_s) F(iterations) F(overruns) F(rejected_inputs) F(health)
 #define AS_FIELDS_SimCommand(F) F(timestamp_sample) F(timestamp) F(command_id) F(kind) F(force_W) F(duration_s) F(wind_W)
 #define AS_FIELDS_SimGroundTruth(F) F(timestamp_sample) F(timestamp) F(q) F(qd) F(omega) F(payload_attached)
+#define AS_FIELDS_AllocationStatus(F) F(timestamp_sample) F(timestamp) F(limit) F(unallocated) F(saturated)
+#define AS_FIELDS_ArmingCommand(F) F(timestamp_sample) F(timestamp) F(command_id) F(kind) F(source)
+#define AS_FIELDS_MixerStatus(F) F(timestamp_sample) F(timestamp) F(state) F(previous_state) F(transitions) F(refusals) F(reason)
 
 // T(Type, topic constant)
 #define AS_INTEROP_TYPES(T) \
   T(MocapPose, kMocapPose) T(ImuSample, kImu) T(SwingRaw, kSwingRaw) T(SwingState, kSwing) \
   T(VehicleState, kVehicleState) T(Setpoint, kSetpoint) T(ControlWrench, kControlWrench) \
   T(ControllerStatus, kControlStatus) T(MotorCommand, kMotors) T(SafetyStatus, kSafetyStatus) \
-  T(ComponentStatus, kComponentStatus) T(SimCommand, kSimCommand) T(SimGroundTruth, kSimGroundTruth)
+  T(ComponentStatus, kComponentStatus) T(SimCommand, kSimCommand) T(SimGroundTruth, kSimGroundTruth) \
+  T(AllocationStatus, kAllocation) T(ArmingCommand, kArming) T(MixerStatus, kMixerStatus)
 // clang-format on
 
 namespace antiswing::interop {
 
-inline constexpr std::size_t kTypeCount = 13;
+inline constexpr std::size_t kTypeCount = 16;
 
 /// Deterministic distinct values: the k-th scalar of a message (k counts over all fields and
 /// array elements). Integers use their full width (large uint64, negative int32); doubles

@@ -17,10 +17,13 @@
 #include "antiswing/bus/endpoint.hpp"
 #include "antiswing/bus/text.hpp"
 #include "antiswing/bus/topic_names.hpp"
+#include "antiswing/msg/cyclone/allocation_status.h"
+#include "antiswing/msg/cyclone/arming_command.h"
 #include "antiswing/msg/cyclone/component_status.h"
 #include "antiswing/msg/cyclone/control_wrench.h"
 #include "antiswing/msg/cyclone/controller_status.h"
 #include "antiswing/msg/cyclone/imu_sample.h"
+#include "antiswing/msg/cyclone/mixer_status.h"
 #include "antiswing/msg/cyclone/mocap_pose.h"
 #include "antiswing/msg/cyclone/motor_command.h"
 #include "antiswing/msg/cyclone/safety_status.h"
@@ -56,6 +59,9 @@ inline const CycloneTopic<antiswing_msg_SafetyStatus> kSafetyStatus{topic_info::
 inline const CycloneTopic<antiswing_msg_ComponentStatus> kComponentStatus{topic_info::kComponentStatus, &antiswing_msg_ComponentStatus_desc};
 inline const CycloneTopic<antiswing_msg_SimCommand> kSimCommand{topic_info::kSimCommand, &antiswing_msg_SimCommand_desc};
 inline const CycloneTopic<antiswing_msg_SimGroundTruth> kSimGroundTruth{topic_info::kSimGroundTruth, &antiswing_msg_SimGroundTruth_desc};
+inline const CycloneTopic<antiswing_msg_AllocationStatus> kAllocation{topic_info::kAllocation, &antiswing_msg_AllocationStatus_desc};
+inline const CycloneTopic<antiswing_msg_ArmingCommand> kArming{topic_info::kArming, &antiswing_msg_ArmingCommand_desc};
+inline const CycloneTopic<antiswing_msg_MixerStatus> kMixerStatus{topic_info::kMixerStatus, &antiswing_msg_MixerStatus_desc};
 // clang-format on
 }  // namespace cyclone_topics
 

@@ -30,12 +30,17 @@ inline constexpr TopicInfo kComponentStatus{"component/status", "antiswing::msg:
 /// Depth 16: a burst of disturbance commands must not collapse into the last one.
 inline constexpr TopicInfo kSimCommand{"sim/command", "antiswing::msg::SimCommand", command_qos(16)};
 inline constexpr TopicInfo kSimGroundTruth{"sim/ground_truth", "antiswing::msg::SimGroundTruth", sensor_qos(kSensorDeadlineNs)};
+inline constexpr TopicInfo kAllocation{"actuators/allocation", "antiswing::msg::AllocationStatus", sensor_qos(kSensorDeadlineNs)};
+/// Command preset (volatile): a restarted mixer must never replay an old ARM.
+inline constexpr TopicInfo kArming{"command/arming", "antiswing::msg::ArmingCommand", command_qos(8)};
+inline constexpr TopicInfo kMixerStatus{"actuators/status", "antiswing::msg::MixerStatus", status_qos()};
 // clang-format on
 
 /// Every topic of the graph (for tools, the safety monitor, docs and tests).
 inline constexpr std::array kAll{
     kMocapPose,     kImu,          kSwingRaw,     kSwing,        kVehicleState,    kSetpoint,       kControlWrench,
     kControlStatus, kMotors,       kSafetyStatus, kComponentStatus, kSimCommand,   kSimGroundTruth,
+    kAllocation,    kArming,       kMixerStatus,
 };
 }  // namespace topic_info
 

@@ -11,10 +11,13 @@
 #include "antiswing/bus/qos.hpp"
 #include "antiswing/bus/text.hpp"
 #include "antiswing/bus/topic_names.hpp"
+#include "antiswing/msg/fastdds/allocation_statusPubSubTypes.h"
+#include "antiswing/msg/fastdds/arming_commandPubSubTypes.h"
 #include "antiswing/msg/fastdds/component_statusPubSubTypes.h"
 #include "antiswing/msg/fastdds/control_wrenchPubSubTypes.h"
 #include "antiswing/msg/fastdds/controller_statusPubSubTypes.h"
 #include "antiswing/msg/fastdds/imu_samplePubSubTypes.h"
+#include "antiswing/msg/fastdds/mixer_statusPubSubTypes.h"
 #include "antiswing/msg/fastdds/mocap_posePubSubTypes.h"
 #include "antiswing/msg/fastdds/motor_commandPubSubTypes.h"
 #include "antiswing/msg/fastdds/safety_statusPubSubTypes.h"
@@ -57,6 +60,9 @@ inline constexpr auto kSafetyStatus    = make_topic<msg::SafetyStatus, msg::Safe
 inline constexpr auto kComponentStatus = make_topic<msg::ComponentStatus, msg::ComponentStatusPubSubType>(topic_info::kComponentStatus);
 inline constexpr auto kSimCommand      = make_topic<msg::SimCommand, msg::SimCommandPubSubType>(topic_info::kSimCommand);
 inline constexpr auto kSimGroundTruth  = make_topic<msg::SimGroundTruth, msg::SimGroundTruthPubSubType>(topic_info::kSimGroundTruth);
+inline constexpr auto kAllocation      = make_topic<msg::AllocationStatus, msg::AllocationStatusPubSubType>(topic_info::kAllocation);
+inline constexpr auto kArming          = make_topic<msg::ArmingCommand, msg::ArmingCommandPubSubType>(topic_info::kArming);
+inline constexpr auto kMixerStatus     = make_topic<msg::MixerStatus, msg::MixerStatusPubSubType>(topic_info::kMixerStatus);
 // clang-format on
 }  // namespace topics
 
