@@ -3,5 +3,5 @@ add_subdirectory(config)
 add_subdirectory(natnet)
 if(ANTISWING_WITH_DDS)
   add_subdirectory(bus)
-  add_subdirectory(runtime)
 endif()
+add_subdirectory(runtime)  # its DDS parts only with ANTISWING_WITH_DDS

@@ -6,6 +6,7 @@
 
 #include "antiswing/config/doc_writer.hpp"
 #include "antiswing/config/yaml_loader.hpp"
+#include "antiswing/config/yaml_writer.hpp"
 
 namespace antiswing::config {
 namespace {
@@ -141,6 +142,42 @@ TEST_F(ConfigTest, ValidateChecksValuesBuiltInCode) {
   EXPECT_NO_THROW(validate(s, "code"));
   s.inner.gain = 11.0;
   EXPECT_THROW(validate(s, "code"), ConfigError);
+}
+
+TEST_F(ConfigTest, YamlWriterRoundTripsEveryKindOfKey) {
+  Sample s;
+  s.mass = 2.345678901;
+  s.count = 9;
+  s.seed = 123456789012345ULL;
+  s.enabled = true;
+  s.name = "a \"quoted\": name # not a comment\\ with\nnewline, 'single', [brackets], {braces}";
+  s.inner.diag = {0.5, 1e-05, 99.0};
+  s.events = {{.t = 1.5, .kind = "wind"}, {.t = 2.0, .kind = "push"}};
+  const auto p = dir_ / "out.yaml";
+  {
+    std::ofstream os(p);
+    write_yaml(os, s);
+  }
+  const auto back = load_file<Sample>(p);
+  EXPECT_DOUBLE_EQ(back.mass, 2.345678901);
+  EXPECT_EQ(back.count, 9);
+  EXPECT_EQ(back.seed, 123456789012345ULL);
+  EXPECT_TRUE(back.enabled);
+  EXPECT_EQ(back.name, s.name);
+  EXPECT_EQ(back.inner.diag, s.inner.diag);
+  ASSERT_EQ(back.events.size(), 2u);
+  EXPECT_EQ(back.events[0].kind, "wind");
+  EXPECT_DOUBLE_EQ(back.events[1].t, 2.0);
+}
+
+TEST_F(ConfigTest, YamlWriterWritesAnEmptyListThatLoadsAsEmpty) {
+  Sample s;
+  std::ostringstream os;
+  write_yaml(os, s);
+  EXPECT_NE(os.str().find("events: []"), std::string::npos) << os.str();
+  EXPECT_NE(os.str().find("diag: [1, 2, 3]"), std::string::npos) << os.str();
+  const auto back = load_file<Sample>(write(os.str()));
+  EXPECT_TRUE(back.events.empty());
 }
 
 TEST(DocWriter, ListsEveryKeyWithUnitAndRange) {

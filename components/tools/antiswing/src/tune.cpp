@@ -114,7 +114,7 @@ double evaluate_cost(const sim::VehicleParams& v, const sim::Scenario& s, const 
       try {
         sum += tuning_cost(run_closed_loop(v, s, name, cfg, seed, ro).metrics, s.duration);
       } catch (const std::invalid_argument&) {
-        sum += 1e3;  // gains the controller refuses
+        sum += TuningCost::kRefusedCost;  // gains the controller refuses
       }
     }
   }

@@ -7,14 +7,21 @@
 #include <string>
 #include <vector>
 
+#include <sys/wait.h>
+
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "antiswing/config/yaml_loader.hpp"
+#include "antiswing/config/yaml_writer.hpp"
+#include "antiswing/math/rotation.hpp"
 #include "antiswing/simulator/simulation.hpp"
 #include "antiswing/tools/closed_loop.hpp"
 #include "antiswing/tools/state_source.hpp"
 #include "antiswing/tools/tune.hpp"
-#include "antiswing/tools/yaml_writer.hpp"
+#include "antiswing/tools/cost.hpp"
+#include "antiswing/tools/metrics.hpp"
+#include "antiswing/tools/report.hpp"
 
 namespace antiswing::tools {
 namespace {
@@ -34,6 +41,15 @@ std::string slurp(const fs::path& p) {
   ss << is.rdbuf();
   return ss.str();
 }
+
+/// Runs the tool with `args` (a shell fragment), stdout and stderr to files; its exit code.
+int run_tool(const std::string& args, const fs::path& out, const fs::path& err) {
+  const std::string cmd = std::string(ANTISWING_TOOL) + " " + args + " > '" + out.string() + "' 2> '" + err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string root_arg() { return "--root '" + kRoot.string() + "'"; }
 
 class TempDir : public ::testing::Test {
  protected:
@@ -114,7 +130,7 @@ TEST_F(TempDir, YamlWriterRoundTrips) {
   c.anti_swing.lambda[2] = 2.345678901;
   {
     std::ofstream os(dir_ / "c.yaml");
-    write_yaml(os, c);
+    config::write_yaml(os, c);
   }
   const auto back = config::load_file<control::ControllerConfig>(dir_ / "c.yaml");
   EXPECT_EQ(back.type, c.type);
@@ -205,13 +221,23 @@ TEST_F(TempDir, EvalWritesTableJsonCsvAndPlots) {
                           dir_.string() + "' > '" + (dir_ / "stdout.json").string() + "' 2> '" +
                           (dir_ / "stderr.txt").string() + "'";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir_ / "stderr.txt");
-  const std::string json = slurp(dir_ / "stdout.json");
-  EXPECT_EQ(json, slurp(dir_ / "results.json"));
-  EXPECT_NE(json.find("\"name\": \"pid\", \"runs\": 2"), std::string::npos) << json;
-  EXPECT_NE(json.find("\"name\": \"anti_swing_thesis\", \"runs\": 2"), std::string::npos) << json;
-  EXPECT_NE(json.find("\"alpha_y_deg\""), std::string::npos);
-  EXPECT_NE(json.find("\"residual_swing_deg\""), std::string::npos);
-  EXPECT_NE(json.find("\"settling_time_s\""), std::string::npos);
+  const std::string text = slurp(dir_ / "stdout.json");
+  EXPECT_EQ(text, slurp(dir_ / "results.json"));
+  const auto json = nlohmann::json::parse(text);
+  EXPECT_EQ(json["scenario"], "hover_push_wind");
+  EXPECT_EQ(json["seeds"], 2);
+  EXPECT_EQ(json["first_seed"], 0);
+  ASSERT_EQ(json["controllers"].size(), 2u);
+  const auto& pid = json["controllers"][0];
+  const auto& thesis = json["controllers"][1];
+  EXPECT_EQ(pid["name"], "pid");
+  EXPECT_EQ(pid["runs"], 2);
+  EXPECT_EQ(thesis["name"], "anti_swing_thesis");
+  EXPECT_EQ(thesis["runs"], 2);
+  EXPECT_TRUE(pid["rms"]["alpha_y_deg"]["mean"].is_number());
+  EXPECT_EQ(pid["rms"]["alpha_y_deg"]["n"], 2);
+  EXPECT_TRUE(pid["residual_swing_deg"]["mean"].is_number());
+  EXPECT_TRUE(pid.contains("settling_time_s"));
   // summary.csv: header + 4 runs; its diverged column agrees with the JSON.
   std::istringstream summary(slurp(dir_ / "summary.csv"));
   std::string line;
@@ -220,13 +246,13 @@ TEST_F(TempDir, EvalWritesTableJsonCsvAndPlots) {
   int rows = 0, thesis_diverged = 0;
   while (std::getline(summary, line)) {
     ++rows;
-    if (line.rfind("anti_swing_thesis,", 0) == 0 && line.find(",1,", line.find(',', 18)) != std::string::npos)
-      thesis_diverged += line.substr(line.find(',', 18) + 1, 1) == "1";
+    if (line.rfind("anti_swing_thesis,", 0) == 0) thesis_diverged += line.substr(line.find(',', 18) + 1, 1) == "1";
   }
   EXPECT_EQ(rows, 4);
-  EXPECT_NE(json.find("\"name\": \"anti_swing_thesis\", \"runs\": 2, \"diverged\": " + std::to_string(thesis_diverged)),
-            std::string::npos)
-      << json;
+  EXPECT_EQ(thesis["diverged"], thesis_diverged);
+  if (thesis_diverged == 2) {
+    EXPECT_TRUE(thesis["rms"]["x_m"]["mean"].is_null());  // no run left: null, not NaN
+  }
   // Per-run CSV at 100 Hz over 4 s.
   std::istringstream trace(slurp(dir_ / "pid" / "seed_0.csv"));
   int n = 0;
@@ -243,6 +269,90 @@ TEST_F(TempDir, EvalWritesTableJsonCsvAndPlots) {
   }
 }
 
+TEST_F(TempDir, PlotsUseTheFirstSeedAndRootIsAcceptedAfterTheSubcommand) {
+  const int rc = run_tool("eval " + root_arg() +
+                              " --duration 2 --seeds 1 --first-seed 7 --controller pid --out '" + dir_.string() + "'",
+                          dir_ / "out.txt", dir_ / "err.txt");
+  ASSERT_EQ(rc, 0) << slurp(dir_ / "err.txt");
+  EXPECT_TRUE(fs::exists(dir_ / "pid" / "seed_7.csv"));
+  EXPECT_FALSE(fs::exists(dir_ / "pid" / "seed_0.csv"));
+  const std::string gp = slurp(dir_ / "plots.gp");
+  EXPECT_NE(gp.find("'pid/seed_7.csv'"), std::string::npos) << gp;
+  EXPECT_EQ(gp.find("seed_0.csv"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("(seed 7)"), std::string::npos) << gp;
+  EXPECT_EQ(slurp(dir_ / "err.txt").find("gnuplot failed"), std::string::npos) << slurp(dir_ / "err.txt");
+}
+
+TEST(Report, JsonEscapesNamesAndWritesNullForNoRuns) {
+  ControllerRuns c{"a \"quoted\" \\ name", {}};
+  Metrics diverged;
+  diverged.diverged = true;
+  c.runs.push_back(diverged);
+  const std::string text = results_json({"s\"1", 1.0, 1, 3}, {summarise(c)});
+  const auto j = nlohmann::json::parse(text);
+  EXPECT_EQ(j["scenario"], "s\"1");
+  EXPECT_EQ(j["first_seed"], 3);
+  EXPECT_EQ(j["controllers"][0]["name"], c.name);
+  EXPECT_EQ(j["controllers"][0]["diverged"], 1);
+  EXPECT_TRUE(j["controllers"][0]["rms"]["x_m"]["mean"].is_null());
+  EXPECT_EQ(j["controllers"][0]["rms"]["x_m"]["n"], 0);
+}
+
+TEST(Report, StatIsMeanAndSampleStd) {
+  const Stat s = stat({1.0, 2.0, 3.0});
+  EXPECT_DOUBLE_EQ(s.mean, 2.0);
+  EXPECT_DOUBLE_EQ(s.std, 1.0);
+  EXPECT_EQ(s.n, 3);
+  EXPECT_EQ(stat({4.0}).std, 0.0);
+  EXPECT_TRUE(std::isnan(stat({}).mean));
+}
+
+TEST(Metrics, DivergenceRules) {
+  State8 x;
+  x.q << 0, 0, 1, 0, 0, 0, 0, 0;
+  x.qd.setZero();
+  EXPECT_EQ(divergence_reason(x), "");
+  State8 y = x;
+  y.q(idx::kTheta) = 1.6;
+  EXPECT_EQ(divergence_reason(y), "tilt > 90 deg");
+  y = x;
+  y.q(idx::kAlphaY) = -1.6;
+  EXPECT_EQ(divergence_reason(y), "swing > 90 deg");
+  y = x;
+  y.q(idx::kZ) = -0.01;
+  EXPECT_EQ(divergence_reason(y), "ground (z < 0)");
+  y = x;
+  y.qd(0) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(divergence_reason(y), "non-finite state");
+}
+
+TEST(Metrics, AccumulatorRmsSettlingAndResidual) {
+  // One push from 1 s to 1.5 s; 10 ms steps for 5 s; the swing is 0 before the push
+  // (the reference), 5 deg from 1 s until 2 s, then 0 again.
+  sim::Scenario s;
+  s.events.resize(1);
+  s.events[0].kind = "push";
+  s.events[0].t = 1.0;
+  s.events[0].duration = 0.5;
+  const Vector4d hover(100, 100, 100, 100);
+  MetricsAccumulator acc(s, hover);
+  for (int k = 1; k <= 500; ++k) {
+    const double t = 0.01 * k;
+    Errors e;
+    e.e_p = Vector3d(0.1, 0.0, 0.0);
+    e.swing = Vector2d(t >= 1.0 && t < 2.0 ? 5.0 * math::kDegToRad : 0.0, 0.0);
+    acc.add(t, e, Vector4d(102, 98, 100, 100));
+  }
+  const Metrics m = acc.finish(5.0, 0, 0);
+  EXPECT_NEAR(m.rms_pos[0], 0.1, 1e-12);
+  EXPECT_NEAR(m.effort, std::sqrt(2.0), 1e-12);
+  EXPECT_TRUE(m.settled);
+  EXPECT_NEAR(m.settling_time, 1.99 - 1.5, 1e-9);  // last step above 2 deg: t = 1.99
+  EXPECT_NEAR(m.peak_swing_deg, 5.0, 1e-9);
+  EXPECT_NEAR(m.residual_swing_deg, 5.0 * std::sqrt(50.0 / 351.0), 0.05);  // 50 of 351 steps at 5 deg
+  EXPECT_FALSE(m.diverged);
+}
+
 TEST_F(TempDir, BadControllerConfigStopsWithOneLine) {
   fs::create_directories(dir_ / "cfg");
   std::ofstream(dir_ / "cfg" / "bad.yaml") << "type: anti_swing\nanti_swing: {E: 2.0}\n";
@@ -250,10 +360,52 @@ TEST_F(TempDir, BadControllerConfigStopsWithOneLine) {
                           "' eval --duration 1 --seeds 1 --controller bad --no-plots --config-dir '" +
                           (dir_ / "cfg").string() + "' --out '" + (dir_ / "o").string() + "' 2> '" +
                           (dir_ / "err.txt").string() + "' > /dev/null";
-  EXPECT_NE(std::system(cmd.c_str()), 0);
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
   const std::string err = slurp(dir_ / "err.txt");
   EXPECT_NE(err.find("key 'anti_swing.E'"), std::string::npos) << err;
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+}
+
+TEST_F(TempDir, BadScenarioFileExitsTwoWithTheStandardLine) {
+  std::ofstream(dir_ / "bad.yaml") << "duration: -3\n";
+  const int rc = run_tool(root_arg() + " eval --seeds 1 --controller pid --no-plots --scenario '" +
+                              (dir_ / "bad.yaml").string() + "' --out '" + (dir_ / "o").string() + "'",
+                          dir_ / "out.txt", dir_ / "err.txt");
+  EXPECT_EQ(rc, 2);
+  const std::string err = slurp(dir_ / "err.txt");
+  EXPECT_EQ(err.rfind("antiswing: " + (dir_ / "bad.yaml").string() + ": key 'duration': value '-3': expected", 0), 0u)
+      << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+}
+
+TEST_F(TempDir, BadCommandLineExitsTwoWithOneLine) {
+  for (const std::string args : {"eval --controller pid --seeds 0", "frobnicate", "eval", "tune --controller anti_swing_thesis",
+                                 "eval --controller pid --format xml"}) {
+    EXPECT_EQ(run_tool(args, dir_ / "out.txt", dir_ / "err.txt"), 2) << args;
+    const std::string err = slurp(dir_ / "err.txt");
+    EXPECT_EQ(err.rfind("antiswing: ", 0), 0u) << args << ": " << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << args << ": " << err;
+  }
+}
+
+TEST_F(TempDir, TuneOnAnEvaluationScenarioExitsTwo) {
+  const int rc = run_tool(root_arg() + " tune --controller pid --scenario config/scenarios/hover_push_wind.yaml --budget 1"
+                                       " --out '" + (dir_ / "pid.yaml").string() + "'",
+                          dir_ / "out.txt", dir_ / "err.txt");
+  EXPECT_EQ(rc, 2);
+  const std::string err = slurp(dir_ / "err.txt");
+  EXPECT_NE(err.find("hover_push_wind.yaml: key 'evaluation': value 'true': expected false"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir_ / "pid.yaml"));
+}
+
+TEST(Tune, SeedsAndCostFormulaHaveOneDefinition) {
+  EXPECT_EQ(TuneOptions{}.seeds, tuning_seeds());
+  EXPECT_EQ(tuning_seeds(2), (std::vector<std::uint64_t>{kFirstTuningSeed, kFirstTuningSeed + 1}));
+  EXPECT_EQ(tuning_cost_formula(),
+            "cost = ||RMS pos||/0.05 m + ||RMS att||/5 deg + ||RMS swing||/5 deg + residual swing/2 deg"
+            " (+100..200 if diverged)");
 }
 
 }  // namespace

@@ -1,16 +1,22 @@
 #pragma once
 /// One closed-loop flight in one process, without DDS: Simulation (plant + sensors) ->
 /// StateSource -> controller core (at its own rate) -> mixer core (rotor limits,
-/// desaturation) -> rotor commands, at the simulator rate. Metrics on the true state.
-#include <array>
+/// desaturation) -> rotor commands, at the simulator rate. Three parts:
+///  - ClosedLoop: the runner (simulation, scheduling of the controller, the mixer);
+///  - MetricsAccumulator and divergence_reason (metrics.hpp): what a flight is judged by;
+///  - run_closed_loop: a flight from start to end with its metrics and trace.
 #include <cstdint>
-#include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "antiswing/control/factory.hpp"
+#include "antiswing/mixer/mixer.hpp"
 #include "antiswing/simulator/scenario.hpp"
+#include "antiswing/simulator/simulation.hpp"
 #include "antiswing/simulator/vehicle_params.hpp"
+#include "antiswing/tools/metrics.hpp"
+#include "antiswing/tools/state_source.hpp"
 
 namespace antiswing::tools {
 
@@ -31,48 +37,54 @@ struct TraceRow {
   double gamma = 0.0, kappa0 = 0.0, rho = 0.0;
 };
 
-struct Metrics {
-  bool diverged = false;
-  double t_diverged = std::numeric_limits<double>::quiet_NaN();  ///< s
-  std::string divergence_reason;
-  std::array<double, 3> rms_pos{};        ///< m
-  std::array<double, 3> rms_att_deg{};    ///< deg
-  std::array<double, 2> rms_swing_deg{};  ///< deg
-  /// Time after the (last) push ends until ||alpha - alpha_ref|| stays below 2 deg, s, where
-  /// alpha_ref is the mean swing over the 1 s before the first push (the equilibrium the
-  /// wind holds the payload at, ~1.7 deg in hover_push_wind); NaN if the swing does not
-  /// stay below for at least the last 1 s of the run (or there is no push).
-  double settling_time = std::numeric_limits<double>::quiet_NaN();
-  bool settled = false;
-  double peak_swing_deg = 0.0;  ///< max ||alpha|| from the push on, deg
-  /// RMS of ||alpha - alpha_ref|| from the end of the first push to the end, deg: how well
-  /// the swing is damped after the push (alpha_ref as for settling_time).
-  double residual_swing_deg = 0.0;
-  double effort = 0.0;          ///< RMS rotor-speed deviation from hover, rad/s
-  double duration = 0.0;        ///< simulated s
-  std::uint64_t rejected_states = 0;
-  std::uint64_t saturated_steps = 0;
-};
-
 struct RunResult {
   Metrics metrics;
   std::vector<TraceRow> trace;
 };
 
-/// Settling threshold of the swing norm, deg.
-inline constexpr double kSettleDeg = 2.0;
+/// The runner: the simulation stepped at its rate, the controller updated whenever its
+/// period (1 / rate_hz) has elapsed on the newest state of the StateSource, its wrench
+/// allocated by the mixer (saturation fed back to the controller), the rotor commands held
+/// between updates. Deterministic for a seed.
+class ClosedLoop {
+ public:
+  /// `scenario` as flown (its duration included); `rate_hz` the controller rate, Hz.
+  /// @throws std::invalid_argument if the controller rate exceeds the simulation rate or
+  /// the gains are invalid.
+  ClosedLoop(const sim::VehicleParams& vehicle, const sim::Scenario& scenario, const std::string& controller_name,
+             const control::ControllerConfig& cfg, std::uint64_t seed, double rate_hz);
+
+  /// Updates the controller if it is due, then advances the simulation by one step.
+  void step();
+  [[nodiscard]] bool done() const { return simulation_.done(); }
+  [[nodiscard]] double time() const { return simulation_.time(); }  ///< s
+  [[nodiscard]] const State8& truth() const { return simulation_.truth(); }
+  [[nodiscard]] Vector4d rotor_speeds() const { return simulation_.plant().rotor_speeds(); }  ///< rad/s
+  [[nodiscard]] const Vector4d& hover_rotor_speeds() const { return omega_hover_; }  ///< rad/s
+  [[nodiscard]] const Setpoint& setpoint() const { return sp_; }
+  [[nodiscard]] double u1() const { return u1_; }  ///< last commanded thrust, N
+  [[nodiscard]] control::ControllerStatus controller_status() const { return controller_->status(); }
+  [[nodiscard]] std::uint64_t saturated_steps() const { return saturated_steps_; }
+
+ private:
+  sim::Simulation simulation_;
+  std::unique_ptr<control::Controller> controller_;
+  mixer::Mixer mixer_;
+  DelayedTruthSource source_;
+  double dt_ctrl_;  // s
+  Setpoint sp_;
+  Vector4d omega_hover_;  // rad/s
+  Vector4d omega_cmd_;    // rad/s
+  control::SaturationFeedback sat_;
+  double next_ctrl_ = 0.0;  // s
+  double u1_ = 0.0;         // N
+  std::uint64_t saturated_steps_ = 0;
+};
 
 /// Runs one flight. `controller_name` is the setting's name (for status only).
 /// @throws std::invalid_argument on inconsistent inputs.
 RunResult run_closed_loop(const sim::VehicleParams& vehicle, const sim::Scenario& scenario,
                           const std::string& controller_name, const control::ControllerConfig& cfg,
                           std::uint64_t seed, const RunOptions& opt = {});
-
-/// End of the last push event of the scenario, s (NaN if none).
-double push_end(const sim::Scenario& scenario);
-
-/// Scalar tuning cost of one run: ||rms_pos||/0.05 m + ||rms_att||/5 deg + ||rms_swing||/5 deg
-/// + residual_swing/2 deg; a diverged run costs 100 + 100 (1 - t_diverged / T) on top.
-double tuning_cost(const Metrics& m, double scenario_duration);
 
 }  // namespace antiswing::tools

@@ -3,7 +3,7 @@
 /// adaptive_baseline, pid; never anti_swing_thesis): a seeded (1+1) evolution strategy
 /// with the 1/5th success rule, on normalised coordinates (log of the gain for positive
 /// gains, linear for signed ones), each knob bounded to [lo, hi]. One evaluation = the
-/// mean tuning_cost (closed_loop.hpp) over the tuning seeds on the tuning scenario, and,
+/// mean tuning_cost (cost.hpp) over the tuning seeds on the tuning scenario, and,
 /// if `also_rates_hz` is set, over the controller rates {run rate} + also_rates_hz
 /// (every seed at every rate, equally weighted: gains robust to a slower loop).
 /// Fixed budget of evaluations, the same for every controller.
@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "antiswing/tools/closed_loop.hpp"
+#include "antiswing/tools/cost.hpp"
 
 namespace antiswing::tools {
 
@@ -30,7 +31,7 @@ std::vector<Knob> knobs_for(const control::ControllerConfig& init, double span =
 
 struct TuneOptions {
   int budget = 200;                     ///< cost evaluations (the initial point included)
-  std::vector<std::uint64_t> seeds{10001, 10002, 10003};  ///< tuning seeds (never the eval seeds)
+  std::vector<std::uint64_t> seeds = tuning_seeds();  ///< tuning seeds (cost.hpp; never the eval seeds)
   std::uint64_t rng_seed = 1;           ///< the search's own randomness
   double sigma0 = 0.15;                 ///< initial step, normalised units
   RunOptions run;                       ///< run.controller_rate_hz: the first rate (0: the config's)

@@ -1,0 +1,97 @@
+#include "antiswing/tools/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "antiswing/math/rotation.hpp"
+
+namespace antiswing::tools {
+
+double push_end(const sim::Scenario& scenario) {
+  double end = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& e : scenario.events)
+    if (e.kind == "push" && !(e.t + e.duration <= end)) end = e.t + e.duration;
+  return end;
+}
+
+std::string divergence_reason(const State8& x) {
+  const double lim = 90.0 * math::kDegToRad;
+  if (!x.q.allFinite() || !x.qd.allFinite()) return "non-finite state";
+  if (std::abs(x.q(idx::kPhi)) > lim || std::abs(x.q(idx::kTheta)) > lim) return "tilt > 90 deg";
+  if (std::abs(x.q(idx::kAlphaX)) > lim || std::abs(x.q(idx::kAlphaY)) > lim) return "swing > 90 deg";
+  if (x.q(idx::kZ) < 0.0) return "ground (z < 0)";
+  return {};
+}
+
+Errors errors(const State8& x, const Setpoint& sp) {
+  Errors e;
+  e.e_p = x.q.head<3>() - sp.p_WB;
+  e.att = Vector3d(x.q(idx::kPhi), x.q(idx::kTheta), math::wrap_pi(x.q(idx::kPsi) - sp.psi));
+  e.swing = x.q.tail<2>();
+  return e;
+}
+
+MetricsAccumulator::MetricsAccumulator(const sim::Scenario& scenario, const Vector4d& omega_hover)
+    : omega_hover_(omega_hover),
+      t_push_end_(push_end(scenario)),
+      t_push_start_(std::numeric_limits<double>::quiet_NaN()),
+      t_first_end_(std::numeric_limits<double>::quiet_NaN()) {
+  for (const auto& e : scenario.events)
+    if (e.kind == "push" && !(e.t >= t_push_start_)) {
+      t_push_start_ = e.t;
+      t_first_end_ = e.t + e.duration;
+    }
+}
+
+void MetricsAccumulator::add(double t, const Errors& e, const Vector4d& rotor_speeds) {
+  for (int i = 0; i < 3; ++i) {
+    s_pos_[static_cast<std::size_t>(i)] += e.e_p(i) * e.e_p(i);
+    s_att_[static_cast<std::size_t>(i)] += e.att(i) * e.att(i);
+  }
+  for (int i = 0; i < 2; ++i) s_sw_[static_cast<std::size_t>(i)] += e.swing(i) * e.swing(i);
+  s_eff_ += (rotor_speeds - omega_hover_).squaredNorm() / 4.0;
+  ++n_;
+  // Swing reference: its mean over the 1 s before the push (the equilibrium in the wind).
+  if (t < t_push_start_ && t >= t_push_start_ - 1.0) {
+    ref_sum_ += e.swing;
+    swing_ref_ = ref_sum_ / static_cast<double>(++n_ref_);
+  }
+  const double sw_deg = e.swing.norm() * math::kRadToDeg;
+  if (t >= t_push_start_) m_.peak_swing_deg = std::max(m_.peak_swing_deg, sw_deg);
+  const double dev_deg = (e.swing - swing_ref_).norm() * math::kRadToDeg;
+  if (dev_deg > kSettleDeg) last_above_ = t;
+  if (t >= t_first_end_) {
+    s_res_ += dev_deg * dev_deg;
+    ++n_res_;
+  }
+}
+
+void MetricsAccumulator::diverge(double t, const std::string& reason) {
+  m_.diverged = true;
+  m_.t_diverged = t;
+  m_.divergence_reason = reason;
+}
+
+Metrics MetricsAccumulator::finish(double duration, std::uint64_t rejected_states,
+                                   std::uint64_t saturated_steps) const {
+  Metrics m = m_;
+  m.duration = duration;
+  m.saturated_steps = saturated_steps;
+  const double N = std::max<double>(1.0, static_cast<double>(n_));
+  for (std::size_t i = 0; i < 3; ++i) {
+    m.rms_pos[i] = std::sqrt(s_pos_[i] / N);
+    m.rms_att_deg[i] = std::sqrt(s_att_[i] / N) * math::kRadToDeg;
+  }
+  for (std::size_t i = 0; i < 2; ++i) m.rms_swing_deg[i] = std::sqrt(s_sw_[i] / N) * math::kRadToDeg;
+  m.effort = std::sqrt(s_eff_ / N);
+  m.residual_swing_deg = n_res_ ? std::sqrt(s_res_ / static_cast<double>(n_res_)) : 0.0;
+  m.rejected_states = rejected_states;
+  // Settled: below 2 deg from some time after the push on, and for at least the last 1 s.
+  if (!m.diverged && std::isfinite(t_push_end_) && last_above_ < m.duration - 1.0) {
+    m.settled = true;
+    m.settling_time = std::max(0.0, last_above_ - t_push_end_);
+  }
+  return m;
+}
+
+}  // namespace antiswing::tools
