@@ -31,7 +31,14 @@ if ((${#missing[@]})); then
 fi
 
 preset="${1:-default}"
-if [[ ! -f "build/${preset}/build.ninja" ]]; then
+# Configure when the build dir is new, or when the presets changed since its cache was
+# written (a preset's cacheVariables only reach the cache through `cmake --preset`). A
+# changed CMakeLists.txt or CMakeCache.txt is picked up by the build itself (Ninja's
+# re-run rule).
+cache="build/${preset}/CMakeCache.txt"
+if [[ ! -f "build/${preset}/build.ninja" || ! -f "$cache" || CMakePresets.json -nt "$cache" ]] ||
+  [[ -f CMakeUserPresets.json && CMakeUserPresets.json -nt "$cache" ]]; then
+  echo "setup: configuring preset $preset"
   cmake --preset "$preset" >/dev/null
 fi
 cmake --build --preset "$preset"

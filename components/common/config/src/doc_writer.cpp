@@ -3,11 +3,13 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 namespace antiswing::config {
 namespace {
 
 std::string range(const Meta& m) {
+  if (!m.allowed.empty()) return fmt::format("{{{}}}", fmt::join(m.allowed, ", "));
   const bool lo = std::isfinite(m.min), hi = std::isfinite(m.max);
   if (lo && hi) return fmt::format("[{}, {}]", m.min, m.max);
   if (lo) return fmt::format(">= {}", m.min);

@@ -1,5 +1,6 @@
 #include "antiswing/config/yaml_loader.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -171,6 +172,9 @@ class YamlLoader final : public Visitor {
     if (!std::isfinite(value) || value < meta.min || value > meta.max) {
       fail(key, fmt::format("{}", value), "a number " + range_text(meta));
     }
+    if (!meta.allowed.empty() && std::find(meta.allowed.begin(), meta.allowed.end(), value) == meta.allowed.end()) {
+      fail(key, fmt::format("{}", value), fmt::format("one of {{{}}}", fmt::join(meta.allowed, ", ")));
+    }
   }
 
   [[noreturn]] void fail(std::string_view key, const std::string& value, const std::string& expected) const {
@@ -186,7 +190,35 @@ class YamlLoader final : public Visitor {
 
 }  // namespace
 
+namespace {
+
+/// Rejects a map that names a key twice (yaml-cpp keeps both; a lookup would see the first).
+void check_unique_keys(const YAML::Node& node, const std::string& file, const std::string& prefix) {
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) check_unique_keys(node[i], file, fmt::format("{}[{}]", prefix, i));
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::set<std::string> keys;
+  for (const auto& kv : node) {
+    const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : scalar_text(kv.first);
+    const std::string path = join_key(prefix, k);
+    if (!keys.insert(k).second) {
+      throw ConfigError(fmt::format("{}: key '{}': value '{}': expected each key once (repeated at line {})", file,
+                                    path, scalar_text(kv.second), kv.first.Mark().line + 1));
+    }
+    check_unique_keys(kv.second, file, path);
+  }
+}
+
+}  // namespace
+
 YAML::Node parse_file(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) {
+    throw ConfigError(fmt::format("{}: key '<file>': value '{}': expected a YAML file, not a directory", file.string(),
+                                  file.string()));
+  }
   std::ifstream in(file);
   if (!in) {
     throw ConfigError(fmt::format("{}: key '<file>': value '{}': expected a readable YAML file", file.string(),
@@ -201,12 +233,56 @@ YAML::Node parse_file(const std::filesystem::path& file) {
     throw ConfigError(fmt::format("{}: key '<file>': value 'line {}, column {}': expected valid YAML ({})",
                                   file.string(), e.mark.line + 1, e.mark.column + 1, e.msg));
   }
-  if (root.IsNull()) return YAML::Node(YAML::NodeType::Map);
+  if (!root.IsDefined() || root.IsNull()) {
+    // An empty or comment-only file is most likely a truncated or wrong file: `{}` says
+    // "every key at its default" explicitly (docs/config.md).
+    throw ConfigError(fmt::format("{}: key '<root>': value '<empty>': expected a map of keys (the file is empty or "
+                                  "only comments; write {{}} for all defaults)",
+                                  file.string()));
+  }
   if (!root.IsMap()) {
     throw ConfigError(fmt::format("{}: key '<root>': value '{}': expected a map of keys", file.string(),
                                   scalar_text(root)));
   }
+  check_unique_keys(root, file.string(), "");
   return root;
+}
+
+std::vector<std::pair<YAML::Node, std::string>> parse_with_bases(const std::filesystem::path& file) {
+  std::vector<std::pair<YAML::Node, std::string>> chain;
+  std::vector<std::filesystem::path> seen;
+  std::filesystem::path current = file;
+  for (;;) {
+    YAML::Node root = YAML::Clone(parse_file(current));
+    std::error_code ec;
+    const auto canonical = std::filesystem::weakly_canonical(current, ec);
+    for (const auto& s : seen) {
+      if (s == canonical) {
+        throw ConfigError(fmt::format("{}: key '{}': value '{}': expected a chain of bases without a cycle",
+                                      chain.back().second, kBaseKey, current.string()));
+      }
+    }
+    seen.push_back(canonical);
+    const YAML::Node base = root[std::string(kBaseKey)];
+    std::filesystem::path next;
+    if (base) {
+      if (!base.IsScalar() || base.Scalar().empty()) {
+        throw ConfigError(fmt::format("{}: key '{}': value '{}': expected the path of a base file", current.string(),
+                                      kBaseKey, scalar_text(base)));
+      }
+      next = base.Scalar();
+      if (next.is_relative()) next = current.parent_path() / next;
+      root.remove(std::string(kBaseKey));
+    }
+    chain.emplace_back(root, current.string());
+    if (!base) break;
+    if (!std::filesystem::exists(next)) {
+      throw ConfigError(fmt::format("{}: key '{}': value '{}': expected an existing base file ({})", current.string(),
+                                    kBaseKey, base.Scalar(), next.string()));
+    }
+    current = next;
+  }
+  return {chain.rbegin(), chain.rend()};
 }
 
 void load_node(const YAML::Node& root, const std::string& file, const std::function<void(Visitor&)>& body) {

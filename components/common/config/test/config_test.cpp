@@ -29,8 +29,13 @@ void visit_config(Visitor& v, Event& c) {
   v.choice("kind", c.kind, {"push", "wind"}, "what");
 }
 
+enum class Mode { kFast, kSafe };
+constexpr std::array<EnumName<Mode>, 2> kModeNames{{{Mode::kFast, "fast"}, {Mode::kSafe, "safe"}}};
+
 struct Sample {
   double mass = 1.5;
+  double sign = 1.0;
+  Mode mode = Mode::kSafe;
   int count = 3;
   std::uint64_t seed = 7;
   bool enabled = false;
@@ -40,6 +45,8 @@ struct Sample {
 };
 void visit_config(Visitor& v, Sample& c) {
   field(v, "mass", c.mass, {.unit = "kg", .min = 0.1, .max = 10.0, .description = "vehicle mass"});
+  field(v, "sign", c.sign, {.unit = "-", .description = "a sign", .allowed = kSigns});
+  choice(v, "mode", c.mode, kModeNames, "how");
   field(v, "count", c.count, {.min = 1, .max = 10, .description = "a count"});
   field(v, "seed", c.seed, {.description = "seed"});
   field(v, "enabled", c.enabled, "switch");
@@ -178,6 +185,95 @@ TEST_F(ConfigTest, YamlWriterWritesAnEmptyListThatLoadsAsEmpty) {
   EXPECT_NE(os.str().find("diag: [1, 2, 3]"), std::string::npos) << os.str();
   const auto back = load_file<Sample>(write(os.str()));
   EXPECT_TRUE(back.events.empty());
+}
+
+TEST_F(ConfigTest, ASetConstraintAcceptsOnlyItsValues) {
+  EXPECT_EQ(load_file<Sample>(write("sign: -1\n")).sign, -1.0);
+  EXPECT_EQ(load_file<Sample>(write("sign: 1.0\n")).sign, 1.0);
+  EXPECT_EQ(error_of("sign: 0.5\n"), (dir_ / "c.yaml").string() + ": key 'sign': value '0.5': expected one of {-1, 1}");
+  EXPECT_NE(error_of("sign: 0\n").find("expected one of {-1, 1}"), std::string::npos);
+  Sample s;
+  s.sign = 0.0;
+  EXPECT_THROW(validate(s, "code"), ConfigError);
+}
+
+TEST_F(ConfigTest, AnEnumOptionIsConvertedAtLoadAndUnknownNamesRejected) {
+  EXPECT_EQ(load_file<Sample>(write("mode: fast\n")).mode, Mode::kFast);
+  EXPECT_EQ(load_file<Sample>(write("mass: 2\n")).mode, Mode::kSafe);
+  EXPECT_EQ(error_of("mode: quick\n"), (dir_ / "c.yaml").string() + ": key 'mode': value 'quick': expected one of {fast, safe}");
+  EXPECT_EQ(name_of(Mode::kFast, kModeNames), "fast");
+  Sample s;
+  s.mode = Mode::kFast;
+  std::ostringstream doc;
+  write_markdown<Sample>(doc);
+  EXPECT_NE(doc.str().find("| `mode` | string | safe | - | fast, safe | how |"), std::string::npos) << doc.str();
+  EXPECT_NE(doc.str().find("| `sign` | number | 1 | - | {-1, 1} | a sign |"), std::string::npos) << doc.str();
+}
+
+TEST_F(ConfigTest, ADirectoryIsAnError) {
+  try {
+    (void)load_file<Sample>(dir_);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), dir_.string() + ": key '<file>': value '" + dir_.string() +
+                                         "': expected a YAML file, not a directory");
+  }
+}
+
+TEST_F(ConfigTest, ARepeatedKeyIsAnError) {
+  EXPECT_EQ(error_of("mass: 2\ncount: 4\nmass: 3\n"),
+            (dir_ / "c.yaml").string() + ": key 'mass': value '3': expected each key once (repeated at line 3)");
+  EXPECT_NE(error_of("inner: {gain: 1, gain: 2}\n").find("key 'inner.gain': value '2': expected each key once"),
+            std::string::npos);
+  EXPECT_NE(error_of("events:\n  - {t: 1, t: 2}\n").find("key 'events[0].t'"), std::string::npos);
+}
+
+TEST_F(ConfigTest, AnEmptyOrCommentOnlyFileIsAnErrorAndBracesMeanDefaults) {
+  for (const char* text : {"", "\n\n", "# only a comment\n  # and another\n", "---\n"}) {
+    const std::string e = error_of(text);
+    EXPECT_NE(e.find("key '<root>': value '<empty>': expected a map of keys (the file is empty or only comments; "
+                     "write {} for all defaults)"),
+              std::string::npos)
+        << "[" << text << "] " << e;
+  }
+  const auto s = load_file<Sample>(write("{}  # every key at its default\n"));
+  EXPECT_DOUBLE_EQ(s.mass, 1.5);
+}
+
+TEST_F(ConfigTest, ABaseFileIsLoadedFirstAndTheFileOverridesItsKeys) {
+  std::filesystem::create_directories(dir_ / "sub");
+  std::ofstream(dir_ / "root.yaml") << "mass: 2.0\ncount: 5\ninner: {gain: 4, diag: [5, 6, 7]}\nevents: [{t: 1}]\n";
+  std::ofstream(dir_ / "sub" / "mid.yaml") << "base: ../root.yaml\ncount: 6\n";
+  std::ofstream(dir_ / "sub" / "leaf.yaml") << "base: mid.yaml  # relative to this file\ninner: {gain: 9}\n";
+  const auto s = load_file<Sample>(dir_ / "sub" / "leaf.yaml");
+  EXPECT_DOUBLE_EQ(s.mass, 2.0);        // from root
+  EXPECT_EQ(s.count, 6);                // from mid
+  EXPECT_DOUBLE_EQ(s.inner.gain, 9.0);  // from leaf
+  EXPECT_DOUBLE_EQ(s.inner.diag[1], 6.0);  // a section is merged key by key
+  ASSERT_EQ(s.events.size(), 1u);
+}
+
+TEST_F(ConfigTest, ABaseErrorNamesTheFileOfTheKey) {
+  std::ofstream(dir_ / "base.yaml") << "mass: 20\n";
+  std::ofstream(dir_ / "a.yaml") << "base: base.yaml\ncount: 2\n";
+  try {
+    (void)load_file<Sample>(dir_ / "a.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind((dir_ / "base.yaml").string() + ": key 'mass'", 0), 0u) << e.what();
+  }
+  std::ofstream(dir_ / "b.yaml") << "base: nope.yaml\n";
+  EXPECT_NE(error_of("base: nope.yaml\n").find("key 'base': value 'nope.yaml': expected an existing base file"),
+            std::string::npos);
+  std::ofstream(dir_ / "x.yaml") << "base: y.yaml\n";
+  std::ofstream(dir_ / "y.yaml") << "base: x.yaml\n";
+  try {
+    (void)load_file<Sample>(dir_ / "x.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("expected a chain of bases without a cycle"), std::string::npos) << e.what();
+  }
+  EXPECT_NE(error_of("base: [a, b]\n").find("expected the path of a base file"), std::string::npos);
 }
 
 TEST(DocWriter, ListsEveryKeyWithUnitAndRange) {

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -26,13 +27,18 @@ class ConfigError : public std::runtime_error {
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// What a numeric key means: unit, closed range [min, max], description.
+/// What a numeric key means: unit, closed range [min, max], description, and, if
+/// `allowed` is not empty, the only values it may take (e.g. kSigns).
 struct Meta {
   std::string_view unit = "";
   double min = -kInf;
   double max = kInf;
   std::string_view description = "";
+  std::span<const double> allowed = {};
 };
+
+/// The set {-1, +1} of a sign key (`.allowed = config::kSigns`).
+inline constexpr std::array<double, 2> kSigns{-1.0, 1.0};
 
 /// Walks a config struct. Implemented by the YAML loader and the doc writer.
 class Visitor {
@@ -95,6 +101,37 @@ void field(Visitor& v, std::string_view key, T& sub, std::string_view descriptio
   requires requires(Visitor& vv, T& t) { visit_config(vv, t); }
 {
   v.section(key, description, [&sub](Visitor& inner) { visit_config(inner, sub); });
+}
+
+/// One value of an option enum and its name in the file.
+template <class E>
+struct EnumName {
+  E value;
+  std::string_view name;
+};
+
+/// An option stored as the enum E, written in the file as one of the names of `names`: the
+/// string is converted once, at load, and an unknown name is rejected there (one of {...}).
+template <class E, std::size_t N>
+void choice(Visitor& v, std::string_view key, E& value, const std::array<EnumName<E>, N>& names,
+            std::string_view description) {
+  std::vector<std::string> allowed;
+  std::string text;
+  for (const auto& n : names) {
+    allowed.emplace_back(n.name);
+    if (n.value == value) text = n.name;
+  }
+  v.choice(key, text, allowed, description);
+  for (const auto& n : names)
+    if (n.name == text) value = n.value;
+}
+
+/// The name of `value` in `names` ("" if it has none).
+template <class E, std::size_t N>
+std::string_view name_of(E value, const std::array<EnumName<E>, N>& names) {
+  for (const auto& n : names)
+    if (n.value == value) return n.name;
+  return "";
 }
 
 /// A list of structs, each with `visit_config(Visitor&, T&)`.

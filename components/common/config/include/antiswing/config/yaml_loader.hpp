@@ -2,12 +2,13 @@
 /// Loading a config struct from a YAML file through its schema (schema.hpp).
 #include <filesystem>
 #include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
 
 #include "antiswing/config/schema.hpp"
-
-namespace YAML {
-class Node;
-}
 
 namespace antiswing::config {
 
@@ -15,16 +16,28 @@ namespace antiswing::config {
 /// Throws ConfigError on a wrong type, an out-of-range value or an unknown key.
 void load_node(const YAML::Node& root, const std::string& file, const std::function<void(Visitor&)>& body);
 
-/// Parses `file` as YAML. Throws ConfigError (missing file, syntax error, not a map).
+/// Parses `file` as YAML. Throws ConfigError for a missing or unreadable file, a directory,
+/// a syntax error, an empty or comment-only file (`{}` is the explicit "all defaults"), a
+/// root that is not a map, or a key repeated in one map.
 YAML::Node parse_file(const std::filesystem::path& file);
 
-/// Loads a config struct T from `file`: defaults from T{}, then every key of the file
-/// checked against visit_config(Visitor&, T&).
+/// The key of a config file that names its base file (docs/config.md): `base: other.yaml`,
+/// relative to the directory of the file that names it.
+inline constexpr std::string_view kBaseKey = "base";
+
+/// `file` and the chain of base files it names, parsed, the root-most base first, each with
+/// its `base` key removed and paired with its file name. Throws ConfigError (as parse_file;
+/// a missing base file; a cycle).
+std::vector<std::pair<YAML::Node, std::string>> parse_with_bases(const std::filesystem::path& file);
+
+/// Loads a config struct T from `file`: defaults from T{}, then the keys of its base file
+/// (recursively, if it names one with `base:`), then every key of the file itself, each file
+/// checked against visit_config(Visitor&, T&) and named in the error of its own keys.
 template <class T>
 T load_file(const std::filesystem::path& file) {
   T out{};
-  const YAML::Node root = parse_file(file);
-  load_node(root, file.string(), [&out](Visitor& v) { visit_config(v, out); });
+  for (const auto& [root, name] : parse_with_bases(file))
+    load_node(root, name, [&out](Visitor& v) { visit_config(v, out); });
   return out;
 }
 
@@ -34,8 +47,6 @@ template <class T>
 void validate(T& value, const std::string& origin);
 
 }  // namespace antiswing::config
-
-#include <yaml-cpp/yaml.h>  // NOLINT: templates above need the full type
 
 namespace antiswing::config {
 template <class T>
