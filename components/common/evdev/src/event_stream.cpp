@@ -65,8 +65,8 @@ ReadResult DeviceEventStream::read(std::vector<InputEvent>& out, std::size_t max
       continue;
     }
     if (n == 0) {
-      r.status = ReadStatus::kDisconnected;
-      r.message = path_ + ": end of stream (the writer closed it)";
+      r.status = ReadStatus::kNoWriter;
+      r.message = path_ + ": end of stream (no writer)";
       return r;
     }
     const int err = errno;
@@ -130,6 +130,10 @@ ReadResult MemoryEventStream::read(std::vector<InputEvent>& out, std::size_t max
     std::vector<std::uint8_t> b(bytes_.begin(), bytes_.begin() + static_cast<std::ptrdiff_t>(n));
     bytes_.erase(bytes_.begin(), bytes_.begin() + static_cast<std::ptrdiff_t>(n));
     r.events += assembler_.feed(b, out);
+  }
+  if (!writer_ && bytes_.empty()) {
+    r.status = ReadStatus::kNoWriter;
+    r.message = name_ + ": end of stream (no writer)";
   }
   return r;
 }

@@ -179,17 +179,28 @@ TEST(DeviceEventStream, FifoPartialWritesWriterGoneAndBack) {
   EXPECT_EQ(s.read(out, 100).status, ReadStatus::kOk);
   EXPECT_EQ(out, frame(7'000, 300, 700));
 
-  // The writer closes in the middle of a record: EOF = disconnected, the tail is dropped.
-  ASSERT_EQ(::write(w, bytes.data(), 5), 5);
+  // The writer closes: EOF = no writer.
   ::close(w);
   out.clear();
   const auto r = s.read(out, 100);
-  EXPECT_EQ(r.status, ReadStatus::kDisconnected);
+  EXPECT_EQ(r.status, ReadStatus::kNoWriter);
   EXPECT_NE(r.message.find("end of stream"), std::string::npos);
+  // A new writer connects to the same read end: frames flow without a reopen.
+  w = ::open(path.c_str(), O_WRONLY | O_NONBLOCK);
+  ASSERT_GE(w, 0);
+  const auto b1 = encode_events(frame(7'500, 1, 2));
+  ASSERT_EQ(::write(w, b1.data(), b1.size()), static_cast<ssize_t>(b1.size()));
+  EXPECT_EQ(s.read(out, 100).status, ReadStatus::kOk);
+  EXPECT_EQ(out, frame(7'500, 1, 2));
+  // The writer closes in the middle of a record: the reader closes, the tail is dropped.
+  ASSERT_EQ(::write(w, bytes.data(), 5), 5);
+  ::close(w);
+  out.clear();
+  EXPECT_EQ(s.read(out, 100).status, ReadStatus::kNoWriter);
   s.close();
   EXPECT_EQ(s.dropped_bytes(), 5u);
 
-  // It comes back: reopen, a new writer, whole frames again.
+  // Reopened (the FIFO may have been re-created), a new writer, whole frames again.
   ASSERT_EQ(s.open().status, OpenStatus::kOk);
   w = ::open(path.c_str(), O_WRONLY | O_NONBLOCK);
   ASSERT_GE(w, 0);
@@ -213,7 +224,7 @@ TEST(DeviceEventStream, RegularFileIsARecordingThatEnds) {
   DeviceEventStream s(path.string());
   ASSERT_EQ(s.open().status, OpenStatus::kOk);
   std::vector<InputEvent> out;
-  EXPECT_EQ(s.read(out, 100).status, ReadStatus::kDisconnected);
+  EXPECT_EQ(s.read(out, 100).status, ReadStatus::kNoWriter);
   EXPECT_EQ(out, frame(1, 2, 3));
   fs::remove_all(dir);
 }

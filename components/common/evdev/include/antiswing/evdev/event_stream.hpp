@@ -32,8 +32,10 @@ struct OpenResult {
 
 enum class ReadStatus : std::uint8_t {
   kOk = 0,            ///< zero or more events read; the stream stays open
-  kDisconnected = 1,  ///< the device went away (ENODEV) or the writer closed (EOF): close and reopen later
+  kDisconnected = 1,  ///< the device went away (ENODEV): close it and reopen later
   kError = 2,         ///< a read error; the stream should be closed
+  kNoWriter = 3,      ///< FIFO or file: end of stream (EOF), no writer now; a new writer can
+                      ///< still connect to the open read end
 };
 struct ReadResult {
   ReadStatus status = ReadStatus::kOk;
@@ -66,8 +68,9 @@ class InputEventStream {
 /// The real port: a path opened O_RDONLY | O_NONBLOCK.
 /// - character device: evdev; EVIOCSCLOCKID(CLOCK_MONOTONIC) is requested, EVIOCGABS answers
 ///   abs_info(); read() == -1 with ENODEV means unplugged;
-/// - FIFO or regular file: read() == 0 (EOF: the writer closed / end of the recording) is a
-///   disconnect; abs_info() is nullopt (ranges come from config).
+/// - FIFO or regular file: read() == 0 (EOF: no writer has the FIFO open, or the end of a
+///   recording) is kNoWriter; abs_info() is nullopt (ranges come from config). A FIFO opened
+///   for reading without a writer opens at once (non-blocking) and reads EOF until one comes.
 class DeviceEventStream final : public InputEventStream {
  public:
   explicit DeviceEventStream(std::string path);
@@ -110,6 +113,9 @@ class MemoryEventStream final : public InputEventStream {
   /// The device appears / goes away. Going away: an open stream returns kDisconnected at
   /// the next read (after nothing: queued bytes are lost, as with an unplugged device).
   void set_present(bool present);
+  /// A FIFO-like writer is connected or not: without one, read() delivers what is queued and
+  /// then returns kNoWriter (EOF).
+  void set_writer(bool connected) { writer_ = connected; }
   /// What abs_info() answers for `code` (a stream without it behaves like a FIFO).
   void set_abs_info(std::uint16_t code, const AbsInfo& info) { abs_[code] = info; }
   [[nodiscard]] std::size_t opens() const { return opens_; }
@@ -128,6 +134,7 @@ class MemoryEventStream final : public InputEventStream {
   bool present_ = true;
   bool open_ = false;
   bool lost_ = false;  // went away while open
+  bool writer_ = true;
   std::size_t chunk_ = 0;
   std::size_t opens_ = 0;
   std::deque<std::uint8_t> bytes_;
