@@ -67,6 +67,7 @@ ReadResult DeviceEventStream::read(std::vector<InputEvent>& out, std::size_t max
     if (n == 0) {
       r.status = ReadStatus::kNoWriter;
       r.message = path_ + ": end of stream (no writer)";
+      dropped_bytes_ += assembler_.clear();  // a new writer starts at a record boundary
       return r;
     }
     const int err = errno;
@@ -134,6 +135,7 @@ ReadResult MemoryEventStream::read(std::vector<InputEvent>& out, std::size_t max
   if (!writer_ && bytes_.empty()) {
     r.status = ReadStatus::kNoWriter;
     r.message = name_ + ": end of stream (no writer)";
+    dropped_bytes_ += assembler_.clear();
   }
   return r;
 }

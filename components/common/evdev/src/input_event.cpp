@@ -45,30 +45,32 @@ std::vector<std::uint8_t> encode_events(std::span<const InputEvent> events) {
   return out;
 }
 
+namespace {
+/// A record that can come from the kernel: microseconds below 1e6, a type up to EV_MAX.
+/// Garbage or a stream that lost its alignment fails this for almost every offset.
+bool plausible(const struct input_event& ev) {
+  return ev.input_event_usec < 1'000'000 && ev.type <= EV_MAX;
+}
+}  // namespace
+
 std::size_t EventAssembler::feed(std::span<const std::uint8_t> bytes, std::vector<InputEvent>& out) {
   constexpr std::size_t kSize = sizeof(struct input_event);
+  tail_.insert(tail_.end(), bytes.begin(), bytes.end());
   std::size_t n = 0;
   std::size_t pos = 0;
-  if (!tail_.empty()) {
-    const std::size_t need = kSize - tail_.size();
-    const std::size_t take = std::min(need, bytes.size());
-    tail_.insert(tail_.end(), bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(take));
-    pos = take;
-    if (tail_.size() < kSize) return 0;
+  while (tail_.size() - pos >= kSize) {
     struct input_event ev {};
-    std::memcpy(&ev, tail_.data(), kSize);
-    out.push_back(from_native(ev));
-    ++n;
-    tail_.clear();
-  }
-  while (bytes.size() - pos >= kSize) {
-    struct input_event ev {};
-    std::memcpy(&ev, bytes.data() + pos, kSize);
+    std::memcpy(&ev, tail_.data() + pos, kSize);
+    if (!plausible(ev)) {
+      ++pos;  // resynchronise byte by byte
+      ++skipped_;
+      continue;
+    }
     out.push_back(from_native(ev));
     ++n;
     pos += kSize;
   }
-  tail_.assign(bytes.begin() + static_cast<std::ptrdiff_t>(pos), bytes.end());
+  tail_.erase(tail_.begin(), tail_.begin() + static_cast<std::ptrdiff_t>(pos));
   return n;
 }
 

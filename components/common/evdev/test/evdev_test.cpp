@@ -70,6 +70,22 @@ TEST(InputEvent, AssemblerKeepsPartialRecordsAcrossReads) {
   EXPECT_EQ(a.clear(), 10u);
 }
 
+TEST(InputEvent, AssemblerResynchronisesAfterGarbage) {
+  const auto good = encode_events(frame(12'345'678'901, 100, 200));  // realistic stamps (12345.678901 s)
+  std::vector<std::uint8_t> bytes(good.begin(), good.end());
+  // 13 bytes of garbage (not a multiple of a record), then good records again.
+  for (int i = 0; i < 13; ++i) bytes.push_back(static_cast<std::uint8_t>(0xf0 + i));
+  const auto more = encode_events(frame(12'345'683'901, 101, 201));
+  bytes.insert(bytes.end(), more.begin(), more.end());
+  EventAssembler a;
+  std::vector<InputEvent> out;
+  a.feed(bytes, out);
+  ASSERT_GE(out.size(), 6u);
+  EXPECT_EQ(std::vector<InputEvent>(out.begin(), out.begin() + 3), frame(12'345'678'901, 100, 200));
+  EXPECT_EQ(std::vector<InputEvent>(out.end() - 3, out.end()), frame(12'345'683'901, 101, 201)) << "aligned again";
+  EXPECT_GT(a.skipped_bytes(), 0u);
+}
+
 TEST(AbsFrame, FrameAtSynReportWithBothAxesAndHeldValues) {
   AbsFrameDecoder d({kAbsX, kAbsY});
   EXPECT_FALSE(d.feed(abs(1, kAbsX, 10)));
@@ -141,6 +157,16 @@ TEST(MemoryEventStream, PartialReadsDisconnectAndReopen) {
   s.set_present(true);
   EXPECT_EQ(s.open().status, OpenStatus::kOk);
   EXPECT_EQ(s.opens(), 2u);
+  // A FIFO-like writer: queued data first, then EOF; the partial tail is dropped.
+  s.push(frame(2, 3, 4));
+  s.push_bytes(std::vector<std::uint8_t>(3, 0));
+  s.set_writer(false);
+  out.clear();
+  EXPECT_EQ(s.read(out, 100).status, ReadStatus::kNoWriter);
+  EXPECT_EQ(out, frame(2, 3, 4));
+  EXPECT_EQ(s.dropped_bytes(), 8u);
+  s.set_writer(true);
+  EXPECT_EQ(s.read(out, 100).status, ReadStatus::kOk);
 }
 
 TEST(DeviceEventStream, MissingPathAndDirectoryAreReported) {

@@ -59,7 +59,8 @@ class InputEventStream {
   /// True when the event stamps are CLOCK_MONOTONIC ns (set with EVIOCSCLOCKID), or the
   /// writer is trusted to write them so (FIFO, memory).
   [[nodiscard]] virtual bool monotonic_stamps() const = 0;
-  /// Bytes of incomplete records dropped at close or disconnect, since construction.
+  /// Bytes dropped since construction: incomplete records at close, disconnect or EOF, and
+  /// bytes skipped to resynchronise (EventAssembler).
   [[nodiscard]] virtual std::uint64_t dropped_bytes() const = 0;
   /// The path or a name, for logs.
   [[nodiscard]] virtual std::string describe() const = 0;
@@ -84,7 +85,7 @@ class DeviceEventStream final : public InputEventStream {
   ReadResult read(std::vector<InputEvent>& out, std::size_t max_events) override;
   std::optional<AbsInfo> abs_info(std::uint16_t code) override;
   [[nodiscard]] bool monotonic_stamps() const override { return monotonic_; }
-  [[nodiscard]] std::uint64_t dropped_bytes() const override { return dropped_bytes_; }
+  [[nodiscard]] std::uint64_t dropped_bytes() const override { return dropped_bytes_ + assembler_.skipped_bytes(); }
   [[nodiscard]] std::string describe() const override { return path_; }
   /// True when the open path is a character device (evdev).
   [[nodiscard]] bool is_char_device() const { return char_device_; }
@@ -126,7 +127,7 @@ class MemoryEventStream final : public InputEventStream {
   ReadResult read(std::vector<InputEvent>& out, std::size_t max_events) override;
   std::optional<AbsInfo> abs_info(std::uint16_t code) override;
   [[nodiscard]] bool monotonic_stamps() const override { return true; }
-  [[nodiscard]] std::uint64_t dropped_bytes() const override { return dropped_bytes_; }
+  [[nodiscard]] std::uint64_t dropped_bytes() const override { return dropped_bytes_ + assembler_.skipped_bytes(); }
   [[nodiscard]] std::string describe() const override { return name_; }
 
  private:

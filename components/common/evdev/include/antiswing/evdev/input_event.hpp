@@ -54,7 +54,9 @@ void append_event(std::vector<std::uint8_t>& out, const InputEvent& e);
 std::vector<std::uint8_t> encode_events(std::span<const InputEvent> events);
 
 /// Cuts a byte stream into whole input_event records. A read may end inside a record (a
-/// FIFO writer, a short read): the tail is kept until the rest arrives.
+/// FIFO writer, a short read): the tail is kept until the rest arrives. A record the kernel
+/// cannot have written (tv_usec >= 1e6 or type > EV_MAX: garbage, or a stream that lost its
+/// alignment) is skipped one byte at a time until records are plausible again.
 class EventAssembler {
  public:
   /// Appends every whole record of (kept tail + bytes) to `out`; keeps the new tail.
@@ -64,9 +66,12 @@ class EventAssembler {
   [[nodiscard]] std::size_t pending_bytes() const { return tail_.size(); }
   /// Drops the incomplete tail (on close); returns how many bytes were dropped.
   std::size_t clear();
+  /// Bytes skipped to resynchronise, since construction.
+  [[nodiscard]] std::uint64_t skipped_bytes() const { return skipped_; }
 
  private:
   std::vector<std::uint8_t> tail_;
+  std::uint64_t skipped_ = 0;
 };
 
 }  // namespace antiswing::evdev
