@@ -13,3 +13,5 @@ natnet:
   up_axis: y                  # emulate Motive's default Y-up streaming
   rigid_body_id: 1
 status_period_s: 1.0          # s
+swing_fifo:
+  path: ""                    # e.g. /tmp/antiswing_swing_pot: pot frames as input_event records (docs/swing_sensor.md)

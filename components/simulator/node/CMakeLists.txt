@@ -1,8 +1,8 @@
 # antiswing-simulator: the node around antiswing::simulator_core (docs/simulator.md).
-add_library(antiswing_simulator_node STATIC src/simulator_node.cpp src/udp_sink.cpp)
+add_library(antiswing_simulator_node STATIC src/simulator_node.cpp src/udp_sink.cpp src/swing_fifo.cpp)
 target_include_directories(antiswing_simulator_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(antiswing_simulator_node PUBLIC antiswing::simulator_core antiswing::natnet antiswing::runtime
-  antiswing::bus)
+  antiswing::bus antiswing::evdev)
 antiswing_target_defaults(antiswing_simulator_node)
 
 add_executable(antiswing_simulator src/main.cpp)
@@ -18,3 +18,7 @@ antiswing_add_gtest(antiswing_simulator_process_test SOURCES test/simulator_proc
 target_compile_definitions(antiswing_simulator_process_test PRIVATE
   SIMULATOR_BIN="$<TARGET_FILE:antiswing_simulator>")
 add_dependencies(antiswing_simulator_process_test antiswing_simulator)
+
+# The pot as an input_event stream into a FIFO (swing_fifo.path).
+antiswing_add_gtest(antiswing_simulator_swing_fifo_test SOURCES test/swing_fifo_test.cpp
+  LIBS antiswing_simulator_node LABELS functional)

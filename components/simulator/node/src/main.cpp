@@ -46,6 +46,11 @@ int main(int argc, char** argv) {
     std::unique_ptr<sim::UdpNatNetSink> sink;
     if (cfg.natnet.enabled) sink = std::make_unique<sim::UdpNatNetSink>(cfg.natnet.host, static_cast<int>(cfg.natnet.port));
     sim::SimulatorNode node(bus, cfg, params, scenario, sink.get());
+    std::unique_ptr<sim::SwingFifoWriter> swing_fifo;
+    if (!cfg.swing_fifo.path.empty()) {
+      swing_fifo = std::make_unique<sim::SwingFifoWriter>(cfg.swing_fifo.path);
+      node.set_swing_sink(swing_fifo.get());
+    }
     rt::WallClock clock;
     rt::FixedRateLoop loop(clock, cfg.rate_hz);
     const std::int64_t t_start = clock.now_ns();

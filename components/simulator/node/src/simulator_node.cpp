@@ -33,6 +33,7 @@ void visit_config(config::Visitor& v, SimulatorConfig& c) {
   field(v, "natnet", c.natnet, "NatNet emitter");
   field(v, "status_period_s", c.status_period_s,
         {.unit = "s", .min = 0.01, .max = 60.0, .description = "component/status period"});
+  field(v, "swing_fifo", c.swing_fifo, "the pot as an evdev input_event stream into a FIFO");
 }
 
 void check_loopback(const SimulatorConfig& c, const std::string& origin) {
@@ -203,6 +204,7 @@ void SimulatorNode::publish_samples(std::int64_t now_ns) {
     out.adc_x(m->counts[0]);
     out.adc_y(m->counts[1]);
     swing_pub_.publish(out);
+    if (swing_sink_ != nullptr) swing_sink_->write(static_cast<std::int64_t>(stamp(m->t_sample)), m->counts[0], m->counts[1]);
   }
   if (const auto& m = sim_.mocap()) {
     const double mean_error = sim_.scenario().sensors.mocap.position_noise_std;

@@ -22,6 +22,7 @@
 #include "antiswing/runtime/heartbeat.hpp"
 #include "antiswing/runtime/loop.hpp"
 #include "antiswing/simulator/simulation.hpp"
+#include "swing_fifo.hpp"
 
 namespace antiswing::sim {
 
@@ -45,6 +46,7 @@ struct SimulatorConfig {
   bool publish_mocap_pose = false;  ///< also publish mocap/pose on DDS
   NatNetOutConfig natnet;
   double status_period_s = 1.0;   ///< component/status period, s
+  SwingFifoConfig swing_fifo;     ///< pot readings as input_event frames into a FIFO (swing_fifo.hpp)
 };
 void visit_config(config::Visitor& v, SimulatorConfig& c);
 
@@ -82,6 +84,8 @@ class SimulatorNode {
   const SimulatorNodeCounters& counters() const { return counters_; }
   /// True while the plant waits for the first armed motor command.
   bool holding() const { return holding_; }
+  /// Also hands every pot sample to `sink` (the FIFO writer of swing_fifo.path); nullptr: off.
+  void set_swing_sink(SwingEventSink* sink) { swing_sink_ = sink; }
 
  private:
   void handle_command(const msg::SimCommand& c);
@@ -92,6 +96,7 @@ class SimulatorNode {
   SimulatorConfig cfg_;
   Simulation sim_;
   NatNetSink* sink_;
+  SwingEventSink* swing_sink_ = nullptr;
   natnet::UpAxis up_;
   bus::Subscriber<msg::MotorCommand> motors_;
   bus::Subscriber<msg::SimCommand> commands_;
