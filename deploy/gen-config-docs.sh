@@ -24,5 +24,7 @@ section() {
 section antiswing-controller config/controller_node.yaml
 section antiswing-simulator config/simulator.yaml
 section antiswing-heartbeat FILE
+section antiswing-swing-sensor config/swing_sensor.yaml
+section antiswing-imu config/imu.yaml
 printf '\n## `antiswing` (tool): gains, vehicle and scenario files\n\n'
 "$bin/antiswing" config-docs | sed 's/^## /### /'
