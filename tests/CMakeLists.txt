@@ -46,3 +46,12 @@ if(ANTISWING_WITH_DDS)
       $<TARGET_FILE_DIR:antiswing>)
   set_tests_properties(config_reference_up_to_date PROPERTIES LABELS functional)
 endif()
+
+if(ANTISWING_WITH_DDS)
+  # The swing sensor's evdev path in simulation: the simulator's pot FIFO -> antiswing-swing-sensor.
+  antiswing_add_gtest(antiswing_swing_sim_fifo_test SOURCES integration/swing_sim_fifo_test.cpp
+    LIBS antiswing::test_support antiswing::bus_fastdds LABELS integration)
+  target_compile_definitions(antiswing_swing_sim_fifo_test PRIVATE
+    SIMULATOR_BIN="$<TARGET_FILE:antiswing_simulator>" SWING_SENSOR_BIN="$<TARGET_FILE:antiswing_swing_sensor>")
+  add_dependencies(antiswing_swing_sim_fifo_test antiswing_simulator antiswing_swing_sensor)
+endif()
