@@ -39,6 +39,9 @@ class DocWriter final : public Visitor {
     row(key, n ? fmt::format("{} numbers", n) : "list of numbers", fmt::format("[{}]", fmt::join(v, ", ")), m.unit,
         range(m), m.description);
   }
+  void texts(std::string_view key, std::vector<std::string>& v, std::string_view d) override {
+    row(key, "list of strings", fmt::format("[{}]", fmt::join(v, ", ")), "", "any", d);
+  }
   void section(std::string_view key, std::string_view, const std::function<void(Visitor&)>& body) override {
     DocWriter inner(os_, path(key));
     body(inner);

@@ -101,6 +101,18 @@ class YamlLoader final : public Visitor {
     for (std::size_t i = 0; i < value.size(); ++i) check_range(fmt::format("{}[{}]", key, i), value[i], meta);
   }
 
+  void texts(std::string_view key, std::vector<std::string>& value, std::string_view) override {
+    if (auto n = take(key)) {
+      if (!n.IsSequence()) fail(key, scalar_text(n), "a list of strings");
+      std::vector<std::string> out;
+      for (std::size_t i = 0; i < n.size(); ++i) {
+        if (!n[i].IsScalar()) fail(fmt::format("{}[{}]", key, i), scalar_text(n[i]), "a string");
+        out.push_back(n[i].Scalar());
+      }
+      value = std::move(out);
+    }
+  }
+
   void section(std::string_view key, std::string_view, const std::function<void(Visitor&)>& body) override {
     YAML::Node n = take(key);
     if (n && !n.IsMap()) fail(key, scalar_text(n), "a map of keys");
@@ -185,6 +197,10 @@ class YamlLoader final : public Visitor {
 };
 
 }  // namespace
+
+void Visitor::texts(std::string_view key, std::vector<std::string>&, std::string_view) {
+  throw std::logic_error(fmt::format("config visitor: key '{}': lists of strings are not supported here", key));
+}
 
 YAML::Node parse_file(const std::filesystem::path& file) {
   std::ifstream in(file);

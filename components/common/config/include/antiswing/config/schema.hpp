@@ -47,6 +47,9 @@ class Visitor {
                       std::string_view description) = 0;
   /// A list of numbers; `size` = 0 accepts any length, otherwise exactly `size`. Each element in meta's range.
   virtual void numbers(std::string_view key, std::vector<double>& value, std::size_t size, const Meta& meta) = 0;
+  /// A list of strings (any length). Visitors that cannot handle it keep the default, which
+  /// throws std::logic_error.
+  virtual void texts(std::string_view key, std::vector<std::string>& value, std::string_view description);
   /// A nested map.
   virtual void section(std::string_view key, std::string_view description,
                        const std::function<void(Visitor&)>& body) = 0;
@@ -87,6 +90,10 @@ void field(Visitor& v, std::string_view key, std::array<double, N>& value, const
 
 inline void field(Visitor& v, std::string_view key, std::vector<double>& value, const Meta& meta) {
   v.numbers(key, value, 0, meta);
+}
+
+inline void field(Visitor& v, std::string_view key, std::vector<std::string>& value, std::string_view description) {
+  v.texts(key, value, description);
 }
 
 /// A nested struct with its own `visit_config(Visitor&, T&)` (found by ADL).
