@@ -263,3 +263,29 @@ TEST_F(GraphFile, AfterMustBeAListOfNames) {
 
 }  // namespace
 }  // namespace antiswing::launch
+
+#include <sstream>
+
+#include "antiswing/config/yaml_writer.hpp"
+
+namespace antiswing::launch {
+namespace {
+
+TEST_F(GraphFile, AGraphWrittenAsYamlLoadsBackTheSame) {
+  GraphSpec g = load_graph(shipped("sim.yaml"));
+  g.components[6].args = {"--log-level", "debug", "it's \"quoted\""};
+  std::ostringstream os;
+  config::write_yaml(os, g);
+  const GraphSpec back = load_graph(write(os.str()));
+  ASSERT_EQ(back.components.size(), g.components.size());
+  for (std::size_t i = 0; i < g.components.size(); ++i) {
+    EXPECT_EQ(back.components[i].name, g.components[i].name);
+    EXPECT_EQ(back.components[i].after, g.components[i].after) << i;
+    EXPECT_EQ(back.components[i].args, g.components[i].args) << i;
+    EXPECT_EQ(back.components[i].realtime.cpus, g.components[i].realtime.cpus) << i;
+  }
+  EXPECT_TRUE(diff_graphs(g, back).stop.empty());
+}
+
+}  // namespace
+}  // namespace antiswing::launch
