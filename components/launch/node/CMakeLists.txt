@@ -1,0 +1,17 @@
+add_library(antiswing_launch_node STATIC src/supervisor.cpp)
+add_library(antiswing::launch_node ALIAS antiswing_launch_node)
+target_include_directories(antiswing_launch_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(antiswing_launch_node PUBLIC antiswing::launch_core fmt::fmt)
+antiswing_target_defaults(antiswing_launch_node)
+
+add_executable(antiswing_launch src/main.cpp)
+set_target_properties(antiswing_launch PROPERTIES OUTPUT_NAME antiswing-launch)
+target_link_libraries(antiswing_launch PRIVATE antiswing::launch_node antiswing::bus_cyclone antiswing::runtime)
+antiswing_target_defaults(antiswing_launch)
+
+# Integration: the launcher over real processes (antiswing-heartbeat stands in for components).
+antiswing_add_gtest(antiswing_launch_process_test SOURCES test/launch_process_test.cpp
+  LIBS antiswing::test_support antiswing::launch_core LABELS integration)
+target_compile_definitions(antiswing_launch_process_test PRIVATE
+  LAUNCH_BIN="$<TARGET_FILE:antiswing_launch>" HEARTBEAT_BIN="$<TARGET_FILE:antiswing_heartbeat>")
+add_dependencies(antiswing_launch_process_test antiswing_launch antiswing_heartbeat)
