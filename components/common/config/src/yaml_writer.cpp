@@ -32,6 +32,11 @@ class YamlWriter final : public Visitor {
     for (double d : v) out_ << d;
     out_ << YAML::EndSeq;
   }
+  void texts(std::string_view key, std::vector<std::string>& v, std::string_view) override {
+    out_ << YAML::Key << std::string(key) << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (const auto& t : v) out_ << YAML::DoubleQuoted << t;
+    out_ << YAML::EndSeq;
+  }
   void section(std::string_view key, std::string_view, const std::function<void(Visitor&)>& body) override {
     out_ << YAML::Key << std::string(key) << YAML::Value << YAML::BeginMap;
     YamlWriter inner(out_);
