@@ -1,1 +1,38 @@
-# node: see below
+# antiswing-record (docs/recording.md): recorder, info, plot, repair and the Foxglove live view
+# on Cyclone DDS. The WebSocket transport is its own C++17 library (websocketpp 0.8 does not
+# build as C++20) behind a header free of websocketpp types.
+find_package(Boost 1.74 REQUIRED)
+
+add_library(antiswing_recording_ws STATIC src/ws_transport.cpp)
+target_include_directories(antiswing_recording_ws PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(antiswing_recording_ws PRIVATE Boost::headers)
+set_target_properties(antiswing_recording_ws PROPERTIES CXX_STANDARD 17)
+antiswing_target_defaults(antiswing_recording_ws)
+
+add_library(antiswing_recording_node STATIC src/recording_node.cpp src/cyclone_cdr.cpp)
+add_library(antiswing::recording_node ALIAS antiswing_recording_node)
+target_include_directories(antiswing_recording_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(antiswing_recording_node PUBLIC antiswing::recording_core antiswing::bus_cyclone antiswing::runtime
+  antiswing_recording_ws)
+antiswing_target_defaults(antiswing_recording_node)
+
+add_executable(antiswing_record src/main.cpp)
+set_target_properties(antiswing_record PROPERTIES OUTPUT_NAME antiswing-record)
+target_link_libraries(antiswing_record PRIVATE antiswing::recording_node)
+antiswing_target_defaults(antiswing_record)
+
+# Test publisher (and sim/command listener) on Cyclone DDS with values the tests can predict.
+add_executable(antiswing_recording_test_publisher test/test_publisher.cpp)
+target_link_libraries(antiswing_recording_test_publisher PRIVATE antiswing::bus_cyclone antiswing::runtime)
+antiswing_target_defaults(antiswing_recording_test_publisher)
+
+# Functional: the nodes with in-memory ports and a real loopback WebSocket.
+antiswing_add_gtest(antiswing_recording_node_test SOURCES test/recording_node_test.cpp
+  LIBS antiswing::recording_node LABELS functional)
+
+# Integration: the processes over Cyclone DDS on loopback, checked with the project's reader.
+antiswing_add_gtest(antiswing_recording_process_test SOURCES test/recording_process_test.cpp
+  LIBS antiswing::test_support antiswing::recording_core antiswing::bus_common LABELS integration)
+target_compile_definitions(antiswing_recording_process_test PRIVATE
+  RECORD_BIN="$<TARGET_FILE:antiswing_record>" PUBLISHER_BIN="$<TARGET_FILE:antiswing_recording_test_publisher>")
+add_dependencies(antiswing_recording_process_test antiswing_record antiswing_recording_test_publisher)
