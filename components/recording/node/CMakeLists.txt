@@ -36,3 +36,34 @@ antiswing_add_gtest(antiswing_recording_process_test SOURCES test/recording_proc
 target_compile_definitions(antiswing_recording_process_test PRIVATE
   RECORD_BIN="$<TARGET_FILE:antiswing_record>" PUBLISHER_BIN="$<TARGET_FILE:antiswing_recording_test_publisher>")
 add_dependencies(antiswing_recording_process_test antiswing_record antiswing_recording_test_publisher)
+
+# Independent verification (docs/recording.md): @mcap/core reads recordings and
+# @foxglove/ws-protocol talks to the live view. The npm packages (tests/recording/package.json
+# and package-lock.json: exact versions, integrity hashes) are installed by the build, outside
+# the tests' network namespace; an unreachable registry fails the build with a clear message.
+option(ANTISWING_NPM_TESTS "Install @mcap/core and @foxglove/ws-protocol with npm at build time and run the independent-reader tests" ON)
+if(ANTISWING_NPM_TESTS)
+  find_program(NODE_EXECUTABLE node REQUIRED)
+  set(js_src ${ANTISWING_SOURCE_DIR}/tests/recording)
+  set(npm_dir ${CMAKE_BINARY_DIR}/recording_npm)
+  foreach(js common.mjs mcap_verify.mjs ws_verify.mjs)
+    configure_file(${js_src}/${js} ${npm_dir}/${js} COPYONLY)
+  endforeach()
+  add_custom_command(
+    OUTPUT ${npm_dir}/npm_ci.stamp
+    COMMAND bash ${js_src}/npm_install.sh ${js_src} ${npm_dir} ${npm_dir}/npm_ci.stamp
+    DEPENDS ${js_src}/package.json ${js_src}/package-lock.json ${js_src}/npm_install.sh
+    COMMENT "npm ci: @mcap/core, @foxglove/ws-protocol, @foxglove/cdr, fzstd, ws (tests/recording/package-lock.json)"
+    VERBATIM)
+  add_custom_target(antiswing_recording_npm ALL DEPENDS ${npm_dir}/npm_ci.stamp)
+
+  add_test(NAME recording_mcap_independent_reader
+    COMMAND ${NODE_EXECUTABLE} ${npm_dir}/mcap_verify.mjs --record $<TARGET_FILE:antiswing_record>
+      --publisher $<TARGET_FILE:antiswing_recording_test_publisher> --dir ${CMAKE_CURRENT_BINARY_DIR}/mcap_verify_out
+      --domain 112)
+  add_test(NAME recording_foxglove_ws_client
+    COMMAND ${NODE_EXECUTABLE} ${npm_dir}/ws_verify.mjs --record $<TARGET_FILE:antiswing_record>
+      --publisher $<TARGET_FILE:antiswing_recording_test_publisher> --domain 113)
+  set_tests_properties(recording_mcap_independent_reader recording_foxglove_ws_client PROPERTIES
+    LABELS integration TIMEOUT 120 REQUIRED_FILES ${npm_dir}/npm_ci.stamp)
+endif()

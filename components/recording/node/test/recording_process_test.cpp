@@ -38,10 +38,9 @@ std::size_t wait_for_messages(const fs::path& file, std::size_t n, std::chrono::
   return seen;
 }
 
-class RecordingProcess : public antiswing::testing::ProcessFixture {
- protected:
-  std::string domain() const { return "41"; }
-};
+/// Domains 110-113 belong to the recording tests (docs/dds.md); one per test, as ctest runs
+/// discovered tests in parallel.
+class RecordingProcess : public antiswing::testing::ProcessFixture {};
 
 TEST_F(RecordingProcess, BadTopicIsBadInput) {
   expect_bad_input(RECORD_BIN, {"record", "--out", (dir_ / "x.mcap").string(), "--topics", "vehicle/state,nope"},
@@ -50,9 +49,10 @@ TEST_F(RecordingProcess, BadTopicIsBadInput) {
 
 TEST_F(RecordingProcess, RecordsEveryPublishedMessageWithItsValues) {
   const fs::path file = dir_ / "run.mcap";
-  ChildProcess rec({RECORD_BIN, "record", "--domain", domain(), "--out", file.string()});
+  const std::string domain = "110";
+  ChildProcess rec({RECORD_BIN, "record", "--domain", domain, "--out", file.string()});
   ASSERT_TRUE(rec.wait_for_stdout("ready", 20s)) << rec.stderr_text();
-  ChildProcess pub({PUBLISHER_BIN, "--domain", domain(), "--count", "200", "--rate", "500"});
+  ChildProcess pub({PUBLISHER_BIN, "--domain", domain, "--count", "200", "--rate", "500"});
   ASSERT_EQ(pub.wait_for_exit(30s), 0) << pub.stderr_text();
   // vehicle/state is best-effort (no acknowledgement): wait until the recorder's chunks hold
   // every message, then stop it.
@@ -102,12 +102,13 @@ TEST_F(RecordingProcess, RecordsEveryPublishedMessageWithItsValues) {
 
 TEST_F(RecordingProcess, KilledRecorderLeavesAFileReadableUpToItsLastChunk) {
   const fs::path file = dir_ / "killed.mcap";
+  const std::string domain = "111";
   const fs::path cfg = dir_ / "recording.yaml";
   std::ofstream(cfg) << "chunk_period_s: 0.05\n";
-  ChildProcess rec({RECORD_BIN, "record", "--domain", domain(), "--config", cfg.string(), "--out", file.string(),
+  ChildProcess rec({RECORD_BIN, "record", "--domain", domain, "--config", cfg.string(), "--out", file.string(),
                     "--topics", "vehicle/state,setpoint,safety/status"});
   ASSERT_TRUE(rec.wait_for_stdout("ready", 20s)) << rec.stderr_text();
-  ChildProcess pub({PUBLISHER_BIN, "--domain", domain(), "--count", "150", "--rate", "500"});
+  ChildProcess pub({PUBLISHER_BIN, "--domain", domain, "--count", "150", "--rate", "500"});
   ASSERT_EQ(pub.wait_for_exit(30s), 0) << pub.stderr_text();
   // Wait (bounded) until every message is in complete chunks on disk, then SIGKILL.
   ASSERT_EQ(wait_for_messages(file, 166, 10s), 166u);
