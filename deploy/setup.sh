@@ -12,6 +12,7 @@ PACKAGES=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   cyclonedds-dev cyclonedds-tools
   gnuplot-nox iproute2 util-linux procps
+  libzstd-dev liblz4-dev libwebsocketpp-dev libboost-dev nlohmann-json3-dev nodejs
 )
 
 missing=()
@@ -20,6 +21,9 @@ for p in "${PACKAGES[@]}"; do
     missing+=("$p")
   fi
 done
+# npm for the recording's independent-reader tests (docs/recording.md): Debian's npm on a fresh
+# machine; a nodejs that ships its own npm (and conflicts with Debian's package) is kept as is.
+if ! command -v npm >/dev/null 2>&1; then missing+=(npm); fi
 if ((${#missing[@]})); then
   echo "setup: installing ${missing[*]}"
   SUDO=""

@@ -2,6 +2,7 @@
 # on Cyclone DDS. The WebSocket transport is its own C++17 library (websocketpp 0.8 does not
 # build as C++20) behind a header free of websocketpp types.
 find_package(Boost 1.74 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 add_library(antiswing_recording_ws STATIC src/ws_transport.cpp)
 target_include_directories(antiswing_recording_ws PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -28,7 +29,7 @@ antiswing_target_defaults(antiswing_recording_test_publisher)
 
 # Functional: the nodes with in-memory ports and a real loopback WebSocket.
 antiswing_add_gtest(antiswing_recording_node_test SOURCES test/recording_node_test.cpp
-  LIBS antiswing::recording_node LABELS functional)
+  LIBS antiswing::recording_node nlohmann_json::nlohmann_json LABELS functional)
 
 # Integration: the processes over Cyclone DDS on loopback, checked with the project's reader.
 antiswing_add_gtest(antiswing_recording_process_test SOURCES test/recording_process_test.cpp
@@ -67,3 +68,10 @@ if(ANTISWING_NPM_TESTS)
   set_tests_properties(recording_mcap_independent_reader recording_foxglove_ws_client PROPERTIES
     LABELS integration TIMEOUT 120 REQUIRED_FILES ${npm_dir}/npm_ci.stamp)
 endif()
+
+# Documentation figures (docs/recording.md): flies a scenario with the eval's closed loop and
+# publishes the flight on Cyclone DDS for antiswing-record to record. Not a test; not installed.
+add_executable(antiswing_recording_flight_publisher test/flight_publisher.cpp)
+target_link_libraries(antiswing_recording_flight_publisher PRIVATE antiswing::eval antiswing::bus_cyclone antiswing::runtime)
+target_compile_definitions(antiswing_recording_flight_publisher PRIVATE ANTISWING_SOURCE_DIR="${ANTISWING_SOURCE_DIR}")
+antiswing_target_defaults(antiswing_recording_flight_publisher)

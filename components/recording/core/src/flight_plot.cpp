@@ -160,7 +160,7 @@ std::string flight_gnuplot_script(const std::string& title, bool have_safety) {
   fig("attitude_error.png", "Attitude error", {{5, "phi (deg)"}, {6, "theta (deg)"}, {7, "psi (deg)"}});
   fig("swing_angles.png", "Swing angles", {{8, "alpha_x (deg)"}, {9, "alpha_y (deg)"}});
   gp += "set terminal pngcairo noenhanced size 820,300 font ',9'\nset output 'safety_state.png'\n"
-        "set title 'Safety state - " + t + "'\nset yrange [-0.5:3.5]\n"
+        "set title 'Safety state - " + t + "'\nset ylabel 'safety/status'\nset yrange [-0.5:3.5]\n"
         "set ytics ('NOMINAL' 0, 'WARNING' 1, 'FAILSAFE' 2, 'KILL' 3)\n"
         + (have_safety ? std::string("plot 'safety.csv' skip 1 using 1:2 with steps lw 2\n")
                        : std::string("set label 1 'no safety/status in the recording' at graph 0.5, 0.5 center\n"

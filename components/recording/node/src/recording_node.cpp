@@ -188,6 +188,15 @@ std::string format_info(const std::string& file_name, std::uint64_t file_size, c
   std::snprintf(line, sizeof line, "start:       %.9f\nend:         %.9f\n", static_cast<double>(start) * 1e-9,
                 static_cast<double>(end) * 1e-9);
   os << line;
+  if (!c.messages.empty()) {
+    std::uint64_t p0 = c.messages.front().publish_time, p1 = p0;
+    for (const auto& m : c.messages) {
+      p0 = std::min(p0, m.publish_time);
+      p1 = std::max(p1, m.publish_time);
+    }
+    std::snprintf(line, sizeof line, "publish span: %.3f s (timestamp_sample)\n", static_cast<double>(p1 - p0) * 1e-9);
+    os << line;
+  }
   os << "chunks:      " << c.chunk_count;
   if (!c.compression_chunks.empty()) {
     os << " (";
@@ -210,7 +219,8 @@ std::string format_info(const std::string& file_name, std::uint64_t file_size, c
     const double rate = duration > 0 ? static_cast<double>(n) / duration : 0.0;
     const auto s = c.schemas.find(ch.schema_id);
     const std::string schema = s == c.schemas.end() ? "(no schema)" : s->second.name + " [" + s->second.encoding + "]";
-    std::snprintf(line, sizeof line, "  (%u) %-*s %8llu msgs (%.2f Hz) : %s [%s]\n", id, static_cast<int>(width),
+    const std::string tag = "(" + std::to_string(id) + ")";
+    std::snprintf(line, sizeof line, "  %-5s %-*s %8llu msgs (%.2f Hz) : %s [%s]\n", tag.c_str(), static_cast<int>(width),
                   ch.topic.c_str(), static_cast<unsigned long long>(n), rate, schema.c_str(), ch.message_encoding.c_str());
     os << line;
   }

@@ -2,6 +2,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <fstream>
+#include <regex>
+
+#include "antiswing/config/yaml_loader.hpp"
+
 #include "antiswing/recording/cyclone_cdr.hpp"
 #include "antiswing/recording/recording_node.hpp"
 
@@ -132,6 +137,55 @@ TEST(FormatInfo, ChannelsCountsRatesDurationAndTruncation) {
   EXPECT_NE(s.find("101 msgs (101.00 Hz)"), std::string::npos) << s;
   EXPECT_NE(s.find("antiswing::msg::X [omgidl] [cdr]"), std::string::npos) << s;
   EXPECT_NE(s.find("WARNING: truncated"), std::string::npos) << s;
+}
+
+TEST(Config, ShippedFileLoadsAndEqualsTheDefaults) {
+  const auto c = config::load_file<RecordingConfig>(std::string(ANTISWING_SOURCE_DIR) + "/config/recording.yaml");
+  const RecordingConfig d;
+  EXPECT_EQ(c.rate_hz, d.rate_hz);
+  EXPECT_EQ(c.chunk_period_s, d.chunk_period_s);
+  EXPECT_EQ(c.compression, d.compression);
+  EXPECT_EQ(c.view_port, d.view_port);
+  EXPECT_EQ(c.view_client_publish, d.view_client_publish);
+}
+
+TEST(FoxgloveLayout, ThreeThesisPlotsSafetyAnd3dOnTopicsOfTheGraph) {
+  std::ifstream in(std::string(ANTISWING_SOURCE_DIR) + "/deploy/foxglove/antiswing_layout.json");
+  const auto j = nlohmann::json::parse(in);
+  int plots = 0, safety = 0, three_d = 0;
+  for (const auto& [id, cfg] : j.at("configById").items()) {
+    if (id.rfind("Plot!", 0) == 0) {
+      ++plots;
+      for (const auto& p : cfg.at("paths")) EXPECT_EQ(p.at("value").get<std::string>().rfind("/antiswing/errors.", 0), 0u);
+    }
+    if (id.rfind("StateTransitions!", 0) == 0) {
+      ++safety;
+      EXPECT_EQ(cfg.at("paths")[0].at("value"), "\"safety/status\".state");
+    }
+    if (id.rfind("3D!", 0) == 0) {
+      ++three_d;
+      EXPECT_TRUE(cfg.at("topics").contains("/antiswing/scene"));
+    }
+  }
+  EXPECT_EQ(plots, 3);
+  EXPECT_EQ(safety, 1);
+  EXPECT_EQ(three_d, 1);
+  // The user scripts read topics of the graph and produce what the panels show.
+  std::string outputs;
+  for (const auto& [id, node] : j.at("userNodes").items()) {
+    const std::string src = node.at("sourceCode");
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(src, m, std::regex(R"re(inputs = \[([^\]]*)\])re"))) << id;
+    const std::string list = m[1];
+    const std::regex quoted(R"re("([^"]+)")re");
+    for (std::sregex_iterator it(list.begin(), list.end(), quoted), end; it != end; ++it) {
+      EXPECT_NE(bus::find_topic((*it)[1].str()), nullptr) << (*it)[1].str();
+    }
+    ASSERT_TRUE(std::regex_search(src, m, std::regex(R"re(output = "([^"]+)")re"))) << id;
+    outputs += m[1].str() + " ";
+  }
+  EXPECT_NE(outputs.find("/antiswing/errors"), std::string::npos);
+  EXPECT_NE(outputs.find("/antiswing/scene"), std::string::npos);
 }
 
 }  // namespace
