@@ -192,8 +192,9 @@ int run_view(const rt::CommonArgs& args, std::optional<int> port, const std::vec
       [] { return !rt::shutdown_requested(); });
   transport.stop();
   const auto& n = node.server().counters();
-  spdlog::info("live view stopped: {} messages sent, {} malformed client messages, {} client publishes ({} refused)",
-               n.messages_sent, n.malformed, n.client_publishes, n.refused_publishes);
+  spdlog::info("live view stopped: {} messages sent ({} dropped for slow clients), {} malformed client messages, "
+               "{} client publishes ({} refused)",
+               n.messages_sent, transport.dropped_frames(), n.malformed, n.client_publishes, n.refused_publishes);
   return 0;
 }
 

@@ -22,6 +22,7 @@ struct WsTransport::Impl {
   std::map<websocketpp::connection_hdl, std::uint64_t, std::owner_less<websocketpp::connection_hdl>> ids;
   std::map<std::uint64_t, websocketpp::connection_hdl> hdls;
   std::uint16_t port = 0;
+  std::uint64_t dropped = 0;
 };
 
 WsTransport::WsTransport(std::uint16_t port, std::string subprotocol, Handler& handler)
@@ -113,10 +114,17 @@ void WsTransport::send_binary(std::uint64_t client, const std::uint8_t* data, st
   const auto it = impl_->hdls.find(client);
   if (it == impl_->hdls.end()) return;
   websocketpp::lib::error_code ec;
+  // A client that does not keep up loses message frames instead of growing our memory.
+  const auto con = impl_->server.get_con_from_hdl(it->second, ec);
+  if (ec || con->get_buffered_amount() > kMaxBufferedBytes) {
+    ++impl_->dropped;
+    return;
+  }
   impl_->server.send(it->second, data, size, websocketpp::frame::opcode::binary, ec);
 }
 
 std::uint16_t WsTransport::port() const { return impl_->port; }
 std::size_t WsTransport::connections() const { return impl_->hdls.size(); }
+std::uint64_t WsTransport::dropped_frames() const { return impl_->dropped; }
 
 }  // namespace antiswing::recording

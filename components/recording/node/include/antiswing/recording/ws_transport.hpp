@@ -33,6 +33,9 @@ class WsTransport {
   void send_binary(std::uint64_t client, const std::uint8_t* data, std::size_t size);
   std::uint16_t port() const;
   std::size_t connections() const;
+  /// Message frames not sent because the client's send buffer held more than kMaxBufferedBytes.
+  std::uint64_t dropped_frames() const;
+  static constexpr std::size_t kMaxBufferedBytes = 8u << 20;
   /// Closes every connection and stops listening.
   void stop();
 
