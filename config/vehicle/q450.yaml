@@ -29,3 +29,10 @@ drag_lin_vehicle: 0.0      # N s/m, linear (rotor) drag. Not modelled by default
 drag_quad_vehicle: 0.03    # N s^2/m^2, 0.5 rho C_d A with rho 1.2 kg/m^3, C_d 1.0, A 0.05 m^2
                            # (frame + battery seen from the side). Estimate.
 drag_quad_payload: 0.006   # N s^2/m^2, 0.5 rho C_d A with C_d 1.0, A 0.01 m^2 (10 cm box). Estimate.
+esc:                       # ESC thrust-to-pulse curve (PX4 THR_MDL_FAC style, docs/mixer.md):
+                           # thrust / max thrust = a u^2 + (1 - a) u, u = (pulse - min) / (max - min).
+  pwm_min_us: 1000.0       # us, zero thrust (armed). Standard RC/ESC range 1000-2000 us.
+  pwm_max_us: 2000.0       # us, full thrust (omega_max).
+  pwm_disarmed_us: 900.0   # us, stopped rotor (disarmed, killed), below the armed minimum.
+  thrust_model_factor: 0.3 # 1, a. Estimate, between linear (0) and quadratic (1); NOT measured:
+                           # identify it on a thrust stand before flight (docs/mixer.md).

@@ -48,6 +48,11 @@ void VehicleParams::check() const {
   // The allocation must be invertible (four independent rotors).
   const Matrix4d B = math::effectiveness(rotor_geometry());
   if (std::abs(B.determinant()) < 1e-30) fail("rotor geometry gives a singular effectiveness matrix");
+  try {
+    esc.check();
+  } catch (const std::invalid_argument& e) {
+    fail(e.what());
+  }
 }
 
 void visit_config(config::Visitor& v, VehicleParams& p) {
@@ -76,6 +81,7 @@ void visit_config(config::Visitor& v, VehicleParams& p) {
         {.unit = "N s^2/m^2", .min = 0.0, .max = 10.0, .description = "quadratic drag 0.5 rho C_d A of the vehicle"});
   field(v, "drag_quad_payload", p.drag_quad_payload,
         {.unit = "N s^2/m^2", .min = 0.0, .max = 10.0, .description = "quadratic drag 0.5 rho C_d A of the payload"});
+  field(v, "esc", p.esc, "ESC thrust-to-pulse curve of the PWM sink (docs/mixer.md)");
 }
 
 Vector4d hover_rotor_speeds(const VehicleParams& p, bool payload_attached) {

@@ -7,6 +7,7 @@
 #include "antiswing/config/schema.hpp"
 #include "antiswing/math/rotor_geometry.hpp"
 #include "antiswing/math/types.hpp"
+#include "antiswing/pwm/esc_curve.hpp"
 
 namespace antiswing::sim {
 
@@ -26,6 +27,7 @@ struct VehicleParams {
   double drag_lin_vehicle = 0.0;                     ///< linear drag of the vehicle, N s/m
   double drag_quad_vehicle = 0.03;                   ///< quadratic drag of the vehicle, N s^2/m^2
   double drag_quad_payload = 0.006;                  ///< quadratic drag of the payload, N s^2/m^2
+  pwm::EscCurve esc;                                 ///< ESC thrust-to-pulse curve (mixer PWM sink, docs/mixer.md)
 
   /// Rotor geometry for antiswing::math::effectiveness (angles converted to rad).
   math::RotorGeometry rotor_geometry() const;
