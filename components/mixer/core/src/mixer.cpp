@@ -97,6 +97,16 @@ const Allocation& Mixer::allocate(const Wrench& w, bool* accepted) {
   last_.achieved = to_wrench(B_ * s);
   sat.thrust_delta = last_.achieved.u1 - w.u1;
   sat.thrust_changed = std::abs(sat.thrust_delta) > 1e-9 * std::max(1.0, std::abs(w.u1));
+  // Per axis, signed: [roll pitch yaw thrust] = req([1 2 3 0]) - achieved.
+  const Vector4d ach = B_ * s;
+  constexpr std::array<int, 4> kRow{1, 2, 3, 0};  // row of B (w = [u1 tau_x tau_y tau_z]) per axis
+  for (std::size_t ax = 0; ax < 4; ++ax) {
+    const int r = kRow[ax];
+    const double d_ax = req(r) - ach(r);
+    const bool limited = std::abs(d_ax) > 1e-9 * std::max(1.0, std::abs(req(r)));
+    sat.unallocated(static_cast<int>(ax)) = limited ? d_ax : 0.0;
+    sat.limit[ax] = !limited ? AxisLimit::kFree : (d_ax > 0.0 ? AxisLimit::kUpper : AxisLimit::kLower);
+  }
   last_.saturation = sat;
   if (sat.any()) ++status_.saturated;
   return last_;

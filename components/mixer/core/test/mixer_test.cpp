@@ -155,3 +155,102 @@ TEST(Mixer, BadLimitsThrow) {
 
 }  // namespace
 }  // namespace antiswing::mixer
+
+namespace antiswing::mixer {
+namespace {
+
+constexpr AxisLimit kFree = AxisLimit::kFree, kUp = AxisLimit::kUpper, kLow = AxisLimit::kLower;
+
+/// The hand-built quad-X effectiveness (independent of math::effectiveness).
+Matrix4d hand_b() {
+  const double h = kCt * kL / std::sqrt(2.0), m = kCt * kCm;
+  Matrix4d b;
+  b << kCt, kCt, kCt, kCt, h, h, -h, -h, -h, h, h, -h, -m, m, -m, m;
+  return b;
+}
+
+TEST(MixerRoundTrip, WrenchToSpeedsToWrenchIsExactWhereUnsaturated) {
+  Mixer mixer(params());
+  std::uint64_t s = 12345;  // seeded LCG: deterministic wrenches inside the feasible set
+  auto uniform = [&s](double lo, double hi) {
+    s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+    return lo + (hi - lo) * static_cast<double>(s >> 11) / 9007199254740992.0;
+  };
+  int checked = 0;
+  for (int k = 0; k < 500; ++k) {
+    Wrench w;
+    w.u1 = uniform(8.0, 25.0);
+    w.tau_B = Vector3d(uniform(-0.3, 0.3), uniform(-0.3, 0.3), uniform(-0.05, 0.05));
+    const Allocation& a = mixer.allocate(w);
+    if (a.saturation.any()) continue;
+    ++checked;
+    const Vector4d back = hand_b() * a.omega.cwiseProduct(a.omega);  // from the speeds, not omega_sq
+    EXPECT_NEAR(back(0), w.u1, 1e-9 * w.u1);
+    EXPECT_NEAR(back(1), w.tau_B.x(), 1e-9);
+    EXPECT_NEAR(back(2), w.tau_B.y(), 1e-9);
+    EXPECT_NEAR(back(3), w.tau_B.z(), 1e-9);
+    for (AxisLimit l : a.saturation.limit) EXPECT_EQ(l, kFree);
+    EXPECT_EQ(a.saturation.unallocated, Vector4d::Zero());
+  }
+  EXPECT_GT(checked, 300);  // most of the draws are feasible: the test really checks
+}
+
+TEST(MixerSignedStatus, YawUpperAndLowerWithItsUnallocatedAmount) {
+  Mixer mixer(params());
+  Wrench w;
+  w.u1 = 1.7 * 9.81;
+  w.tau_B = Vector3d(0.0, 0.0, 0.5);
+  const Allocation& up = mixer.allocate(w);
+  EXPECT_EQ(up.saturation.limit[kYaw], kUp);
+  EXPECT_EQ(up.saturation.limit[kRoll], kFree);
+  EXPECT_EQ(up.saturation.limit[kPitch], kFree);
+  EXPECT_EQ(up.saturation.limit[kThrust], kFree);
+  EXPECT_NEAR(up.saturation.unallocated(kYaw), 0.5 - up.achieved.tau_B.z(), 1e-12);
+  EXPECT_GT(up.saturation.unallocated(kYaw), 0.0);
+  w.tau_B.z() = -0.5;
+  const Allocation& low = mixer.allocate(w);
+  EXPECT_EQ(low.saturation.limit[kYaw], kLow);
+  EXPECT_LT(low.saturation.unallocated(kYaw), 0.0);
+}
+
+TEST(MixerSignedStatus, ThrustAboveMaximumIsUpperAndBelowIdleIsLower) {
+  Mixer mixer(params());
+  Wrench w;
+  w.u1 = 2.0 * mixer.max_thrust();
+  const Allocation& up = mixer.allocate(w);
+  EXPECT_EQ(up.saturation.limit[kThrust], kUp);
+  EXPECT_NEAR(up.saturation.unallocated(kThrust), w.u1 - mixer.max_thrust(), 1e-9);
+  w.u1 = 0.0;  // idle rotors give 4 C_T omega_min^2 > 0
+  const Allocation& low = mixer.allocate(w);
+  EXPECT_EQ(low.saturation.limit[kThrust], kLow);
+  EXPECT_NEAR(low.saturation.unallocated(kThrust), -4.0 * kCt * 100.0 * 100.0, 1e-9);
+}
+
+TEST(MixerSignedStatus, RollPitchScaledKeepTheirSignsAndThrustIsKeptBeforeThem) {
+  Mixer mixer(params());
+  Wrench w;
+  w.u1 = 10.0;
+  w.tau_B = Vector3d(5.0, -5.0, 0.0);
+  const Allocation& a = mixer.allocate(w);
+  EXPECT_EQ(a.saturation.limit[kRoll], kUp);    // wanted +5, got less
+  EXPECT_EQ(a.saturation.limit[kPitch], kLow);  // wanted -5, got more (less negative)
+  EXPECT_NEAR(a.saturation.unallocated(kRoll), 5.0 * (1.0 - a.saturation.roll_pitch_scale), 1e-9);
+  EXPECT_NEAR(a.saturation.unallocated(kPitch), -5.0 * (1.0 - a.saturation.roll_pitch_scale), 1e-9);
+  // Priority: roll/pitch before yaw (yaw got nothing here, and it requested nothing: free).
+  EXPECT_EQ(a.saturation.limit[kYaw], kFree);
+}
+
+TEST(MixerSignedStatus, PriorityRollPitchThenThrustThenYaw) {
+  Mixer mixer(params());
+  Wrench w;
+  w.u1 = 0.97 * mixer.max_thrust();
+  w.tau_B = Vector3d(0.4, 0.0, 0.3);
+  const Allocation& a = mixer.allocate(w);
+  EXPECT_EQ(a.saturation.limit[kRoll], kFree);    // kept whole
+  EXPECT_EQ(a.saturation.limit[kThrust], kUp);    // collective lowered to keep roll
+  EXPECT_EQ(a.saturation.limit[kYaw], kUp);       // yaw gets what headroom is left
+  EXPECT_NEAR(a.achieved.tau_B.x(), 0.4, 1e-9);
+}
+
+}  // namespace
+}  // namespace antiswing::mixer

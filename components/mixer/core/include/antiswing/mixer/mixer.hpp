@@ -17,6 +17,7 @@
 ///      every rotor inside the limits (yaw only gets the remaining headroom).
 /// The achieved wrench is B s; the difference to the request is reported so that a
 /// controller can stop integrating/adapting (anti-windup).
+#include <array>
 #include <cstdint>
 
 #include "antiswing/math/rotor_geometry.hpp"
@@ -31,6 +32,16 @@ struct MixerParams {
   double omega_max = 1000.0;  ///< maximum rotor speed, rad/s
 };
 
+/// Axis order of the per-axis report (as AllocationStatus, idl/allocation_status.idl).
+enum Axis : int { kRoll = 0, kPitch = 1, kYaw = 2, kThrust = 3 };
+
+/// Per-axis limit sign: what an axis hit (AllocationStatus.limit: ALLOC_FREE/UPPER/LOWER).
+enum class AxisLimit : std::int8_t {
+  kFree = 0,   ///< delivered as requested
+  kUpper = 1,  ///< achieved < requested: the axis wanted more than the rotors could give
+  kLower = -1  ///< achieved > requested: the axis wanted less than the rotors could give
+};
+
 /// What the allocation did to the request.
 struct Saturation {
   bool thrust_changed = false;      ///< collective shifted away from the requested u1
@@ -39,6 +50,11 @@ struct Saturation {
   double roll_pitch_scale = 1.0;    ///< in [0, 1]
   double yaw_scale = 1.0;           ///< in [0, 1]
   double thrust_delta = 0.0;        ///< achieved u1 - requested u1, N
+  /// Per axis [roll pitch yaw thrust]: the sign of (requested - achieved), kFree within
+  /// 1e-9 max(1, |requested|).
+  std::array<AxisLimit, 4> limit{AxisLimit::kFree, AxisLimit::kFree, AxisLimit::kFree, AxisLimit::kFree};
+  /// requested - achieved per axis [roll pitch yaw thrust], [N m, N m, N m, N].
+  Vector4d unallocated = Vector4d::Zero();
   /// True if any axis was not delivered as requested.
   [[nodiscard]] bool any() const { return thrust_changed || roll_pitch_reduced || yaw_reduced; }
 };
