@@ -16,18 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* mode_name(Mode m) {
-  switch (m) {
-    case Mode::kTrack:
-      return "TRACK";
-    case Mode::kFailsafe:
-      return "FAILSAFE";
-    case Mode::kKill:
-      return "KILL";
-  }
-  return "?";
-}
-
 std::int64_t to_ns(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
 
 template <std::size_t N>
@@ -54,16 +42,24 @@ const std::vector<std::string>& controller_names() {
 
 void visit_config(config::Visitor& v, ControllerNodeConfig& c) {
   using config::field;
-  v.choice("controller", c.controller, controller_names(),
-           "controller setting; reported as controller_id (first 15 characters)");
+  v.choice("controller", c.controller, controller_names(), "controller setting; reported as controller_id");
   field(v, "controller_file", c.controller_file,
         "gains file (ControllerConfig, type must match the controller's law); relative paths: to this file's "
         "directory first, then to the repository root");
   field(v, "rate_hz", c.rate_hz, {.unit = "Hz", .min = 10.0, .max = 2000.0, .description = "loop rate"});
   field(v, "state_timeout_s", c.state_timeout_s,
         {.unit = "s", .min = 0.005, .max = 5.0, .description = "no accepted vehicle/state for this long: stale"});
+  field(v, "min_dt_s", c.min_dt_s,
+        {.unit = "s", .min = 0.00001, .max = 0.01,
+         .description = "lower bound of the control dt: a state closer than this to the last accepted one is skipped"});
   field(v, "max_dt_s", c.max_dt_s,
         {.unit = "s", .min = 0.0005, .max = 0.1, .description = "upper clamp of the control dt from timestamp_sample"});
+  field(v, "max_future_s", c.max_future_s,
+        {.unit = "s", .min = 0.0, .max = 1.0,
+         .description = "a vehicle/state stamped further ahead of the node clock is rejected"});
+  field(v, "max_age_s", c.max_age_s,
+        {.unit = "s", .min = 0.001, .max = 10.0,
+         .description = "a vehicle/state stamped further behind the node clock is rejected"});
   field(v, "failsafe_descent_rate", c.failsafe_descent_rate,
         {.unit = "m/s", .min = 0.05, .max = 2.0, .description = "FAILSAFE: descent rate of the z set-point ramp"});
   field(v, "failsafe_landing_height", c.failsafe_landing_height,
@@ -72,12 +68,33 @@ void visit_config(config::Visitor& v, ControllerNodeConfig& c) {
         {.unit = "m", .min = -100.0, .max = 100.0, .description = "position set-point (W) until one arrives on setpoint"});
   field(v, "hover_psi", c.hover_psi,
         {.unit = "rad", .min = -3.1416, .max = 3.1416, .description = "yaw set-point until one arrives on setpoint"});
-  field(v, "use_motor_saturation", c.use_motor_saturation,
-        "anti-windup: pass actuators/motors.saturated to the controller");
+  field(v, "use_allocation_status", c.use_allocation_status,
+        "anti-windup: pass the per-axis limits of actuators/allocation to the controller");
+  field(v, "plausibility", c.plausibility, "the gate on vehicle/state before the law (|value| <= limit)");
+  field(v, "max_thrust_n", c.max_thrust_n,
+        {.unit = "N", .min = 1.0, .max = 1000.0, .description = "a computed |u1| above this is not published"});
+  field(v, "max_torque_nm", c.max_torque_nm,
+        {.unit = "N m", .min = 0.01, .max = 100.0, .description = "a computed |tau_i| above this is not published"});
   field(v, "status_period_s", c.status_period_s,
         {.unit = "s", .min = 0.01, .max = 60.0, .description = "component/status heartbeat period"});
   field(v, "log_period_s", c.log_period_s,
         {.unit = "s", .min = 0.0, .max = 3600.0, .description = "at most one rejection warning per period"});
+}
+
+control::FlightRulesParams flight_rules_params(const ControllerNodeConfig& c) {
+  control::FlightRulesParams p;
+  p.rate_hz = c.rate_hz;
+  p.state_timeout_s = c.state_timeout_s;
+  p.min_dt_s = c.min_dt_s;
+  p.max_dt_s = c.max_dt_s;
+  p.max_future_s = c.max_future_s;
+  p.max_age_s = c.max_age_s;
+  p.failsafe_descent_rate = c.failsafe_descent_rate;
+  p.failsafe_landing_height = c.failsafe_landing_height;
+  p.limits = c.plausibility;
+  p.outputs.thrust_n = c.max_thrust_n;
+  p.outputs.torque_nm = c.max_torque_nm;
+  return p;
 }
 
 std::string law_of(const std::string& controller) {
@@ -129,10 +146,11 @@ ControllerNode::ControllerNode(bus::Bus& bus, const ControllerNodeConfig& cfg,
                                std::unique_ptr<control::Controller> controller)
     : cfg_(cfg),
       controller_(std::move(controller)),
+      rules_(flight_rules_params(cfg)),
       state_sub_(bus.subscriber(bus::topics::kVehicleState)),
       setpoint_sub_(bus.subscriber(bus::topics::kSetpoint)),
       safety_sub_(bus.subscriber(bus::topics::kSafetyStatus)),
-      motors_sub_(bus.subscriber(bus::topics::kMotors)),
+      allocation_sub_(bus.subscriber(bus::topics::kAllocation)),
       wrench_pub_(bus.publisher(bus::topics::kControlWrench)),
       status_pub_(bus.publisher(bus::topics::kControlStatus)),
       heartbeat_(bus, "controller", cfg.rate_hz, cfg.status_period_s) {
@@ -144,31 +162,15 @@ ControllerNode::ControllerNode(bus::Bus& bus, const ControllerNodeConfig& cfg,
 
 runtime::Health ControllerNode::health() const {
   const bool recent_reject = last_reject_t_ns_ && now_ns_ - *last_reject_t_ns_ < to_ns(cfg_.state_timeout_s);
-  return (stale_ || recent_reject) ? runtime::Health::kDegraded : runtime::Health::kOk;
-}
-
-void ControllerNode::set_mode(Mode m) {
-  if (m == mode_) return;
-  spdlog::warn("safety/status: {} -> {}", mode_name(mode_), mode_name(m));
-  if (m == Mode::kFailsafe) failsafe_latched_ = false;  // latch at the next accepted state
-  if (m == Mode::kKill) controller_->reset();
-  mode_ = m;
+  return (rules_.stale() || recent_reject) ? runtime::Health::kDegraded : runtime::Health::kOk;
 }
 
 void ControllerNode::poll_inputs(std::int64_t t_ns) {
   if (safety_sub_.poll() > 0) {
-    switch (safety_sub_.latest().state()) {
-      case msg::SAFETY_NOMINAL:
-      case msg::SAFETY_WARNING:
-        set_mode(Mode::kTrack);
-        break;
-      case msg::SAFETY_KILL:
-        set_mode(Mode::kKill);
-        break;
-      default:  // FAILSAFE, and any unknown value: the cautious reading
-        set_mode(Mode::kFailsafe);
-        break;
-    }
+    const Mode before = rules_.mode();
+    const bool reset = rules_.safety(safety_sub_.latest().state());
+    if (rules_.mode() != before) spdlog::warn("safety/status: {} -> {}", control::to_string(before), control::to_string(rules_.mode()));
+    if (reset) controller_->reset();
   }
   if (setpoint_sub_.poll() > 0) {
     const msg::Setpoint& s = setpoint_sub_.latest();
@@ -180,14 +182,14 @@ void ControllerNode::poll_inputs(std::int64_t t_ns) {
       reject(t_ns, "non-finite setpoint", s.timestamp_sample());
     }
   }
-  if (motors_sub_.poll() > 0 && cfg_.use_motor_saturation) {
-    const bool s = motors_sub_.latest().saturated();
-    sat_.thrust = s;
-    sat_.roll_pitch = s;
-    sat_.yaw = s;
+  if (allocation_sub_.poll() > 0 && cfg_.use_allocation_status) {
+    const auto& l = allocation_sub_.latest().limit();
+    sat_.roll_pitch = l[0] != msg::ALLOC_FREE || l[1] != msg::ALLOC_FREE;
+    sat_.yaw = l[2] != msg::ALLOC_FREE;
+    sat_.thrust = l[3] != msg::ALLOC_FREE;
     sat_t_ns_ = t_ns;
   }
-  // A saturation report older than the state timeout no longer describes the rotors.
+  // An allocation report older than the state timeout no longer describes the rotors.
   if (sat_.any() && t_ns - sat_t_ns_ > to_ns(cfg_.state_timeout_s)) sat_ = {};
 }
 
@@ -204,69 +206,54 @@ void ControllerNode::reject(std::int64_t t_ns, const char* what, std::uint64_t t
   publish_status(t_ns, timestamp_sample);
 }
 
-Setpoint ControllerNode::setpoint_for(const State8& x, std::uint64_t ts) {
-  if (mode_ != Mode::kFailsafe) return setpoint_;
-  if (!failsafe_latched_) {
-    failsafe_hold_.p_WB = x.q.head<3>();
-    failsafe_hold_.psi = x.q(idx::kPsi);
-    failsafe_ts0_ = ts;
-    failsafe_latched_ = true;
-    spdlog::warn("FAILSAFE: holding x {:.3f} y {:.3f} m, descending from z {:.3f} m at {} m/s to {} m",
-                 failsafe_hold_.p_WB.x(), failsafe_hold_.p_WB.y(), failsafe_hold_.p_WB.z(),
-                 cfg_.failsafe_descent_rate, cfg_.failsafe_landing_height);
-  }
-  Setpoint sp = failsafe_hold_;
-  const double z0 = failsafe_hold_.p_WB.z();
-  const double elapsed = static_cast<double>(ts - failsafe_ts0_) * 1e-9;  // s
-  const double z = std::max(cfg_.failsafe_landing_height, z0 - cfg_.failsafe_descent_rate * elapsed);
-  sp.p_WB.z() = std::min(z, z0);
-  return sp;
-}
-
 void ControllerNode::handle_state(std::int64_t t_ns, const msg::VehicleState& s) {
   ++stats_.states_received;
   const std::uint64_t ts = s.timestamp_sample();
-  if (have_state_ && ts == last_ts_) {
-    ++stats_.duplicates;  // the same sample again: not new, not re-used
-    return;
-  }
-  const char* problem = nullptr;
-  if (!all_finite(s.q()) || !all_finite(s.qd())) {
-    problem = "vehicle/state with NaN/inf";
-  } else if (!s.valid()) {
-    problem = "vehicle/state with valid = false";
-  } else if (have_state_ && ts < last_ts_) {
-    problem = "vehicle/state older than the last accepted one";
-  }
-  if (problem != nullptr) {
-    ++stats_.rejected_states;
-    reject(t_ns, problem, ts);
-    return;
-  }
-
-  double dt = have_state_ ? static_cast<double>(ts - last_ts_) * 1e-9 : 1.0 / cfg_.rate_hz;  // s
-  if (dt > cfg_.max_dt_s) {
-    dt = cfg_.max_dt_s;
-    ++stats_.dt_clamped;
-  }
-  dt = std::max(dt, 0.0);
-  have_state_ = true;
-  last_ts_ = ts;
-  last_accept_t_ns_ = t_ns;
-  ++stats_.states_accepted;
-  if (stale_) {
-    stale_ = false;
-    spdlog::info("vehicle/state fresh again");
-  }
-  if (mode_ == Mode::kKill) return;  // the kill wrench is published every tick; the core rests
-
   const State8 x = to_state(s);
-  core_sp_ = setpoint_for(x, ts);
-  last_dt_ = dt;
-  const auto w = controller_->update(x, core_sp_, dt, sat_);
+  const control::StateDecision d = rules_.on_state(t_ns, ts, x, s.valid(), setpoint_);
+  switch (d.verdict) {
+    case control::StateVerdict::kAccepted:
+      break;
+    case control::StateVerdict::kDuplicate:
+      ++stats_.duplicates;  // the same sample again: not new, not re-used
+      return;
+    case control::StateVerdict::kTooSoon:
+      ++stats_.too_soon;
+      return;
+    default:
+      ++stats_.rejected_states;
+      if (d.verdict == control::StateVerdict::kImplausible) ++stats_.implausible_states;
+      if (d.verdict == control::StateVerdict::kFuture || d.verdict == control::StateVerdict::kTooOld)
+        ++stats_.stamp_rejections;
+      reject(t_ns, control::to_string(d.verdict), ts);
+      return;
+  }
+  ++stats_.states_accepted;
+  if (d.dt_clamped) ++stats_.dt_clamped;
+  if (d.fresh_again) spdlog::info("vehicle/state fresh again");
+  if (d.failsafe_latched) {
+    const auto& h = *rules_.failsafe_hold();
+    spdlog::warn("FAILSAFE: holding x {:.3f} y {:.3f} m, descending from z {:.3f} m at {} m/s to {} m", h.p_WB.x(),
+                 h.p_WB.y(), h.p_WB.z(), cfg_.failsafe_descent_rate, cfg_.failsafe_landing_height);
+  }
+  if (!d.step_core) return;  // KILL: the kill wrench is published every tick; the core rests
+
+  core_sp_ = d.setpoint;
+  last_dt_ = d.dt;
+  const auto w = controller_->update(x, core_sp_, d.dt, sat_);
   if (!w) {
     ++stats_.core_rejections;
     reject(t_ns, "update (the controller refused the state, set-point or dt)", ts);
+    return;
+  }
+  const control::ControllerStatus cs = controller_->status();
+  if (!control::plausible(*w, rules_.params().outputs) || !control::finite(cs)) {
+    ++stats_.rejected_outputs;
+    controller_->reset();  // whatever made the output absurd is inside the core: start it afresh
+    spdlog::error("computed wrench u1 {} tau_B [{} {} {}] or its status is non-finite or absurd: not published, "
+                  "core reset ({} so far)",
+                  w->u1, w->tau_B.x(), w->tau_B.y(), w->tau_B.z(), stats_.rejected_outputs);
+    reject(t_ns, "controller output", ts);
     return;
   }
   msg::ControlWrench out;
@@ -282,6 +269,7 @@ void ControllerNode::handle_state(std::int64_t t_ns, const msg::VehicleState& s)
 
 void ControllerNode::publish_status(std::int64_t t_ns, std::uint64_t timestamp_sample) {
   const control::ControllerStatus c = controller_->status();
+  if (!control::finite(c)) return;  // never published; counted where the output was checked
   msg::ControllerStatus s;
   s.timestamp_sample(timestamp_sample);
   s.timestamp(static_cast<std::uint64_t>(t_ns));
@@ -292,6 +280,8 @@ void ControllerNode::publish_status(std::int64_t t_ns, std::uint64_t timestamp_s
   s.xi_norm(c.xi_norm);
   s.saturated(sat_.any());
   s.rejected_inputs(static_cast<std::uint32_t>(std::min<std::uint64_t>(stats_.rejected_inputs(), 0xffffffffULL)));
+  s.mode(static_cast<std::uint8_t>(rules_.mode()));
+  s.stale(rules_.stale());
   bus::set_text(s.controller_id(), cfg_.controller);
   status_pub_.publish(s);
 }
@@ -309,19 +299,15 @@ void ControllerNode::publish_kill(std::int64_t t_ns) {
 
 void ControllerNode::step(std::int64_t t_ns, const runtime::LoopStats& loop) {
   now_ns_ = t_ns;
-  if (!start_t_ns_) start_t_ns_ = t_ns;
   poll_inputs(t_ns);
   if (state_sub_.poll() > 0) handle_state(t_ns, state_sub_.latest());
-
-  const std::int64_t ref = have_state_ ? last_accept_t_ns_ : *start_t_ns_;
-  if (!stale_ && t_ns - ref > to_ns(cfg_.state_timeout_s)) {
-    stale_ = true;
+  if (rules_.update(t_ns)) {
     ++stats_.stale_episodes;
     spdlog::warn("vehicle/state stale: none accepted for {:.3f} s; no wrench until a fresh one",
-                 static_cast<double>(t_ns - ref) * 1e-9);
-    publish_status(t_ns, last_ts_);
+                 static_cast<double>(rules_.silence_ns(t_ns)) * 1e-9);
+    publish_status(t_ns, rules_.last_stamp());
   }
-  if (mode_ == Mode::kKill) publish_kill(t_ns);
+  if (rules_.mode() == Mode::kKill) publish_kill(t_ns);
   heartbeat_.update(t_ns, loop, health(), stats_.rejected_inputs());
 }
 

@@ -116,11 +116,11 @@ TEST(ControllerNodeReal, PublishesAWrenchAndStatusForAValidState) {
   ControllerNode node(bus, ControllerNodeConfig{}, anti_swing_gains());
   node.step(0);
   EXPECT_FALSE(bus.last_published(topics::kControlWrench).has_value()) << "no state, no wrench";
-  bus.inject(topics::kVehicleState, state(1'000 * kMs));
+  bus.inject(topics::kVehicleState, state(3 * kMs));
   node.step(4 * kMs);
   const auto w = bus.last_published(topics::kControlWrench);
   ASSERT_TRUE(w.has_value());
-  EXPECT_EQ(w->timestamp_sample(), 1'000 * kMs);
+  EXPECT_EQ(w->timestamp_sample(), 3 * kMs);
   EXPECT_EQ(w->timestamp(), static_cast<std::uint64_t>(4 * kMs));
   EXPECT_EQ(bus::get_text(w->controller_id()), "anti_swing");
   // At the hover set-point: about the weight of vehicle + payload (gravity_ff_mass 1.7 kg).
@@ -128,7 +128,7 @@ TEST(ControllerNodeReal, PublishesAWrenchAndStatusForAValidState) {
   for (double t : w->tau_B()) EXPECT_TRUE(std::isfinite(t));
   const auto st = bus.last_published(topics::kControlStatus);
   ASSERT_TRUE(st.has_value());
-  EXPECT_EQ(st->timestamp_sample(), 1'000 * kMs);
+  EXPECT_EQ(st->timestamp_sample(), 3 * kMs);
   EXPECT_GT(st->rho(), 0.0);
   EXPECT_GT(st->gamma(), 0.0);
   EXPECT_EQ(st->rejected_inputs(), 0u);
@@ -229,19 +229,19 @@ TEST(ControllerNodeReal, KillPublishesZeroWrenchEveryTickAndResetsTheCore) {
 
 TEST_F(SpyNode, RepeatedSampleIsNotReusedAndDtComesFromTimestampSample) {
   make();
-  feed(0, 1'000 * kMs);
+  feed(1'000 * kMs, 1'000 * kMs);
   ASSERT_EQ(calls.size(), 1u);
   EXPECT_DOUBLE_EQ(calls[0].dt, 1.0 / 250.0) << "first state: the nominal period";
-  feed(4 * kMs, 1'000 * kMs);  // the same sample again
+  feed(1'004 * kMs, 1'000 * kMs);  // the same sample again
   EXPECT_EQ(calls.size(), 1u);
   EXPECT_EQ(wrenches(), 1u);
   EXPECT_EQ(node->stats().duplicates, 1u);
   EXPECT_EQ(node->stats().rejected_inputs(), 0u) << "a repeat is not an error";
   // Node ticks every 4 ms, samples 3 ms apart: dt follows the samples, not the loop.
-  feed(8 * kMs, 1'003 * kMs);
+  feed(1'008 * kMs, 1'003 * kMs);
   ASSERT_EQ(calls.size(), 2u);
   EXPECT_NEAR(calls[1].dt, 0.003, 1e-12);
-  feed(12 * kMs, 1'010 * kMs);
+  feed(1'012 * kMs, 1'010 * kMs);
   EXPECT_NEAR(calls[2].dt, 0.007, 1e-12);
 }
 
@@ -254,15 +254,15 @@ TEST_F(SpyNode, DtIsClampedToMaxDt) {
   feed(4 * kMs, 9 * kMs);
   EXPECT_NEAR(calls.back().dt, 0.009, 1e-12);
   EXPECT_EQ(node->stats().dt_clamped, 0u);
-  feed(8 * kMs, 509 * kMs);  // a 0.5 s gap in the samples
+  feed(509 * kMs, 509 * kMs);  // a 0.5 s gap in the samples
   EXPECT_DOUBLE_EQ(calls.back().dt, 0.01);
   EXPECT_EQ(node->stats().dt_clamped, 1u);
 }
 
 TEST_F(SpyNode, OlderSampleIsRejected) {
   make();
-  feed(0, 100 * kMs);
-  feed(4 * kMs, 90 * kMs);
+  feed(100 * kMs, 100 * kMs);
+  feed(104 * kMs, 90 * kMs);
   EXPECT_EQ(calls.size(), 1u);
   EXPECT_EQ(node->stats().rejected_states, 1u);
   EXPECT_EQ(bus.last_published(topics::kControlStatus)->rejected_inputs(), 1u);
@@ -295,11 +295,11 @@ TEST_F(SpyNode, FailsafeHoldsTheLatchedXYAndDescendsAtTheConfiguredRateToTheLand
   c.failsafe_landing_height = 0.2;
   make(c);
   bus.inject(topics::kSetpoint, setpoint(3.0, 3.0, 3.0, 1.0));
-  feed(0, 1'000 * kMs, Vector3d(0.5, -0.3, 2.0));
+  feed(1'000 * kMs, 1'000 * kMs, Vector3d(0.5, -0.3, 2.0));
   EXPECT_EQ(calls.back().sp.p_WB, Vector3d(3.0, 3.0, 3.0));
   bus.inject(topics::kSafetyStatus, safety(msg::SAFETY_FAILSAFE));
   // The vehicle keeps drifting; the latched x, y do not follow it.
-  std::int64_t t = 0;
+  std::int64_t t = 1'000 * kMs;
   std::uint64_t ts = 1'000 * kMs;
   for (int k = 1; k <= 1250; ++k) {  // 5 s of samples at 250 Hz
     t += 4 * kMs;
@@ -410,37 +410,229 @@ TEST_F(SpyNode, NoStateAtAllIsStaleAfterTheTimeout) {
   EXPECT_EQ(node->health(), Health::kDegraded);
 }
 
-TEST_F(SpyNode, MotorSaturationReachesTheCoreAndExpires) {
+msg::AllocationStatus allocation(std::uint8_t roll, std::uint8_t pitch, std::uint8_t yaw, std::uint8_t thrust) {
+  msg::AllocationStatus a;
+  a.limit({roll, pitch, yaw, thrust});
+  return a;
+}
+
+TEST_F(SpyNode, PerAxisAllocationStatusReachesTheCoreAndExpires) {
   ControllerNodeConfig c;
   c.state_timeout_s = 0.05;
   make(c);
-  msg::MotorCommand m;
-  m.saturated(true);
-  bus.inject(topics::kMotors, m);
+  constexpr std::uint8_t F = msg::ALLOC_FREE, U = msg::ALLOC_UPPER, L = msg::ALLOC_LOWER;
+  bus.inject(topics::kAllocation, allocation(F, F, L, F));  // yaw only
   feed(0, 4 * kMs);
-  EXPECT_TRUE(calls.back().sat.any());
+  EXPECT_TRUE(calls.back().sat.yaw);
+  EXPECT_FALSE(calls.back().sat.roll_pitch);
+  EXPECT_FALSE(calls.back().sat.thrust);
   EXPECT_TRUE(bus.last_published(topics::kControlStatus)->saturated());
-  m.saturated(false);
-  bus.inject(topics::kMotors, m);
+  bus.inject(topics::kAllocation, allocation(F, U, F, F));  // pitch -> roll_pitch
   feed(4 * kMs, 8 * kMs);
-  EXPECT_FALSE(calls.back().sat.any());
-  m.saturated(true);
-  bus.inject(topics::kMotors, m);
+  EXPECT_TRUE(calls.back().sat.roll_pitch);
+  EXPECT_FALSE(calls.back().sat.yaw);
+  bus.inject(topics::kAllocation, allocation(F, F, F, U));  // thrust
   feed(8 * kMs, 12 * kMs);
-  EXPECT_TRUE(calls.back().sat.any());
-  feed(100 * kMs, 16 * kMs);  // the report is 92 ms old: no longer trusted
+  EXPECT_TRUE(calls.back().sat.thrust);
+  EXPECT_FALSE(calls.back().sat.roll_pitch);
+  bus.inject(topics::kAllocation, allocation(F, F, F, F));
+  feed(12 * kMs, 16 * kMs);
+  EXPECT_FALSE(calls.back().sat.any());
+  EXPECT_FALSE(bus.last_published(topics::kControlStatus)->saturated());
+  bus.inject(topics::kAllocation, allocation(L, F, F, F));
+  feed(16 * kMs, 20 * kMs);
+  EXPECT_TRUE(calls.back().sat.roll_pitch);
+  feed(100 * kMs, 100 * kMs);  // the report is 84 ms old: no longer trusted
   EXPECT_FALSE(calls.back().sat.any());
 }
 
-TEST_F(SpyNode, MotorSaturationIgnoredWhenSwitchedOff) {
+TEST_F(SpyNode, AllocationStatusIgnoredWhenSwitchedOff) {
   ControllerNodeConfig c;
-  c.use_motor_saturation = false;
+  c.use_allocation_status = false;
   make(c);
-  msg::MotorCommand m;
-  m.saturated(true);
-  bus.inject(topics::kMotors, m);
+  bus.inject(topics::kAllocation, allocation(msg::ALLOC_UPPER, msg::ALLOC_UPPER, msg::ALLOC_UPPER, msg::ALLOC_UPPER));
   feed(0, 4 * kMs);
   EXPECT_FALSE(calls.back().sat.any());
+}
+
+// ---- rogue publisher on vehicle/state (issue 11) -------------------------------------------
+
+/// A swinging hover, 250 Hz, sample k stamped at 1 s + 4k ms.
+msg::VehicleState swinging(int k) {
+  const std::uint64_t ts = 1'000 * kMs + static_cast<std::uint64_t>(k) * 4 * kMs;
+  msg::VehicleState s = state(ts, Vector3d(0.01 * std::sin(0.02 * k), 0.0, 1.0 - 0.001 * std::cos(0.03 * k)));
+  auto q = s.q();
+  auto qd = s.qd();
+  q[6] = 0.2 * std::sin(0.017 * k);
+  qd[6] = 0.2 * 0.017 * 250.0 * std::cos(0.017 * k);
+  s.q(q);
+  s.qd(qd);
+  return s;
+}
+
+/// Runs `n` swinging samples through a real anti_swing node; before sample `at`, `rogue` is
+/// delivered in a tick of its own (node time = the previous sample's + 2 ms). Returns every
+/// wrench and status published.
+struct Run {
+  std::vector<msg::ControlWrench> wrenches;
+  std::vector<msg::ControllerStatus> statuses;
+  ControllerNodeStats stats;
+};
+Run run_with(int n, int at, const std::optional<msg::VehicleState>& rogue) {
+  bus::FakeBus bus;
+  ControllerNode node(bus, ControllerNodeConfig{}, anti_swing_gains());
+  for (int k = 0; k < n; ++k) {
+    const msg::VehicleState s = swinging(k);
+    if (k == at && rogue) {
+      bus.inject(topics::kVehicleState, *rogue);
+      node.step(static_cast<std::int64_t>(s.timestamp_sample()) - 2 * kMs);
+    }
+    bus.inject(topics::kVehicleState, s);
+    node.step(static_cast<std::int64_t>(s.timestamp_sample()) + 1 * kMs);
+  }
+  return {bus.published(topics::kControlWrench), bus.published(topics::kControlStatus), node.stats()};
+}
+
+void expect_all_finite(const Run& r) {
+  for (const auto& w : r.wrenches) {
+    EXPECT_TRUE(std::isfinite(w.u1()));
+    for (double t : w.tau_B()) EXPECT_TRUE(std::isfinite(t));
+  }
+  for (const auto& s : r.statuses) {
+    EXPECT_TRUE(std::isfinite(s.rho()) && std::isfinite(s.gamma()) && std::isfinite(s.r_norm()) &&
+                std::isfinite(s.xi_norm()));
+    for (double k : s.kappa_hat()) EXPECT_TRUE(std::isfinite(k));
+  }
+}
+
+/// The rogue sample is rejected and changes nothing: every wrench after it is bit for bit the
+/// one of the run without it (the adaptation never saw it, dt was not poisoned).
+void expect_harmless(const msg::VehicleState& rogue, const char* what) {
+  SCOPED_TRACE(what);
+  constexpr int kN = 300, kAt = 150;
+  const Run ref = run_with(kN, kAt, std::nullopt);
+  const Run got = run_with(kN, kAt, rogue);
+  expect_all_finite(got);
+  EXPECT_EQ(got.stats.rejected_states, 1u);
+  ASSERT_EQ(got.wrenches.size(), ref.wrenches.size()) << "no wrench lost, none added";
+  for (std::size_t i = 0; i < ref.wrenches.size(); ++i) {
+    EXPECT_EQ(got.wrenches[i].u1(), ref.wrenches[i].u1()) << i;
+    EXPECT_EQ(got.wrenches[i].tau_B(), ref.wrenches[i].tau_B()) << i;
+    EXPECT_EQ(got.wrenches[i].timestamp_sample(), ref.wrenches[i].timestamp_sample()) << i;
+  }
+  ASSERT_FALSE(got.statuses.empty());
+  EXPECT_EQ(got.statuses.back().kappa_hat(), ref.statuses.back().kappa_hat()) << "kappa_hat not pinned";
+  EXPECT_EQ(got.statuses.back().rejected_inputs(), 1u);
+}
+
+msg::VehicleState rogue_q(int i, double v) {
+  msg::VehicleState s = swinging(150);
+  s.timestamp_sample(s.timestamp_sample() - 3 * kMs);  // between samples 149 and 150
+  auto q = s.q();
+  q[static_cast<std::size_t>(i)] = v;
+  s.q(q);
+  return s;
+}
+
+TEST(RoguePublisher, HugeFiniteValuesAreRejectedAndNeverMakeANonFiniteOutput) {
+  expect_harmless(rogue_q(0, 1e300), "1e300 in x");
+  expect_harmless(rogue_q(2, std::numeric_limits<double>::max()), "DBL_MAX in z");
+  expect_harmless(rogue_q(6, 1e154), "1e154 in alpha_x");
+}
+
+TEST(RoguePublisher, AMegametreGlitchDoesNotPinKappaHat) { expect_harmless(rogue_q(1, 1e6), "1e6 m in y"); }
+
+TEST(RoguePublisher, FutureStampsAreRejectedWithoutBlockingTheController) {
+  msg::VehicleState s = swinging(150);
+  const std::uint64_t ts = s.timestamp_sample();
+  s.timestamp_sample(ts + 1'000 * kMs);
+  expect_harmless(s, "1 s ahead");
+  s.timestamp_sample(ts + 3'600'000 * kMs);
+  expect_harmless(s, "an hour ahead");
+  s.timestamp_sample(std::numeric_limits<std::uint64_t>::max());
+  expect_harmless(s, "UINT64_MAX");
+}
+
+TEST(RoguePublisher, OldStampIsRejected) {
+  msg::VehicleState s = swinging(150);
+  s.timestamp_sample(1'000);  // ~1.6 s behind the node clock
+  expect_harmless(s, "1.6 s old");
+}
+
+/// A core whose output can be made absurd.
+class WildController final : public control::Controller {
+ public:
+  double u1 = 10.0;
+  double kappa = 0.0;
+  int resets = 0;
+  std::optional<Wrench> update(const State8&, const Setpoint&, double, const control::SaturationFeedback&) override {
+    Wrench w;
+    w.u1 = u1;
+    return w;
+  }
+  void reset() override { ++resets; }
+  [[nodiscard]] control::ControllerStatus status() const override {
+    control::ControllerStatus s;
+    s.kappa_hat = {kappa, 0.0, 0.0};
+    return s;
+  }
+  [[nodiscard]] std::string name() const override { return "wild"; }
+};
+
+TEST(ControllerOutputs, AbsurdWrenchOrNonFiniteStatusIsNeverPublishedAndResetsTheCore) {
+  bus::FakeBus bus;
+  auto core = std::make_unique<WildController>();
+  WildController* wild = core.get();
+  ControllerNode node(bus, ControllerNodeConfig{}, std::move(core));
+  bus.inject(topics::kVehicleState, state(4 * kMs));
+  node.step(4 * kMs);
+  ASSERT_EQ(bus.published(topics::kControlWrench).size(), 1u);
+  for (double bad : {1e300, std::numeric_limits<double>::infinity(), kNaN, -500.0}) {
+    wild->u1 = bad;
+    bus.clear_history();
+    bus.inject(topics::kVehicleState, state(static_cast<std::uint64_t>(node.stats().states_received + 1) * 4 * kMs));
+    node.step(static_cast<std::int64_t>(node.stats().states_received + 1) * 4 * kMs);
+    EXPECT_TRUE(bus.published(topics::kControlWrench).empty()) << bad;
+  }
+  EXPECT_EQ(node.stats().rejected_outputs, 4u);
+  EXPECT_EQ(wild->resets, 4);
+  wild->u1 = 10.0;
+  wild->kappa = kNaN;  // the wrench is fine, the status is not
+  bus.clear_history();
+  bus.inject(topics::kVehicleState, state(100 * kMs));
+  node.step(100 * kMs);
+  EXPECT_TRUE(bus.published(topics::kControlWrench).empty());
+  EXPECT_TRUE(bus.published(topics::kControlStatus).empty());
+  EXPECT_EQ(node.stats().rejected_outputs, 5u);
+}
+
+TEST(ControllerStatusMsg, CarriesTheModeTheStaleFlagAndTheLongestSettingName) {
+  bus::FakeBus bus;
+  ControllerNodeConfig cfg;
+  cfg.controller = "anti_swing_no_gamma";
+  control::ControllerConfig gains = anti_swing_gains();
+  ControllerNode node(bus, cfg, gains);
+  bus.inject(topics::kVehicleState, state(4 * kMs));
+  node.step(4 * kMs);
+  auto st = *bus.last_published(topics::kControlStatus);
+  EXPECT_EQ(st.mode(), msg::CONTROLLER_TRACK);
+  EXPECT_FALSE(st.stale());
+  EXPECT_EQ(bus::get_text(st.controller_id()), "anti_swing_no_gamma");
+  EXPECT_EQ(bus::get_text(bus.last_published(topics::kControlWrench)->controller_id()), "anti_swing_no_gamma");
+  for (const auto& name : controller_names()) EXPECT_LT(name.size(), st.controller_id().size()) << name;
+  bus.inject(topics::kSafetyStatus, safety(msg::SAFETY_FAILSAFE));
+  bus.inject(topics::kVehicleState, state(8 * kMs));
+  node.step(8 * kMs);
+  EXPECT_EQ(bus.last_published(topics::kControlStatus)->mode(), msg::CONTROLLER_FAILSAFE);
+  node.step(200 * kMs);  // stale
+  st = *bus.last_published(topics::kControlStatus);
+  EXPECT_TRUE(st.stale());
+  bus.inject(topics::kSafetyStatus, safety(msg::SAFETY_KILL));
+  bus.inject(topics::kVehicleState, state(204 * kMs));
+  node.step(204 * kMs);
+  bus.inject(topics::kVehicleState, state(200 * kMs));  // out of order: a status with the mode
+  node.step(208 * kMs);
+  EXPECT_EQ(bus.last_published(topics::kControlStatus)->mode(), msg::CONTROLLER_KILL);
 }
 
 // ---- config ------------------------------------------------------------------------------
