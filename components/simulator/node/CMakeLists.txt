@@ -1,7 +1,7 @@
 # antiswing-simulator: the node around antiswing::simulator_core (docs/simulator.md).
-add_library(antiswing_simulator_node STATIC src/simulator_node.cpp src/udp_sink.cpp)
+add_library(antiswing_simulator_node STATIC src/simulator_node.cpp src/udp_sink.cpp src/pwm_rotor_input.cpp)
 target_include_directories(antiswing_simulator_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(antiswing_simulator_node PUBLIC antiswing::simulator_core antiswing::natnet antiswing::runtime
+target_link_libraries(antiswing_simulator_node PUBLIC antiswing::simulator_core antiswing::natnet antiswing::pwm antiswing::runtime
   antiswing::bus)
 antiswing_target_defaults(antiswing_simulator_node)
 
@@ -18,3 +18,7 @@ antiswing_add_gtest(antiswing_simulator_process_test SOURCES test/simulator_proc
 target_compile_definitions(antiswing_simulator_process_test PRIVATE
   SIMULATOR_BIN="$<TARGET_FILE:antiswing_simulator>")
 add_dependencies(antiswing_simulator_process_test antiswing_simulator)
+
+# The PWM rotor input (docs/mixer.md, "PWM in simulation").
+antiswing_add_gtest(antiswing_simulator_pwm_input_test SOURCES test/pwm_rotor_input_test.cpp
+  LIBS antiswing_simulator_node LABELS functional)

@@ -46,6 +46,19 @@ int main(int argc, char** argv) {
     std::unique_ptr<sim::UdpNatNetSink> sink;
     if (cfg.natnet.enabled) sink = std::make_unique<sim::UdpNatNetSink>(cfg.natnet.host, static_cast<int>(cfg.natnet.port));
     sim::SimulatorNode node(bus, cfg, params, scenario, sink.get());
+    std::unique_ptr<antiswing::pwm::SysfsPwmInput> pwm_in;
+    std::unique_ptr<sim::PwmRotorInput> rotor_in;
+    if (cfg.rotor_pwm.enabled) {  // docs/mixer.md, "PWM in simulation"
+      try {
+        pwm_in = std::make_unique<antiswing::pwm::SysfsPwmInput>(cfg.rotor_pwm.pwm);
+      } catch (const std::invalid_argument& e) {
+        throw antiswing::config::ConfigError(args.config + ": key 'rotor_pwm.pwm.channels': value '<list>': expected " +
+                                             e.what());
+      }
+      rotor_in = std::make_unique<sim::PwmRotorInput>(*pwm_in, params.esc, params.omega_max);
+      node.set_rotor_input(rotor_in.get());
+      spdlog::info("rotor commands from PWM directory {}/pwmchip{}", cfg.rotor_pwm.pwm.root, cfg.rotor_pwm.pwm.chip);
+    }
     rt::WallClock clock;
     rt::FixedRateLoop loop(clock, cfg.rate_hz);
     const std::int64_t t_start = clock.now_ns();

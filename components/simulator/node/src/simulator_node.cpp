@@ -31,6 +31,8 @@ void visit_config(config::Visitor& v, SimulatorConfig& c) {
         {.unit = "s", .min = 0.001, .max = 10.0, .description = "age after which the motor command is stale"});
   field(v, "publish_mocap_pose", c.publish_mocap_pose, "also publish mocap/pose on DDS");
   field(v, "natnet", c.natnet, "NatNet emitter");
+  field(v, "rotor_pwm", c.rotor_pwm,
+        "optional PWM rotor input (docs/mixer.md): rotor commands from a sysfs-shaped PWM directory");
   field(v, "status_period_s", c.status_period_s,
         {.unit = "s", .min = 0.01, .max = 60.0, .description = "component/status period"});
 }
@@ -120,20 +122,26 @@ void SimulatorNode::handle_command(const msg::SimCommand& c) {
   }
 }
 
+void SimulatorNode::apply_motor_command(const msg::MotorCommand& m, std::int64_t t_ns) {
+  ++counters_.motor_commands;
+  const Vector4d w(m.omega()[0], m.omega()[1], m.omega()[2], m.omega()[3]);
+  if (!w.allFinite()) {
+    ++counters_.motor_rejected;
+    return;
+  }
+  armed_ = m.armed();
+  omega_cmd_ = armed_ ? w : Vector4d::Zero();  // disarmed: rotors to idle (no ground model)
+  last_motor_ns_ = t_ns;
+}
+
 void SimulatorNode::step(std::int64_t t_ns, const runtime::LoopStats& stats) {
   // Motor commands: the newest one counts; non-finite ones are rejected.
-  motors_.on_sample([this, t_ns](const msg::MotorCommand& m) {
-    ++counters_.motor_commands;
-    const Vector4d w(m.omega()[0], m.omega()[1], m.omega()[2], m.omega()[3]);
-    if (!w.allFinite()) {
-      ++counters_.motor_rejected;
-      return;
-    }
-    armed_ = m.armed();
-    omega_cmd_ = armed_ ? w : Vector4d::Zero();  // disarmed: rotors to idle (no ground model)
-    last_motor_ns_ = t_ns;
-  });
-  motors_.poll();
+  if (rotor_input_ != nullptr) {
+    if (const auto m = rotor_input_->read(t_ns)) apply_motor_command(*m, t_ns);
+  } else {
+    motors_.on_sample([this, t_ns](const msg::MotorCommand& m) { apply_motor_command(m, t_ns); });
+    motors_.poll();
+  }
   if (!started_) {
     started_ = true;
     t0_ns_ = t_ns;

@@ -22,6 +22,7 @@
 #include "antiswing/runtime/heartbeat.hpp"
 #include "antiswing/runtime/loop.hpp"
 #include "antiswing/simulator/simulation.hpp"
+#include "pwm_rotor_input.hpp"
 
 namespace antiswing::sim {
 
@@ -44,6 +45,7 @@ struct SimulatorConfig {
   double motor_timeout_s = 0.1;   ///< motor commands older than this count as stale, s
   bool publish_mocap_pose = false;  ///< also publish mocap/pose on DDS
   NatNetOutConfig natnet;
+  PwmInConfig rotor_pwm;          ///< optional PWM rotor input instead of actuators/motors
   double status_period_s = 1.0;   ///< component/status period, s
 };
 void visit_config(config::Visitor& v, SimulatorConfig& c);
@@ -80,11 +82,14 @@ class SimulatorNode {
 
   const Simulation& simulation() const { return sim_; }
   const SimulatorNodeCounters& counters() const { return counters_; }
+  /// Reads rotor commands from `in` instead of actuators/motors (nullptr: the topic again).
+  void set_rotor_input(PwmRotorInput* in) { rotor_input_ = in; }
   /// True while the plant waits for the first armed motor command.
   bool holding() const { return holding_; }
 
  private:
   void handle_command(const msg::SimCommand& c);
+  void apply_motor_command(const msg::MotorCommand& m, std::int64_t t_ns);
   void publish_samples(std::int64_t now_ns);
   std::uint64_t stamp(double sim_t) const;  // ns
   std::uint64_t rejected_inputs() const;
@@ -101,6 +106,7 @@ class SimulatorNode {
   bus::Publisher<msg::SimGroundTruth> truth_pub_;
   runtime::Heartbeat heartbeat_;
   SimulatorNodeCounters counters_;
+  PwmRotorInput* rotor_input_ = nullptr;
   Vector4d omega_cmd_ = Vector4d::Zero();  // rad/s
   bool armed_ = false;
   bool holding_ = true;
