@@ -56,13 +56,13 @@ bool is_rejection(StateVerdict v) {
 void visit_config(config::Visitor& v, StateLimits& l) {
   using config::field;
   field(v, "position_m", l.position_m,
-        {.unit = "m", .min = 0.1, .max = 1e4, .description = "largest plausible |x|, |y|, |z|"});
-  field(v, "tilt_rad", l.tilt_rad, {.unit = "rad", .min = 0.05, .max = 3.1416, .description = "largest plausible |phi|, |theta|"});
-  field(v, "yaw_rad", l.yaw_rad, {.unit = "rad", .min = 3.1416, .max = 1e4, .description = "largest plausible |psi| (unwrapped yaw allowed)"});
+        {.unit = "m", .min = 0.1, .max = 1e4, .description = "largest plausible abs(x), abs(y), abs(z)"});
+  field(v, "tilt_rad", l.tilt_rad, {.unit = "rad", .min = 0.05, .max = 3.1416, .description = "largest plausible abs(phi), abs(theta)"});
+  field(v, "yaw_rad", l.yaw_rad, {.unit = "rad", .min = 3.1416, .max = 1e4, .description = "largest plausible abs(psi) (unwrapped yaw allowed)"});
   field(v, "swing_rad", l.swing_rad,
-        {.unit = "rad", .min = 0.05, .max = 3.1416, .description = "largest plausible |alpha_x|, |alpha_y|"});
+        {.unit = "rad", .min = 0.05, .max = 3.1416, .description = "largest plausible abs(alpha_x), abs(alpha_y)"});
   field(v, "velocity_mps", l.velocity_mps,
-        {.unit = "m/s", .min = 0.1, .max = 1e3, .description = "largest plausible |xd|, |yd|, |zd|"});
+        {.unit = "m/s", .min = 0.1, .max = 1e3, .description = "largest plausible abs(xd), abs(yd), abs(zd)"});
   field(v, "rate_radps", l.rate_radps,
         {.unit = "rad/s", .min = 0.1, .max = 1e3, .description = "largest plausible angular rate (attitude and swing)"});
 }

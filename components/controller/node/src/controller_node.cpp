@@ -72,9 +72,9 @@ void visit_config(config::Visitor& v, ControllerNodeConfig& c) {
         "anti-windup: pass the per-axis limits of actuators/allocation to the controller");
   field(v, "plausibility", c.plausibility, "the gate on vehicle/state before the law (|value| <= limit)");
   field(v, "max_thrust_n", c.max_thrust_n,
-        {.unit = "N", .min = 1.0, .max = 1000.0, .description = "a computed |u1| above this is not published"});
+        {.unit = "N", .min = 1.0, .max = 1000.0, .description = "a computed abs(u1) above this is not published"});
   field(v, "max_torque_nm", c.max_torque_nm,
-        {.unit = "N m", .min = 0.01, .max = 100.0, .description = "a computed |tau_i| above this is not published"});
+        {.unit = "N m", .min = 0.01, .max = 100.0, .description = "a computed abs(tau_i) above this is not published"});
   field(v, "status_period_s", c.status_period_s,
         {.unit = "s", .min = 0.01, .max = 60.0, .description = "component/status heartbeat period"});
   field(v, "log_period_s", c.log_period_s,

@@ -60,9 +60,9 @@ void visit_config(config::Visitor& v, MixerNodeConfig& c) {
   field(v, "failsafe_ramp_s", c.failsafe_ramp_s,
         {.unit = "s", .min = 0.01, .max = 30.0, .description = "FAILSAFE: linear ramp from the hold thrust to zero, then the rotors stop"});
   field(v, "max_thrust_n", c.max_thrust_n,
-        {.unit = "N", .min = 1.0, .max = 1000.0, .description = "a wrench with |u1| above this is implausible: rejected"});
+        {.unit = "N", .min = 1.0, .max = 1000.0, .description = "a wrench with abs(u1) above this is implausible: rejected"});
   field(v, "max_torque_nm", c.max_torque_nm,
-        {.unit = "N m", .min = 0.01, .max = 100.0, .description = "a wrench with any |tau_i| above this is implausible: rejected"});
+        {.unit = "N m", .min = 0.01, .max = 100.0, .description = "a wrench with any abs(tau_i) above this is implausible: rejected"});
   v.choice("output", c.output, {"dds", "pwm", "both"},
            "rotor command sink: dds (actuators/motors, the simulator), pwm (ESCs through sysfs), both");
   field(v, "pwm_period_us", c.pwm_period_us,
