@@ -150,6 +150,7 @@ MixerNode::MixerNode(bus::Bus& bus, const MixerNodeConfig& cfg, const MixerVehic
     ++stats_.safety_samples;
     arming_.safety(s.state(), now_ns_);
   });
+  wrench_sub_.on_sample([this](const msg::ControlWrench& w) { handle_wrench(now_ns_, w); });
   arming_sub_.on_sample([this](const msg::ArmingCommand& c) {
     ++stats_.commands;
     spdlog::info("command/arming kind {} id {} from '{}'", static_cast<int>(c.kind()), c.command_id(),
@@ -282,7 +283,6 @@ void MixerNode::output_mix(std::int64_t t_ns, const Wrench& w, std::uint64_t tim
 void MixerNode::step(std::int64_t t_ns, const runtime::LoopStats& loop) {
   now_ns_ = t_ns;
   safety_sub_.poll();
-  wrench_sub_.on_sample([this, t_ns](const msg::ControlWrench& w) { handle_wrench(t_ns, w); });
   wrench_sub_.poll();
   arming_sub_.poll();  // after the wrenches: an ARM sees the wrench of the same tick
   arming_.update(t_ns);
