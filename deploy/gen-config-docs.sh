@@ -27,5 +27,6 @@ section antiswing-heartbeat FILE
 section antiswing-swing-sensor config/swing_sensor.yaml
 section antiswing-imu config/imu.yaml
 section antiswing-record config/recording.yaml
+section antiswing-mixer config/mixer.yaml
 printf '\n## `antiswing` (tool): gains, vehicle and scenario files\n\n'
 "$bin/antiswing" config-docs | sed 's/^## /### /'

@@ -23,6 +23,7 @@
 #include "antiswing/runtime/loop.hpp"
 #include "antiswing/simulator/simulation.hpp"
 #include "swing_fifo.hpp"
+#include "pwm_rotor_input.hpp"
 
 namespace antiswing::sim {
 
@@ -45,6 +46,7 @@ struct SimulatorConfig {
   double motor_timeout_s = 0.1;   ///< motor commands older than this count as stale, s
   bool publish_mocap_pose = false;  ///< also publish mocap/pose on DDS
   NatNetOutConfig natnet;
+  PwmInConfig rotor_pwm;          ///< optional PWM rotor input instead of actuators/motors
   double status_period_s = 1.0;   ///< component/status period, s
   SwingFifoConfig swing_fifo;     ///< pot readings as input_event frames into a FIFO (swing_fifo.hpp)
 };
@@ -82,6 +84,8 @@ class SimulatorNode {
 
   const Simulation& simulation() const { return sim_; }
   const SimulatorNodeCounters& counters() const { return counters_; }
+  /// Reads rotor commands from `in` instead of actuators/motors (nullptr: the topic again).
+  void set_rotor_input(PwmRotorInput* in) { rotor_input_ = in; }
   /// True while the plant waits for the first armed motor command.
   bool holding() const { return holding_; }
   /// Also hands every pot sample to `sink` (the FIFO writer of swing_fifo.path); nullptr: off.
@@ -89,6 +93,7 @@ class SimulatorNode {
 
  private:
   void handle_command(const msg::SimCommand& c);
+  void apply_motor_command(const msg::MotorCommand& m, std::int64_t t_ns);
   void publish_samples(std::int64_t now_ns);
   std::uint64_t stamp(double sim_t) const;  // ns
   std::uint64_t rejected_inputs() const;
@@ -106,6 +111,7 @@ class SimulatorNode {
   bus::Publisher<msg::SimGroundTruth> truth_pub_;
   runtime::Heartbeat heartbeat_;
   SimulatorNodeCounters counters_;
+  PwmRotorInput* rotor_input_ = nullptr;
   Vector4d omega_cmd_ = Vector4d::Zero();  // rad/s
   bool armed_ = false;
   bool holding_ = true;
