@@ -1,6 +1,7 @@
 add_subdirectory(math)
 add_subdirectory(config)
 add_subdirectory(natnet)
+add_subdirectory(udp)
 if(ANTISWING_WITH_DDS)
   add_subdirectory(bus)
   add_subdirectory(runtime)
