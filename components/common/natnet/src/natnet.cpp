@@ -223,6 +223,13 @@ class Reader {
     }
     return false;
   }
+  /// Replaces a truncation inside a section by a section-size error (its byte count lied).
+  void truncated_is_section_size(const char* what) {
+    if (code_ == Error::kTruncated) {
+      code_ = Error::kSectionSize;
+      error_ = std::string(what) + ": content runs past the byte count (" + error_ + ")";
+    }
+  }
   void clear_error() {
     code_ = Error::kNone;
     error_.clear();
@@ -334,6 +341,7 @@ bool get_section(Reader& r, const FrameCtx& c, std::vector<T>& items, std::size_
     r.seek(start + static_cast<std::size_t>(bytes));
     ++*c.skipped;
   } else if (!ok) {
+    r.truncated_is_section_size(what);
     if (!r.failed())
       r.fail(Error::kSectionSize, std::string(what) + ": byte count " + std::to_string(bytes) + " but " +
                                       std::to_string(r.pos() - start) + " bytes of content");
@@ -754,7 +762,10 @@ Decoded<ModelDefinitions> decode_model_definitions(std::span<const std::uint8_t>
                                                   " cannot be skipped before NatNet 4.1 (no byte count)");
         }
     }
-    if (!ok) break;
+    if (!ok) {
+      if (sized) r.truncated_is_section_size("dataset");
+      break;
+    }
     if (sized) {
       if (r.left() != 0 && !forward) {
         r.fail(Error::kSectionSize, "dataset type " + std::to_string(type) + ": byte count " + std::to_string(bytes) +
