@@ -8,8 +8,13 @@ motor_timeout_s: 0.1          # s, older motor commands count as stale (DEGRADED
 publish_mocap_pose: false     # the mocap bridge publishes mocap/pose from the NatNet stream
 natnet:
   enabled: true
-  host: 127.0.0.1             # loopback only
-  port: 1511                  # NatNet data port
+  host: 127.0.0.1             # loopback only: the server's sockets bind here
+  port: 1511                  # NatNet data port (clients receive frames on it)
+  command_port: 1510          # NatNet command port (NAT_CONNECT, NAT_REQUEST_MODELDEF)
+  version: "3.1"              # bitstream: 3.0 | 3.1 | 4.0 | 4.1
+  transport: unicast          # unicast (to connected clients) | multicast (to multicast_group)
+  multicast_group: 239.255.42.99
   up_axis: y                  # emulate Motive's default Y-up streaming
   rigid_body_id: 1
+  rigid_body_name: quad
 status_period_s: 1.0          # s

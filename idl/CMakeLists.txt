@@ -23,6 +23,7 @@ set(ANTISWING_IDL_FILES
   allocation_status
   arming_command
   mixer_status
+  mocap_status
 )
 
 find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)

@@ -35,7 +35,8 @@ if(ANTISWING_WITH_DDS)
   add_dependencies(antiswing_runtime_process_test antiswing_heartbeat)
 
   antiswing_add_gtest(antiswing_loopback_test SOURCES integration/loopback_test.cpp
-    LIBS antiswing::bus_fastdds antiswing::bus_cyclone LABELS integration)
+    LIBS antiswing::bus_fastdds antiswing::bus_cyclone antiswing_simulator_node antiswing::mocap_bridge_node
+    LABELS integration)
 endif()
 
 if(ANTISWING_WITH_DDS)

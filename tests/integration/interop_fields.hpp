@@ -31,6 +31,7 @@
 #define AS_FIELDS_AllocationStatus(F) F(timestamp_sample) F(timestamp) F(limit) F(unallocated) F(saturated)
 #define AS_FIELDS_ArmingCommand(F) F(timestamp_sample) F(timestamp) F(command_id) F(kind) F(source)
 #define AS_FIELDS_MixerStatus(F) F(timestamp_sample) F(timestamp) F(state) F(previous_state) F(transitions) F(refusals) F(reason)
+#define AS_FIELDS_MocapStatus(F) F(timestamp_sample) F(timestamp) F(state) F(natnet_major) F(natnet_minor) F(multicast) F(rigid_body_id) F(frames_received) F(poses_published) F(decode_errors) F(out_of_order) F(frames_missed) F(body_missing) F(untracked) F(rejected) F(stale_episodes) F(latency_s) F(frame_age_s) F(diagnosis)
 
 // T(Type, topic constant)
 #define AS_INTEROP_TYPES(T) \
@@ -38,7 +39,8 @@
   T(VehicleState, kVehicleState) T(Setpoint, kSetpoint) T(ControlWrench, kControlWrench) \
   T(ControllerStatus, kControlStatus) T(MotorCommand, kMotors) T(SafetyStatus, kSafetyStatus) \
   T(ComponentStatus, kComponentStatus) T(SimCommand, kSimCommand) T(SimGroundTruth, kSimGroundTruth) \
-  T(AllocationStatus, kAllocation) T(ArmingCommand, kArming) T(MixerStatus, kMixerStatus)
+  T(AllocationStatus, kAllocation) T(ArmingCommand, kArming) T(MixerStatus, kMixerStatus) \
+  T(MocapStatus, kMocapStatus)
 // clang-format on
 
 namespace antiswing::interop {

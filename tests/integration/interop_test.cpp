@@ -23,7 +23,7 @@ void run_pair(const std::string& writer_bin, const std::string& reader_bin, int 
   const std::string& out = reader.stdout_text();
   for (const char* type : {"MocapPose", "ImuSample", "SwingRaw", "SwingState", "VehicleState", "Setpoint",
                            "ControlWrench", "ControllerStatus", "MotorCommand", "SafetyStatus", "ComponentStatus",
-                           "SimCommand", "SimGroundTruth", "AllocationStatus", "ArmingCommand", "MixerStatus"}) {
+                           "SimCommand", "SimGroundTruth", "AllocationStatus", "ArmingCommand", "MixerStatus", "MocapStatus"}) {
     EXPECT_NE(out.find(std::string("OK ") + type + "\n"), std::string::npos) << type << "\n" << out;
   }
   EXPECT_EQ(out.find("BAD"), std::string::npos) << out;

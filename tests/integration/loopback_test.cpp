@@ -21,6 +21,8 @@
 #include "antiswing/bus/cyclone.hpp"
 #include "antiswing/bus/dds_profiles.hpp"
 #include "antiswing/bus/fastdds_bus.hpp"
+#include "antiswing/mocap_bridge_node/udp_ports.hpp"
+#include "udp_sink.hpp"
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
@@ -146,6 +148,28 @@ TEST(Loopback, CycloneUsesTheLoopbackConfigByDefaultAndOpensNoMulticastDiscovery
   for (const auto& s : sockets) {
     EXPECT_NE(s.port, spdp_multicast_port);
     EXPECT_NE(s.port, user_multicast_port);
+  }
+}
+
+// NatNet: the simulator's server sockets (command and data/send) and the bridge's sockets of
+// the default configurations bind to 127.0.0.1 only, never 0.0.0.0.
+TEST(Loopback, NatNetSocketsOfSimulatorAndBridgeBindOnlyTo127001) {
+  const auto before = own_udp_sockets();
+  antiswing::sim::NatNetOutConfig sim_cfg;
+  antiswing::mocap_bridge_node::MocapBridgeConfig bridge_cfg;
+  {
+    antiswing::udp::UdpOptions probe;
+    probe.bind_address = "127.0.0.1";
+    sim_cfg.command_port = antiswing::udp::UdpPort(probe).local_endpoint().port;  // free ports: tests run in parallel
+    bridge_cfg.data_port = antiswing::udp::UdpPort(probe).local_endpoint().port;
+  }
+  const auto sim = antiswing::sim::open_natnet_udp(sim_cfg);
+  const auto bridge = antiswing::mocap_bridge_node::open_udp_ports(bridge_cfg);
+  const auto sockets = own_udp_sockets();
+  ASSERT_EQ(sockets.size(), before.size() + 4) << "simulator command + data, bridge command + data";
+  for (const auto& s : sockets) {
+    EXPECT_FALSE(s.v6) << "IPv6 socket on port " << s.port;
+    EXPECT_EQ(s.local_hex, "0100007F") << "socket on port " << s.port << " bound to " << s.local_hex;
   }
 }
 

@@ -2,7 +2,7 @@
 add_library(antiswing_simulator_node STATIC src/simulator_node.cpp src/udp_sink.cpp)
 target_include_directories(antiswing_simulator_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(antiswing_simulator_node PUBLIC antiswing::simulator_core antiswing::natnet antiswing::runtime
-  antiswing::bus)
+  antiswing::bus antiswing::udp)
 antiswing_target_defaults(antiswing_simulator_node)
 
 add_executable(antiswing_simulator src/main.cpp)

@@ -43,14 +43,16 @@ int main(int argc, char** argv) {
       throw antiswing::config::ConfigError(args.config + ": key 'rate_hz': value '" + std::to_string(cfg.rate_hz) +
                                            "': expected at most the scenario's sim_rate_hz");
     antiswing::bus::FastDdsBus bus(args.domain, "simulator");
-    std::unique_ptr<sim::UdpNatNetSink> sink;
-    if (cfg.natnet.enabled) sink = std::make_unique<sim::UdpNatNetSink>(cfg.natnet.host, static_cast<int>(cfg.natnet.port));
-    sim::SimulatorNode node(bus, cfg, params, scenario, sink.get());
+    sim::NatNetUdp natnet_udp;
+    if (cfg.natnet.enabled) natnet_udp = sim::open_natnet_udp(cfg.natnet);
+    sim::SimulatorNode node(bus, cfg, params, scenario, natnet_udp.server.get());
     rt::WallClock clock;
     rt::FixedRateLoop loop(clock, cfg.rate_hz);
     const std::int64_t t_start = clock.now_ns();
-    spdlog::info("scenario '{}' at {} Hz (loop {} Hz), NatNet {}:{} ({}-up), domain {}", scenario.name,
-                 scenario.sim_rate_hz, cfg.rate_hz, cfg.natnet.host, cfg.natnet.port, cfg.natnet.up_axis, args.domain);
+    spdlog::info("scenario '{}' at {} Hz (loop {} Hz), NatNet {} server on {}:{} ({} to port {}, '{}' id {}, {}-up), "
+                 "domain {}", scenario.name, scenario.sim_rate_hz, cfg.rate_hz, cfg.natnet.version, cfg.natnet.host,
+                 cfg.natnet.command_port, cfg.natnet.transport, cfg.natnet.port, cfg.natnet.rigid_body_name,
+                 cfg.natnet.rigid_body_id, cfg.natnet.up_axis, args.domain);
     std::printf("ready\n");
     std::fflush(stdout);
     loop.run([&](std::int64_t t_ns) { node.step(t_ns, loop.stats()); },

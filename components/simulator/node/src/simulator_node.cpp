@@ -17,6 +17,13 @@ void visit_config(config::Visitor& v, NatNetOutConfig& c) {
   v.choice("up_axis", c.up_axis, {"y", "z"}, "Motive's up axis to emulate (Motive default: y)");
   field(v, "rigid_body_id", c.rigid_body_id,
         {.unit = "", .min = 0, .max = 2147483647, .description = "rigid-body id of the vehicle"});
+  field(v, "command_port", c.command_port,
+        {.unit = "", .min = 1, .max = 65535, .description = "command port the server answers on (NatNet default 1510)"});
+  v.choice("version", c.version, {"3.0", "3.1", "4.0", "4.1"}, "NatNet bitstream version of frames and model definitions");
+  v.choice("transport", c.transport, {"unicast", "multicast"},
+           "unicast: frames to every client that sent NAT_CONNECT (its address, port); multicast: to multicast_group:port");
+  field(v, "multicast_group", c.multicast_group, "multicast group of the data channel (Motive default 239.255.42.99)");
+  field(v, "rigid_body_name", c.rigid_body_name, "the vehicle's rigid-body name in the model definitions");
 }
 
 void visit_config(config::Visitor& v, SimulatorConfig& c) {
@@ -44,6 +51,12 @@ void check_loopback(const SimulatorConfig& c, const std::string& origin) {
   if (!(parsed && a == 127 && octet(b) && octet(d) && octet(e)))
     throw config::ConfigError(origin + ": key 'natnet.host': value '" + h +
                               "': expected a loopback IPv4 address 127.x.x.x");
+  const std::string& g = c.natnet.multicast_group;
+  const bool group_ok = std::sscanf(g.c_str(), "%d.%d.%d.%d%c", &a, &b, &d, &e, &extra) == 4 && a >= 224 &&
+                        a <= 239 && octet(b) && octet(d) && octet(e);
+  if (!group_ok)
+    throw config::ConfigError(origin + ": key 'natnet.multicast_group': value '" + g +
+                              "': expected an IPv4 multicast address 224.0.0.0-239.255.255.255");
 }
 
 namespace {
@@ -121,6 +134,7 @@ void SimulatorNode::handle_command(const msg::SimCommand& c) {
 }
 
 void SimulatorNode::step(std::int64_t t_ns, const runtime::LoopStats& stats) {
+  if (cfg_.natnet.enabled && sink_ != nullptr) sink_->poll(t_ns);  // NatNet command channel
   // Motor commands: the newest one counts; non-finite ones are rejected.
   motors_.on_sample([this, t_ns](const msg::MotorCommand& m) {
     ++counters_.motor_commands;
@@ -238,7 +252,7 @@ void SimulatorNode::publish_samples(std::int64_t now_ns) {
       f.camera_mid_exposure_ticks = stamp(m->t_sample);
       f.camera_data_received_ticks = stamp(m->t_sample);
       f.transmit_ticks = now;
-      const auto bytes = natnet::encode_frame(f);
+      const auto bytes = natnet::encode_frame(f, sink_->version());
       sink_->send(bytes);
       ++counters_.natnet_frames;
     }

@@ -27,10 +27,15 @@ namespace antiswing::sim {
 
 struct NatNetOutConfig {
   bool enabled = true;
-  std::string host = "127.0.0.1";  ///< must be a loopback address (127.0.0.0/8)
-  std::int64_t port = 1511;        ///< NatNet's default data port
+  std::string host = "127.0.0.1";  ///< must be a loopback address (127.0.0.0/8): the sockets bind here
+  std::int64_t port = 1511;        ///< NatNet's default data port (clients receive frames on it)
   std::string up_axis = "y";       ///< "y" (Motive default) or "z"
   std::int64_t rigid_body_id = 1;
+  std::int64_t command_port = 1510;        ///< the server's command port
+  std::string version = "3.1";             ///< bitstream version: 3.0, 3.1, 4.0, 4.1
+  std::string transport = "unicast";       ///< "unicast" (to connected clients) or "multicast"
+  std::string multicast_group = "239.255.42.99";
+  std::string rigid_body_name = "quad";    ///< name in the model definitions
 };
 void visit_config(config::Visitor& v, NatNetOutConfig& c);
 
@@ -56,6 +61,10 @@ class NatNetSink {
  public:
   virtual ~NatNetSink() = default;
   virtual void send(std::span<const std::uint8_t> datagram) = 0;
+  /// Answers the command channel (a NatNet server); called once per step.
+  virtual void poll(std::int64_t /*t_ns*/) {}
+  /// Bitstream version of the frames.
+  virtual natnet::Version version() const { return natnet::kV31; }
 };
 
 /// Counters the node reports.

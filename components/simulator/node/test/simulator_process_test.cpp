@@ -43,6 +43,14 @@ class UdpReceiver {
     if (fd_ >= 0) ::close(fd_);
   }
   int port() const { return port_; }
+  /// Sends `bytes` to 127.0.0.1:`port` from this socket.
+  void send_to(int port, const std::vector<std::uint8_t>& bytes) {
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ::sendto(fd_, bytes.data(), bytes.size(), 0, reinterpret_cast<sockaddr*>(&a), sizeof(a));
+  }
   /// One datagram within `timeout`, or empty.
   std::vector<std::uint8_t> receive(std::chrono::milliseconds timeout) {
     pollfd p{fd_, POLLIN, 0};
@@ -87,7 +95,9 @@ antiswing::msg::MotorCommand hover() {
 TEST_F(SimulatorProcess, RunsPacedConsumesCommandsPublishesTruthAndNatNet) {
   UdpReceiver udp;
   ASSERT_GT(udp.port(), 0);
-  const std::string cfg = write_config("natnet: {port: " + std::to_string(udp.port()) + "}\n");
+  const int command_port = UdpReceiver().port();  // a free port for the server's command channel
+  const std::string cfg = write_config("natnet: {port: " + std::to_string(udp.port()) +
+                                       ", command_port: " + std::to_string(command_port) + "}\n");
   antiswing::bus::FastDdsBus bus(kDomain, "simulator_process_test");
   auto truth = bus.subscriber(topics::kSimGroundTruth);
   auto motors = bus.publisher(topics::kMotors);
@@ -110,11 +120,18 @@ TEST_F(SimulatorProcess, RunsPacedConsumesCommandsPublishesTruthAndNatNet) {
   ASSERT_TRUE(released) << sim.stderr_text();
   EXPECT_TRUE(truth.latest().payload_attached());
 
-  // NatNet frames arrive on the loopback port and decode to the hover height (Y up).
+  // After NAT_CONNECT (answered with NAT_SERVERINFO), NatNet frames arrive on the loopback
+  // port and decode to the hover height (Y up).
+  udp.send_to(command_port, antiswing::natnet::encode_connect({}));
   int decoded = 0;
+  bool server_info = false;
   for (int k = 0; k < 50 && decoded < 10; ++k) {
     const auto d = udp.receive(1s);
     if (d.empty()) continue;
+    if (antiswing::natnet::message_id(d) == antiswing::natnet::kNatServerInfo) {
+      server_info = antiswing::natnet::decode_server_info(d).ok();
+      continue;
+    }
     const auto r = antiswing::natnet::decode_frame(d);
     ASSERT_TRUE(r.ok()) << r.error;
     ASSERT_EQ(r.frame->rigid_bodies.size(), 1u);
@@ -123,6 +140,7 @@ TEST_F(SimulatorProcess, RunsPacedConsumesCommandsPublishesTruthAndNatNet) {
     EXPECT_NEAR(antiswing::natnet::position_to_world(rb.position, antiswing::natnet::UpAxis::kY).z(), 1.0, 0.2);
     ++decoded;
   }
+  EXPECT_TRUE(server_info);
   EXPECT_GE(decoded, 10);
 
   // sim/command: unclasp shows in the ground truth.

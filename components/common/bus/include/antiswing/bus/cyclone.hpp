@@ -25,6 +25,7 @@
 #include "antiswing/msg/cyclone/imu_sample.h"
 #include "antiswing/msg/cyclone/mixer_status.h"
 #include "antiswing/msg/cyclone/mocap_pose.h"
+#include "antiswing/msg/cyclone/mocap_status.h"
 #include "antiswing/msg/cyclone/motor_command.h"
 #include "antiswing/msg/cyclone/safety_status.h"
 #include "antiswing/msg/cyclone/setpoint.h"
@@ -62,6 +63,7 @@ inline const CycloneTopic<antiswing_msg_SimGroundTruth> kSimGroundTruth{topic_in
 inline const CycloneTopic<antiswing_msg_AllocationStatus> kAllocation{topic_info::kAllocation, &antiswing_msg_AllocationStatus_desc};
 inline const CycloneTopic<antiswing_msg_ArmingCommand> kArming{topic_info::kArming, &antiswing_msg_ArmingCommand_desc};
 inline const CycloneTopic<antiswing_msg_MixerStatus> kMixerStatus{topic_info::kMixerStatus, &antiswing_msg_MixerStatus_desc};
+inline const CycloneTopic<antiswing_msg_MocapStatus> kMocapStatus{topic_info::kMocapStatus, &antiswing_msg_MocapStatus_desc};
 // clang-format on
 }  // namespace cyclone_topics
 

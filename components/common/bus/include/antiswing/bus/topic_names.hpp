@@ -34,6 +34,7 @@ inline constexpr TopicInfo kAllocation{"actuators/allocation", "antiswing::msg::
 /// Command preset (volatile): a restarted mixer must never replay an old ARM.
 inline constexpr TopicInfo kArming{"command/arming", "antiswing::msg::ArmingCommand", command_qos(8)};
 inline constexpr TopicInfo kMixerStatus{"actuators/status", "antiswing::msg::MixerStatus", status_qos()};
+inline constexpr TopicInfo kMocapStatus{"mocap/status", "antiswing::msg::MocapStatus", status_qos()};
 // clang-format on
 
 /// Every topic of the graph (for tools, the safety monitor, docs and tests).
@@ -41,6 +42,7 @@ inline constexpr std::array kAll{
     kMocapPose,     kImu,          kSwingRaw,     kSwing,        kVehicleState,    kSetpoint,       kControlWrench,
     kControlStatus, kMotors,       kSafetyStatus, kComponentStatus, kSimCommand,   kSimGroundTruth,
     kAllocation,    kArming,       kMixerStatus,
+    kMocapStatus,
 };
 }  // namespace topic_info
 

@@ -19,6 +19,7 @@
 #include "antiswing/msg/fastdds/imu_samplePubSubTypes.h"
 #include "antiswing/msg/fastdds/mixer_statusPubSubTypes.h"
 #include "antiswing/msg/fastdds/mocap_posePubSubTypes.h"
+#include "antiswing/msg/fastdds/mocap_statusPubSubTypes.h"
 #include "antiswing/msg/fastdds/motor_commandPubSubTypes.h"
 #include "antiswing/msg/fastdds/safety_statusPubSubTypes.h"
 #include "antiswing/msg/fastdds/setpointPubSubTypes.h"
@@ -63,6 +64,7 @@ inline constexpr auto kSimGroundTruth  = make_topic<msg::SimGroundTruth, msg::Si
 inline constexpr auto kAllocation      = make_topic<msg::AllocationStatus, msg::AllocationStatusPubSubType>(topic_info::kAllocation);
 inline constexpr auto kArming          = make_topic<msg::ArmingCommand, msg::ArmingCommandPubSubType>(topic_info::kArming);
 inline constexpr auto kMixerStatus     = make_topic<msg::MixerStatus, msg::MixerStatusPubSubType>(topic_info::kMixerStatus);
+inline constexpr auto kMocapStatus     = make_topic<msg::MocapStatus, msg::MocapStatusPubSubType>(topic_info::kMocapStatus);
 // clang-format on
 }  // namespace topics
 
