@@ -36,6 +36,12 @@ std::vector<std::uint8_t> frame(std::int32_t number, std::int32_t body_id, bool 
   return nn::encode_frame(f, v);
 }
 
+CoreConfig by_id(std::int32_t id) {
+  CoreConfig c;
+  c.body_id = id;
+  return c;
+}
+
 CoreConfig by_name() {
   CoreConfig c;
   c.body_name = "quad";
@@ -112,7 +118,7 @@ TEST(BridgeCore, OutOfOrderDroppedGapsCountedStaleDetectedAndRestartAccepted) {
 }
 
 TEST(BridgeCore, UntrackedBodyIsFlaggedNotDropped) {
-  BridgeCore core(CoreConfig{.body_id = 7});
+  BridgeCore core(by_id(7));
   core.start(0);
   core.on_server_info(server(), 0);
   const auto p = core.on_data(frame(1, 7, false), false, kMs);
@@ -123,7 +129,7 @@ TEST(BridgeCore, UntrackedBodyIsFlaggedNotDropped) {
 }
 
 TEST(BridgeCore, GarbageAndVersionMismatchAreDecodeErrorsWithTheLikelyCause) {
-  BridgeCore core(CoreConfig{.body_id = 7});
+  BridgeCore core(by_id(7));
   core.start(0);
   core.on_server_info(server(), 0);  // says 4.1
   const std::vector<std::uint8_t> garbage{7, 0, 200, 0, 1, 2, 3};
@@ -166,7 +172,7 @@ TEST(BridgeCore, NoServerThenNoFramesWithTransportMismatch) {
 }
 
 TEST(BridgeCore, NonFiniteOrNonUnitPosesAreRejected) {
-  BridgeCore core(CoreConfig{.body_id = 7});
+  BridgeCore core(by_id(7));
   core.start(0);
   core.on_server_info(server(), 0);
   nn::FrameOfData f;
