@@ -45,7 +45,7 @@
 
 namespace antiswing::interop {
 
-inline constexpr std::size_t kTypeCount = 16;
+inline constexpr std::size_t kTypeCount = 17;
 
 /// Deterministic distinct values: the k-th scalar of a message (k counts over all fields and
 /// array elements). Integers use their full width (large uint64, negative int32); doubles

@@ -89,16 +89,18 @@ class BridgeProcess : public antiswing::testing::ProcessFixture {
     ASSERT_TRUE(bridge_->wait_for_stdout("ready", 20s)) << bridge_->stderr_text();
   }
 
-  /// Waits for a mocap/status in `state`; returns its diagnosis (or fails).
+  /// Waits for a mocap/status in `state` whose diagnosis contains `needle`; returns the
+  /// diagnosis (or fails).
   std::string wait_for_state(antiswing::bus::Subscriber<antiswing::msg::MocapStatus>& sub, std::uint8_t state,
-                             std::chrono::seconds timeout = 10s) {
+                             const std::string& needle = "", std::chrono::seconds timeout = 10s) {
     const auto until = std::chrono::steady_clock::now() + timeout;
     std::string last = "(no status)";
     while (std::chrono::steady_clock::now() < until) {
       if (!sub.wait_for_sample(500ms)) continue;
       const auto& s = sub.latest();
       last = std::to_string(s.state()) + ": " + std::string(antiswing::bus::get_text(s.diagnosis()));
-      if (s.state() == state) return std::string(antiswing::bus::get_text(s.diagnosis()));
+      const std::string diag(antiswing::bus::get_text(s.diagnosis()));
+      if (s.state() == state && diag.find(needle) != std::string::npos) return diag;
     }
     ADD_FAILURE() << "state " << int(state) << " not reached; last " << last << "\n" << bridge_->stderr_text();
     return {};
@@ -112,9 +114,10 @@ class BridgeProcess : public antiswing::testing::ProcessFixture {
       const auto& p = poses.latest();
       EXPECT_EQ(p.rigid_body_id(), 3u);
       EXPECT_LE(p.timestamp_sample(), p.timestamp());
+      if (!p.tracking_valid()) continue;  // a modelled dropout: flagged, position meaningless
       EXPECT_GT(p.p_WB()[2], 0.5);  // held on the stand at its start height (Z up in W)
       EXPECT_LT(p.p_WB()[2], 3.0);
-      if (p.tracking_valid()) ++valid;
+      ++valid;
     }
     EXPECT_GE(valid, 20) << bridge_->stderr_text();
   }
@@ -175,8 +178,8 @@ TEST_F(BridgeProcess, VersionMismatchAndRenamedBodyAreDiagnosed) {
   Run r;
   r.body = "vehicle";
   start(r, 188);
-  const std::string d = wait_for_state(status, antiswing::msg::MOCAP_NO_BODY);
-  EXPECT_NE(d.find("no rigid body named 'vehicle'"), std::string::npos) << d;
+  // First "waiting for the model definitions" (frames come before the answer), then:
+  const std::string d = wait_for_state(status, antiswing::msg::MOCAP_NO_BODY, "no rigid body named 'vehicle'");
   EXPECT_NE(d.find("'quad'"), std::string::npos) << d;
 }
 
