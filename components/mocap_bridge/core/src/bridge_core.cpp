@@ -140,7 +140,11 @@ std::optional<Pose> BridgeCore::on_data(std::span<const std::uint8_t> d, bool tr
     return std::nullopt;
   }
   last_tracked_ = body->tracking_valid();
-  if (!last_tracked_) ++counters_.untracked;
+  if (last_tracked_) {
+    last_tracked_ns_ = t;
+  } else {
+    ++counters_.untracked;
+  }
 
   Pose p;
   p.frame_number = f.frame_number;
@@ -242,7 +246,7 @@ bool BridgeCore::update(std::int64_t t) {
     if (!last_had_body_) {
       state_ = State::kNoBody;
       diagnosis_ = no_body_cause();
-    } else if (!last_tracked_) {
+    } else if (!last_tracked_ && (!last_tracked_ns_ || t - *last_tracked_ns_ > ns(cfg_.stale_timeout_s))) {
       state_ = State::kTrackingLost;
       diagnosis_ = "rigid body " + std::to_string(resolved_id_.value_or(-1)) +
                    " is streamed but not tracked (occluded, out of the volume, or too few markers)";

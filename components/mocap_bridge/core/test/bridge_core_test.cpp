@@ -125,7 +125,15 @@ TEST(BridgeCore, UntrackedBodyIsFlaggedNotDropped) {
   ASSERT_TRUE(p.has_value());
   EXPECT_FALSE(p->tracking_valid);
   core.update(2 * kMs);
-  EXPECT_EQ(core.state(), State::kTrackingLost);
+  EXPECT_EQ(core.state(), State::kTrackingLost);  // never tracked yet
+  ASSERT_TRUE(core.on_data(frame(2, 7), false, 3 * kMs).has_value());
+  ASSERT_TRUE(core.on_data(frame(3, 7, false), false, 4 * kMs).has_value());
+  core.update(5 * kMs);
+  EXPECT_EQ(core.state(), State::kStreaming);  // one occluded frame: counted, flagged, still streaming
+  EXPECT_EQ(core.counters().untracked, 2u);
+  ASSERT_TRUE(core.on_data(frame(4, 7, false), false, 200 * kMs).has_value());
+  core.update(201 * kMs);
+  EXPECT_EQ(core.state(), State::kTrackingLost);  // untracked for longer than stale_timeout_s
 }
 
 TEST(BridgeCore, GarbageAndVersionMismatchAreDecodeErrorsWithTheLikelyCause) {

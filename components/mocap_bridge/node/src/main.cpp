@@ -49,9 +49,10 @@ int main(int argc, char** argv) {
     node.stop(clock.now_ns(), loop.stats());
     const auto& c = node.core().counters();
     spdlog::info("stopped in state {}: {} datagrams, {} frames, {} poses, {} decode errors, {} out of order, {} missed, "
-                 "{} without the body, {} untracked, {} rejected",
+                 "{} without the body, {} untracked, {} rejected, last latency {:.4f} s",
                  antiswing::mocap::state_name(node.core().state()), c.datagrams, c.frames, c.poses, c.decode_errors,
-                 c.out_of_order, c.frames_missed, c.body_missing, c.untracked, c.rejected);
+                 c.out_of_order, c.frames_missed, c.body_missing, c.untracked, c.rejected,
+                 node.core().last_latency_s());
     return rt::kExitOk;
   });
 }

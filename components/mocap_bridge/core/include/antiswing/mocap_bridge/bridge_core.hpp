@@ -15,7 +15,9 @@
 /// (latency 0 when the server gave no clock frequency or the stamps are inconsistent or
 /// above max_latency_s).
 ///
-/// update(t) decides the State and a diagnosis naming the likely cause (see State).
+/// update(t) decides the State and a diagnosis naming the likely cause (see State). Single
+/// untracked frames (short occlusions) are counted and published flagged, the state stays
+/// STREAMING; TRACKING_LOST after stale_timeout_s without a tracked frame.
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -37,7 +39,7 @@ enum class State : std::uint8_t {
   kDecodeErrors = 4,  ///< data datagrams arrive, none decodes
   kStreaming = 5,     ///< poses of the body
   kStale = 6,         ///< no frame for stale_timeout_s after frames had arrived
-  kTrackingLost = 7,  ///< the body is in the frames but not tracked
+  kTrackingLost = 7,  ///< the body is in the frames but not tracked for stale_timeout_s (or never yet)
 };
 const char* state_name(State s);
 
@@ -132,6 +134,7 @@ class BridgeCore {
   std::vector<std::int32_t> last_ids_;   // rigid-body ids of the last frame (first 8)
   bool last_had_body_ = false;
   bool last_tracked_ = false;
+  std::optional<std::int64_t> last_tracked_ns_;  // ns, last frame with the body tracked
   bool stale_ = false;
   double last_latency_s_ = 0.0;  // s
   State state_ = State::kConnecting;
