@@ -12,6 +12,7 @@ PACKAGES=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   cyclonedds-dev cyclonedds-tools
   gnuplot-nox iproute2 util-linux procps
+  clang libclang-rt-14-dev
 )
 
 missing=()
