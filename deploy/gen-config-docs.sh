@@ -28,5 +28,6 @@ section antiswing-swing-sensor config/swing_sensor.yaml
 section antiswing-imu config/imu.yaml
 section antiswing-record config/recording.yaml
 section antiswing-mixer config/mixer.yaml
+section antiswing-mocap-bridge config/mocap_bridge.yaml
 printf '\n## `antiswing` (tool): gains, vehicle and scenario files\n\n'
 "$bin/antiswing" config-docs | sed 's/^## /### /'

@@ -13,6 +13,7 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools
   gnuplot-nox iproute2 util-linux procps
   libzstd-dev liblz4-dev libwebsocketpp-dev libboost-dev nlohmann-json3-dev nodejs
+  clang libclang-rt-14-dev
 )
 
 missing=()

@@ -3,7 +3,7 @@ add_library(antiswing_simulator_node STATIC src/simulator_node.cpp src/udp_sink.
   src/pwm_rotor_input.cpp)
 target_include_directories(antiswing_simulator_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(antiswing_simulator_node PUBLIC antiswing::simulator_core antiswing::natnet antiswing::pwm
-  antiswing::runtime antiswing::bus antiswing::evdev)
+  antiswing::runtime antiswing::bus antiswing::evdev antiswing::udp)
 antiswing_target_defaults(antiswing_simulator_node)
 
 add_executable(antiswing_simulator src/main.cpp)
