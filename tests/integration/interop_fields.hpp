@@ -24,7 +24,7 @@
 #define AS_FIELDS_ControlWrench(F) F(timestamp_sample) F(timestamp) F(u1) F(tau_B) F(controller_id)
 #define AS_FIELDS_ControllerStatus(F) F(timestamp_sample) F(timestamp) F(rho) F(kappa_hat) F(gamma) F(r_norm) F(xi_norm) F(saturated) F(rejected_inputs) F(controller_id)
 #define AS_FIELDS_MotorCommand(F) F(timestamp_sample) F(timestamp) F(omega) F(armed) F(saturated)
-#define AS_FIELDS_SafetyStatus(F) F(timestamp_sample) F(timestamp) F(state) F(violated_rules) F(reason)
+#define AS_FIELDS_SafetyStatus(F) F(timestamp_sample) F(timestamp) F(state) F(previous_state) F(violated_rules) F(cause_rules) F(worst_rule) F(worst_value) F(worst_limit) F(transitions) F(non_finite_samples) F(reason)
 #define AS_FIELDS_ComponentStatus(F) F(timestamp_sample) F(timestamp) F(name) F(rate_hz) F(period_mean_s) F(period_max_s) F(period_jitter_s) F(iterations) F(overruns) F(rejected_inputs) F(health)
 #define AS_FIELDS_SimCommand(F) F(timestamp_sample) F(timestamp) F(command_id) F(kind) F(force_W) F(duration_s) F(wind_W)
 #define AS_FIELDS_SimGroundTruth(F) F(timestamp_sample) F(timestamp) F(q) F(qd) F(omega) F(payload_attached)
