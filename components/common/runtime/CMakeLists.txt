@@ -1,10 +1,17 @@
 # antiswing::runtime: what every node shares: common flags (--config, --domain, --log-level),
 # config loading with exit code 2 on bad input, Clock, FixedRateLoop with statistics, clean
 # shutdown on SIGINT/SIGTERM, the component/status heartbeat. See docs/runtime.md.
-add_library(antiswing_runtime STATIC src/clock.cpp src/loop.cpp src/shutdown.cpp src/node_args.cpp src/heartbeat.cpp)
+# antiswing::runtime_core: everything but the heartbeat, with no DDS vendor on its link line
+# (the Cyclone DDS safety monitor uses it without pulling in the Fast DDS bus).
+add_library(antiswing_runtime_core STATIC src/clock.cpp src/loop.cpp src/shutdown.cpp src/node_args.cpp)
+add_library(antiswing::runtime_core ALIAS antiswing_runtime_core)
+target_include_directories(antiswing_runtime_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(antiswing_runtime_core PUBLIC antiswing::config CLI11::CLI11 spdlog::spdlog)
+antiswing_target_defaults(antiswing_runtime_core)
+
+add_library(antiswing_runtime STATIC src/heartbeat.cpp)
 add_library(antiswing::runtime ALIAS antiswing_runtime)
-target_include_directories(antiswing_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(antiswing_runtime PUBLIC antiswing::bus antiswing::config CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(antiswing_runtime PUBLIC antiswing::runtime_core antiswing::bus)
 antiswing_target_defaults(antiswing_runtime)
 
 antiswing_add_gtest(antiswing_runtime_test SOURCES test/runtime_test.cpp LIBS antiswing::runtime LABELS unit)
