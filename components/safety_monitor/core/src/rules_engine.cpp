@@ -318,7 +318,7 @@ RulesEngine::Eval RulesEngine::eval_stale(std::int64_t t_ns) const {
       worst_ratio = ratio;
       e.value = age;
       e.limit = timeout;
-      e.detail = fmt::format("stale_data: {} {} {:.2f} > {:.2f} s", topic_name(topic), why, age, timeout);
+      e.detail = fmt::format("stale_data: {} {} {:.3f} > {:.3f} s", topic_name(topic), why, age, timeout);
     }
   }
   e.over = stale > 0;

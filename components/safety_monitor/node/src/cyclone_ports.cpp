@@ -26,6 +26,7 @@ class Reader {
     if (reader_ < 0) throw std::runtime_error("Cyclone DDS: cannot create reader on " + name + ": " + dds_strretcode(reader_));
   }
   ~Reader() { dds_delete(reader_); }
+  dds_entity_t topic() const { return topic_; }
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
@@ -76,8 +77,19 @@ struct CycloneMonitorPorts::Impl {
         allocation(dp, bus::cyclone_topics::kAllocation),
         component(dp, bus::cyclone_topics::kComponentStatus),
         mixer(dp, bus::cyclone_topics::kMixerStatus),
-        safety_pub(dp.publisher(bus::cyclone_topics::kSafetyStatus)),
-        heartbeat_pub(dp.publisher(bus::cyclone_topics::kComponentStatus)) {}
+        safety_pub(dp.publisher(bus::cyclone_topics::kSafetyStatus)) {
+    // The heartbeat writer shares the component/status topic entity of the reader above.
+    dds_qos_t* q = bus::make_cyclone_qos(bus::cyclone_topics::kComponentStatus.info.qos);
+    heartbeat_writer = dds_create_writer(dp.handle(), component.topic(), q, nullptr);
+    dds_delete_qos(q);
+    if (heartbeat_writer < 0) {
+      throw std::runtime_error(std::string("Cyclone DDS: cannot create writer on component/status: ") +
+                               dds_strretcode(heartbeat_writer));
+    }
+  }
+  ~Impl() { dds_delete(heartbeat_writer); }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
 
   Reader<antiswing_msg_MocapPose> pose;
   Reader<antiswing_msg_ImuSample> imu;
@@ -90,7 +102,7 @@ struct CycloneMonitorPorts::Impl {
   Reader<antiswing_msg_ComponentStatus> component;
   Reader<antiswing_msg_MixerStatus> mixer;
   bus::Publisher<antiswing_msg_SafetyStatus> safety_pub;
-  bus::Publisher<antiswing_msg_ComponentStatus> heartbeat_pub;
+  dds_entity_t heartbeat_writer = 0;
 };
 
 CycloneMonitorPorts::CycloneMonitorPorts(bus::CycloneParticipant& dp) : impl_(std::make_unique<Impl>(dp)) {}
@@ -175,8 +187,8 @@ void CycloneMonitorPorts::heartbeat(const MonitorHeartbeat& hb, bool last) {
   s.overruns = hb.loop.overruns;
   s.rejected_inputs = hb.rejected_inputs;
   s.health = hb.health;
-  impl_->heartbeat_pub.publish(s);
-  if (last) impl_->heartbeat_pub.flush(std::chrono::milliseconds(500));
+  dds_write(impl_->heartbeat_writer, &s);
+  if (last) dds_wait_for_acks(impl_->heartbeat_writer, DDS_MSECS(500));
 }
 
 }  // namespace antiswing::safety_monitor

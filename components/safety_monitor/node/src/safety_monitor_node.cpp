@@ -57,7 +57,10 @@ void SafetyMonitorNode::feed(std::int64_t t_ns) {
   for (const auto& s : inputs_.poses) engine_.on_pose(t_ns, s);
   for (const auto& s : inputs_.setpoints) engine_.on_setpoint(t_ns, s);
   for (const auto& s : inputs_.allocations) engine_.on_allocation(t_ns, s);
-  for (const auto& s : inputs_.heartbeats) engine_.on_heartbeat(t_ns, s);
+  for (const auto& s : inputs_.heartbeats) {
+    spdlog::debug("component/status: {} health {}", s.name, s.health);
+    engine_.on_heartbeat(t_ns, s);
+  }
   for (const auto& [topic, s] : inputs_.generic) engine_.on_generic(t_ns, topic, s);
   for (const auto& s : inputs_.mixers) {
     engine_.on_mixer(t_ns, s);
