@@ -46,3 +46,12 @@ if(ANTISWING_WITH_DDS)
       $<TARGET_FILE_DIR:antiswing>)
   set_tests_properties(config_reference_up_to_date PROPERTIES LABELS functional)
 endif()
+
+if(ANTISWING_WITH_DDS)
+  # The Fast DDS mixer obeys the Cyclone DDS safety monitor; violation-to-motors latency.
+  antiswing_add_gtest(antiswing_safety_mixer_test SOURCES integration/safety_mixer_test.cpp
+    LIBS antiswing::test_support antiswing::bus_fastdds LABELS integration)
+  target_compile_definitions(antiswing_safety_mixer_test PRIVATE
+    SAFETY_MONITOR_BIN="$<TARGET_FILE:antiswing_safety_monitor>" MIXER_BIN="$<TARGET_FILE:antiswing_mixer>")
+  add_dependencies(antiswing_safety_mixer_test antiswing_safety_monitor antiswing_mixer)
+endif()
