@@ -159,10 +159,16 @@ TEST_F(SafetyMixer, FastDdsMixerObeysTheCycloneMonitor) {
     ASSERT_TRUE(arm()) << "trial " << trial << ": mixer " << mixer_state() << " safety " << safety_state() << "\n"
                        << mixer.stderr_text() << monitor.stderr_text();
     std::uint64_t transition_ns = 0;
-    std::uint64_t motors_ns = 0;
+    std::vector<std::pair<std::uint64_t, bool>> motors;  // (timestamp, armed) of every sample since the violation
     on_motors = [&](const msg::MotorCommand& m) {
-      if (motors_ns != 0 || violation_ts == 0) return;
-      if (kill ? !m.armed() : (transition_ns != 0 && m.timestamp() >= transition_ns)) motors_ns = m.timestamp();
+      if (violation_ts != 0) motors.emplace_back(m.timestamp(), m.armed());
+    };
+    // The first motors sample in the target state (whichever topic is delivered first).
+    const auto motors_in_state = [&]() -> std::uint64_t {
+      for (const auto& [ts, armed] : motors) {
+        if (kill ? !armed : (transition_ns != 0 && ts >= transition_ns)) return ts;
+      }
+      return 0;
     };
     violation_ts = 0;
     stamp_violation = true;
@@ -171,9 +177,10 @@ TEST_F(SafetyMixer, FastDdsMixerObeysTheCycloneMonitor) {
     const bool reached = pump(
         [&] {
           if (transition_ns == 0 && mixer_state() == want) transition_ns = mixer_sub.latest().timestamp_sample();
-          return transition_ns != 0 && motors_ns != 0;
+          return transition_ns != 0 && motors_in_state() != 0;
         },
         10s);
+    const std::uint64_t motors_ns = motors_in_state();
     ASSERT_TRUE(reached) << "trial " << trial << "\n" << mixer.stderr_text() << monitor.stderr_text();
     EXPECT_EQ(safety_state(), kill ? msg::SAFETY_KILL : msg::SAFETY_FAILSAFE);
     EXPECT_EQ(safety_sub.latest().worst_rule(), kill ? msg::SAFETY_RULE_TILT : msg::SAFETY_RULE_SWING_ANGLE);
