@@ -55,4 +55,10 @@ if(ANTISWING_WITH_DDS)
   target_compile_definitions(antiswing_swing_sim_fifo_test PRIVATE
     SIMULATOR_BIN="$<TARGET_FILE:antiswing_simulator>" SWING_SENSOR_BIN="$<TARGET_FILE:antiswing_swing_sensor>")
   add_dependencies(antiswing_swing_sim_fifo_test antiswing_simulator antiswing_swing_sensor)
+  # The Fast DDS mixer obeys the Cyclone DDS safety monitor; violation-to-motors latency.
+  antiswing_add_gtest(antiswing_safety_mixer_test SOURCES integration/safety_mixer_test.cpp
+    LIBS antiswing::test_support antiswing::bus_fastdds LABELS integration)
+  target_compile_definitions(antiswing_safety_mixer_test PRIVATE
+    SAFETY_MONITOR_BIN="$<TARGET_FILE:antiswing_safety_monitor>" MIXER_BIN="$<TARGET_FILE:antiswing_mixer>")
+  add_dependencies(antiswing_safety_mixer_test antiswing_safety_monitor antiswing_mixer)
 endif()
