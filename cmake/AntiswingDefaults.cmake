@@ -31,5 +31,8 @@ function(antiswing_add_gtest name)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
+  # Every test in a network namespace of its own (deploy/isolate-test.sh): the CTest runner
+  # and the discovery step run the binary through it.
+  set_target_properties(${name} PROPERTIES CROSSCOMPILING_EMULATOR "${ANTISWING_SOURCE_DIR}/deploy/isolate-test.sh")
   gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
 endfunction()
