@@ -4,6 +4,7 @@ add_library(antiswing_controller_core STATIC
   src/attitude_pd.cpp
   src/adaptive_baseline.cpp
   src/pid.cpp
+  src/lqr.cpp
   src/factory.cpp)
 add_library(antiswing::controller_core ALIAS antiswing_controller_core)
 target_include_directories(antiswing_controller_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -11,5 +12,5 @@ target_link_libraries(antiswing_controller_core PUBLIC antiswing::math antiswing
 antiswing_target_defaults(antiswing_controller_core)
 
 antiswing_add_gtest(antiswing_controller_core_test
-  SOURCES test/anti_swing_test.cpp test/cascade_test.cpp test/baselines_test.cpp
+  SOURCES test/anti_swing_test.cpp test/cascade_test.cpp test/baselines_test.cpp test/lqr_test.cpp
   LIBS antiswing::controller_core)

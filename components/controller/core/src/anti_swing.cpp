@@ -47,9 +47,22 @@ void visit_config(config::Visitor& v, AntiSwingParams& c) {
         {.unit = "1/rad", .min = 1e-3, .max = 1e3, .description = "|s_u|: swing angles in r and S_r multiplied by it (57.2958: degrees)"});
   field(v, "swing_sign", c.swing_sign, {.unit = "-", .min = -1.0, .max = 1.0, .description = "+1 or -1: sign of alpha in r"});
   field(v, "gravity_ff_mass", c.gravity_ff_mass,
-        {.unit = "kg", .min = 0.0, .max = 50.0, .description = "nominal (M_q + m_L) of the gravity feed-forward on tau_z; 0 = none"});
+        {.unit = "kg", .min = 0.0, .max = 50.0,
+         .description = "NOMINAL (M_q + m_L) of the gravity term on tau_z, m_hat(0) of (2.8'); 0 = none"});
   field(v, "kappa_max", c.kappa_max, {.unit = "-", .min = 0.0, .max = 1e9, .description = "safety clamp of kappa_hat_i"});
   field(v, "freeze_on_saturation", c.freeze_on_saturation, "adaptive gains do not grow while the mixer saturates");
+  field(v, "sigma", c.sigma,
+        {.unit = "1/s", .min = 0.0, .max = 1e3, .description = "sigma-modification leakage of kappa_hat_i (2.20a'); 0 = printed law"});
+  field(v, "r_dead_zone", c.r_dead_zone,
+        {.unit = "units of r", .min = 0.0, .max = 1e3, .description = "dead zone on ||r|| in the kappa_hat law (2.20a'); 0 = none"});
+  field(v, "mass_adapt_gain", c.mass_adapt_gain,
+        {.unit = "kg s/m^2", .min = 0.0, .max = 1e3, .description = "k_m of the adaptive gravity term (2.8'); 0 = fixed feed-forward"});
+  field(v, "mass_leak", c.mass_leak,
+        {.unit = "1/s", .min = 0.0, .max = 1e3, .description = "leakage of m_hat toward gravity_ff_mass (2.8')"});
+  field(v, "mass_min", c.mass_min, {.unit = "kg", .min = 0.0, .max = 50.0, .description = "projection: lower bound of m_hat"});
+  field(v, "mass_max", c.mass_max, {.unit = "kg", .min = 0.0, .max = 50.0, .description = "projection: upper bound of m_hat"});
+  field(v, "robust_adaptive", c.robust_adaptive,
+        "false: Delta_tau = 0 and no adaptation (the anti_swing_linear ablation)");
   field(v, "cascade", c.cascade, "tau_p -> u1, roll/pitch set-points");
   field(v, "unused", c.unused, "gains listed in 3.0.2 that chapter 2 does not use");
 }
@@ -63,6 +76,8 @@ AntiSwingController::AntiSwingController(std::string name, const AntiSwingParams
   const Vector6d b = to_vec(p.b_hat);
   if ((Ya_.array() <= 0).any() || (Ga_.array() <= 0).any() || (Lambda_.array() <= 0).any() || (b.array() <= 0).any())
     throw std::invalid_argument("anti_swing: diagonal gains and b_hat must be > 0");
+  if (!(p.mass_min <= p.gravity_ff_mass && p.gravity_ff_mass <= p.mass_max) && p.mass_adapt_gain > 0.0)
+    throw std::invalid_argument("anti_swing: gravity_ff_mass must lie in [mass_min, mass_max]");
   gain_ = p.b_hat_reading == "inverse" ? Vector6d(b.cwiseInverse()) : Vector6d(b.cwiseQuotient(Ya_));
   reset();
 }
@@ -70,12 +85,14 @@ AntiSwingController::AntiSwingController(std::string name, const AntiSwingParams
 void AntiSwingController::reset() {
   kappa_hat_ = p_.kappa_hat0;
   gamma_ = p_.use_gamma ? p_.gamma0 : 0.0;
+  m_hat_ = p_.gravity_ff_mass;
   phi_d_ = theta_d_ = 0.0;
   const auto rejected = status_.rejected_inputs;
   status_ = ControllerStatus{};
   status_.rejected_inputs = rejected;
   status_.kappa_hat = kappa_hat_;
   status_.gamma = gamma_;
+  status_.gravity_estimate = m_hat_ * math::kGravity;
 }
 
 AntiSwingTerms AntiSwingController::evaluate(const State8& x, const Vector6d& qa_desired) const {
@@ -99,10 +116,11 @@ AntiSwingTerms AntiSwingController::evaluate(const State8& x, const Vector6d& qa
   t.chi << x.q.tail<2>(), x.qd.tail<2>();
   const double xn = t.xi.norm();
   t.rho = (kappa_hat_[0] + kappa_hat_[1] * xn + kappa_hat_[2] * xn * xn + gamma_) / (1.0 - p_.E);  // (2.19)
-  t.delta_tau = t.rho * t.r / std::sqrt(t.r.squaredNorm() + p_.eps);                              // Remark 3
+  t.delta_tau = p_.robust_adaptive ? Vector6d(t.rho * t.r / std::sqrt(t.r.squaredNorm() + p_.eps))  // Remark 3
+                                   : Vector6d(Vector6d::Zero());
   t.v = -Lambda_.cwiseProduct(t.r) - t.S_r - t.delta_tau;                                         // (2.8)
   t.tau = gain_.cwiseProduct(t.v);
-  t.tau(idx::kZ) += p_.gravity_ff_mass * math::kGravity;
+  t.tau(idx::kZ) += m_hat_ * math::kGravity;  // (2.8'): m_hat = gravity_ff_mass unless adapted
   return t;
 }
 
@@ -115,10 +133,10 @@ double AntiSwingController::gamma_step(double gamma, double xi_norm, double gamm
 }
 
 double AntiSwingController::kappa_step(double kappa, int i, double r_norm, double chi_norm, double xi_norm, double beta,
-                                       double dt) {
+                                       double dt, double sigma) {
   const double xp = std::pow(xi_norm, i);
   const double c = (r_norm + chi_norm) * xp;
-  const double a = beta * chi_norm * xp;
+  const double a = beta * chi_norm * xp + sigma;
   if (!(a > 1e-12)) return kappa + c * dt;
   if (!std::isfinite(a) || !std::isfinite(c)) return kappa;  // no usable step
   const double k_inf = c / a;
@@ -154,13 +172,28 @@ std::optional<Wrench> AntiSwingController::update(const State8& x, const Setpoin
   // Adaptive laws (2.20a-b), exact exponential steps; no growth while saturated.
   const bool freeze = p_.freeze_on_saturation && sat.any();
   const double rn = t.r.norm(), cn = t.chi.norm(), xn = t.xi.norm();
-  for (int i = 0; i < 3; ++i) {
+  const double rn_dz = std::max(0.0, rn - p_.r_dead_zone);
+  for (int i = 0; i < 3 && p_.robust_adaptive; ++i) {
     auto& k = kappa_hat_[static_cast<std::size_t>(i)];
-    double k_new = kappa_step(k, i, rn, cn, xn, p_.beta, dt);
+    double k_new = kappa_step(k, i, rn_dz, cn, xn, p_.beta, dt, p_.sigma);  // (2.20a')
     if (freeze) k_new = std::min(k_new, k);
-    k = std::clamp(k_new, 0.0, p_.kappa_max);
+    k = std::clamp(k_new, 0.0, p_.kappa_max);  // projection onto [0, kappa_max]
   }
-  if (p_.use_gamma) {
+  if (p_.robust_adaptive && p_.mass_adapt_gain > 0.0) {
+    // (2.8'): m_hat' = -k_m g r_z - sigma_m (m_hat - m_nom), exact step for frozen r_z.
+    const double m_nom = p_.gravity_ff_mass;
+    const double drive = -p_.mass_adapt_gain * math::kGravity * t.r(idx::kZ);
+    double m_new = 0.0;
+    if (p_.mass_leak > 0.0) {
+      const double m_inf = m_nom + drive / p_.mass_leak;
+      m_new = m_inf + (m_hat_ - m_inf) * std::exp(-p_.mass_leak * dt);
+    } else {
+      m_new = m_hat_ + drive * dt;
+    }
+    if (freeze && std::abs(m_new - m_nom) > std::abs(m_hat_ - m_nom)) m_new = m_hat_;
+    m_hat_ = std::clamp(m_new, p_.mass_min, p_.mass_max);  // projection
+  }
+  if (p_.use_gamma && p_.robust_adaptive) {
     double g_new = gamma_step(gamma_, xn, p_.gamma_1, p_.nu, dt);
     if (freeze) g_new = std::min(g_new, gamma_);
     gamma_ = std::max(g_new, 0.0);
@@ -171,6 +204,7 @@ std::optional<Wrench> AntiSwingController::update(const State8& x, const Setpoin
   status_.attitude_desired = Vector3d(c1.phi_d, c1.theta_d, sp.psi);
   status_.kappa_hat = kappa_hat_;
   status_.gamma = gamma_;
+  status_.gravity_estimate = m_hat_ * math::kGravity;
   status_.rho = t.rho;
   status_.r_norm = rn;
   status_.xi_norm = xn;

@@ -256,5 +256,123 @@ TEST(AntiSwingController, InvalidParamsThrow) {
   EXPECT_THROW(AntiSwingController("a", p), std::invalid_argument);
 }
 
+TEST(AntiSwingLaw, HandComputedNumbersOf26To28) {
+  // sample_state(): x = 0.1, phi = 0.05, alpha_x = 0.2, x' = 0.3, phi' = 0.1, alpha_x' = -0.1;
+  // 3.0.2 gains, s_u = 1, q_a^d = 0, kh_i = 0.01, gamma = 0.1. Worked by hand:
+  //   (2.6)  r_x   = 1(0.3) + 1(0.1) + 0.02(-0.1) + 0.05(0.2) = 0.3 + 0.1 - 0.002 + 0.01 = 0.408
+  //          r_phi = 2(0.1) + 4(0.05)                         = 0.4
+  //   (2.7)  S_r,x = 1(0.3) + 0.05(-0.1) = 0.295,  S_r,phi = 4(0.1) = 0.4
+  //   xi^2 = 0.1^2 + 0.05^2 + 0.2^2 + 0.3^2 + 0.1^2 + 0.1^2 = 0.1625, ||xi|| = 0.40311289
+  //   (2.19) rho = (0.01 + 0.01(0.40311) + 0.01(0.1625) + 0.1) / 0.7 = 0.11565613 / 0.7 = 0.16522304
+  //   Remark 3: sqrt(0.408^2 + 0.4^2 + 0.1) = sqrt(0.426464) = 0.65304211
+  //   (2.8)  v_x   = -0.408 - 0.295 - 0.16522304 (0.408) / 0.65304211 = -0.70300 - 0.10323 = -0.80622612
+  //          v_phi = -0.5(0.4) - 0.4 - 0.16522304 (0.4) / 0.65304211 = -0.60000 - 0.10120 = -0.70120207
+  //   tau = b_hat^-1 v: tau_x = -0.80622612 / 1.5 = -0.53748408, tau_phi = -0.70120207 / 0.02 = -35.060104
+  AntiSwingController c("anti_swing_thesis", AntiSwingParams{});
+  const AntiSwingTerms t = c.evaluate(sample_state(), Vector6d::Zero());
+  EXPECT_NEAR(t.r(0), 0.408, 1e-12);
+  EXPECT_NEAR(t.r(3), 0.4, 1e-12);
+  EXPECT_NEAR(t.S_r(0), 0.295, 1e-12);
+  EXPECT_NEAR(t.S_r(3), 0.4, 1e-12);
+  EXPECT_NEAR(t.xi.norm(), 0.40311289, 1e-8);
+  EXPECT_NEAR(t.rho, 0.16522304, 1e-8);
+  EXPECT_NEAR(t.v(0), -0.80622612, 1e-8);
+  EXPECT_NEAR(t.v(3), -0.70120207, 1e-8);
+  EXPECT_NEAR(t.tau(0), -0.53748408, 1e-8);
+  EXPECT_NEAR(t.tau(3), -35.060104, 1e-6);
+}
+
+TEST(AdaptiveLaw, ExplicitEulerGoesNegativeWhereTheControllersOwnStepDoesNot) {
+  // ||xi|| = 8 (e_z = -8 m: the desired force points straight up, no tilt set-point): explicit Euler of (2.20b) at dt = 1 ms from gamma = 0.1 gives
+  // 0.1 + 0.001 (-0.1 (1 + 8^4) + 0.001) = 0.1 - 0.4097 = -0.3097 < 0 (by hand). The
+  // controller's own update must stay positive and equal the exact solution
+  // nu/a + (gamma0 - nu/a) e^{-a dt}, a = 1 + 8^4 = 4097: 2.44e-7 + 0.1 e^{-4.097} = 0.0016624.
+  AntiSwingController c("anti_swing_thesis", AntiSwingParams{});
+  State8 x;
+  x.q(idx::kZ) = -8.0;
+  ASSERT_TRUE(c.update(x, Setpoint{}, 1e-3, {}).has_value());
+  ASSERT_NEAR(c.status().xi_norm, 8.0, 1e-12);  // the cascade's attitude set-points add nothing to xi
+  EXPECT_GT(c.gamma(), 0.0);
+  EXPECT_NEAR(c.gamma(), 0.0016624, 1e-6);
+}
+
+TEST(RobustAdaptive, SigmaModificationBoundsKappaWithZeroSwing) {
+  // No swing (chi = 0), constant altitude error: the printed (2.20a) has no leakage, kh_0 grows
+  // without bound (by ||r|| per second); with sigma it tends to ||r|| / sigma.
+  State8 x;
+  x.q(idx::kZ) = 0.9;  // e_z = -0.1: r_z = Ga_z e_z = 2 (-0.1) = -0.2 (thesis gains)
+  Setpoint sp;
+  sp.p_WB.z() = 1.0;
+  AntiSwingParams printed;
+  AntiSwingParams leaky;
+  leaky.sigma = 2.0;
+  AntiSwingController a("printed", printed), b("leaky", leaky);
+  const double dt = 0.004;
+  for (int k = 0; k < 15000; ++k) {  // 60 s
+    (void)a.update(x, sp, dt, {});
+    (void)b.update(x, sp, dt, {});
+  }
+  EXPECT_GT(a.kappa_hat()[0], 5.0);  // grew ~ 60 s * ||r|| (>= 0.2/s)
+  const double rn = b.status().r_norm;
+  EXPECT_NEAR(b.kappa_hat()[0], rn / 2.0, 1e-3);  // c / a = ||r|| / sigma
+  EXPECT_LT(b.kappa_hat()[0], 0.5);
+  // Dead zone: ||r|| below it does not drive the gains at all, only the leakage acts.
+  AntiSwingParams dz = leaky;
+  dz.r_dead_zone = 10.0;
+  AntiSwingController d("dz", dz);
+  for (int k = 0; k < 2500; ++k) (void)d.update(x, sp, dt, {});
+  EXPECT_LT(d.kappa_hat()[0], 0.01 * std::exp(-2.0 * 9.0));
+}
+
+TEST(RobustAdaptive, GravityTermAdaptsFromTheNominalMassWithinItsProjection) {
+  // Below the set-point (r_z < 0) m_hat rises from the nominal 1.7 kg: m_hat' = -k_m g r_z.
+  AntiSwingParams p;
+  p.b_hat_reading = "nominal_inertia";
+  p.gravity_ff_mass = 1.7;
+  p.mass_adapt_gain = 0.5;
+  p.mass_min = 1.0;
+  p.mass_max = 2.5;
+  AntiSwingController c("a", p);
+  EXPECT_NEAR(c.status().gravity_estimate, 1.7 * kG, 1e-12);
+  State8 x;
+  x.q(idx::kZ) = 0.95;  // e_z = -0.05, r_z = Ga_z e_z = -0.1 (e_z' = 0)
+  Setpoint sp;
+  sp.p_WB.z() = 1.0;
+  ASSERT_TRUE(c.update(x, sp, 0.01, {}).has_value());
+  // by hand: 1.7 + 0.5 * 9.80665 * 0.1 * 0.01 = 1.7 + 0.00490333 = 1.70490333
+  EXPECT_NEAR(c.mass_estimate(), 1.70490333, 1e-8);
+  for (int k = 0; k < 10000; ++k) (void)c.update(x, sp, 0.01, {});
+  EXPECT_DOUBLE_EQ(c.mass_estimate(), 2.5);  // projection
+  // Leakage toward the nominal: with r_z = 0 it relaxes back as exp(-sigma_m t).
+  AntiSwingParams q = p;
+  q.mass_leak = 1.0;
+  AntiSwingController d("d", q);
+  x.q(idx::kZ) = 1.0;
+  for (int k = 0; k < 100; ++k) (void)d.update(x, sp, 0.01, {});
+  EXPECT_NEAR(d.mass_estimate(), 1.7, 1e-9);
+  // Saturation: |m_hat - m_nom| does not grow.
+  AntiSwingController e("e", p);
+  x.q(idx::kZ) = 0.95;
+  SaturationFeedback sat;
+  sat.thrust = true;
+  for (int k = 0; k < 100; ++k) (void)e.update(x, sp, 0.01, sat);
+  EXPECT_DOUBLE_EQ(e.mass_estimate(), 1.7);
+}
+
+TEST(RobustAdaptive, LinearAblationHasNoRobustTermAndNoAdaptation) {
+  AntiSwingParams p;
+  p.robust_adaptive = false;
+  p.mass_adapt_gain = 1.0;
+  p.gravity_ff_mass = 1.7;
+  AntiSwingController c("anti_swing_linear", p);
+  const AntiSwingTerms t = c.evaluate(sample_state(), Vector6d::Zero());
+  EXPECT_EQ(t.delta_tau.norm(), 0.0);
+  EXPECT_NEAR(t.v(0), -0.408 - 0.295, 1e-12);  // -Lambda r - S_r only (hand values above)
+  for (int k = 0; k < 100; ++k) (void)c.update(sample_state(), Setpoint{}, 0.01, {});
+  EXPECT_EQ(c.kappa_hat(), p.kappa_hat0);
+  EXPECT_EQ(c.gamma(), p.gamma0);
+  EXPECT_EQ(c.mass_estimate(), 1.7);
+}
+
 }  // namespace
 }  // namespace antiswing::control

@@ -91,7 +91,7 @@ TEST(AdaptiveBaseline, CompositeErrorAndGravityAdaptation) {
 }
 
 TEST(Factory, BuildsEveryTypeAndRejectsNaN) {
-  for (const char* type : {"anti_swing", "adaptive_baseline", "pid"}) {
+  for (const char* type : {"anti_swing", "adaptive_baseline", "pid", "lqr"}) {
     ControllerConfig cfg;
     cfg.type = type;
     auto c = make_controller(type, cfg);
@@ -104,7 +104,7 @@ TEST(Factory, BuildsEveryTypeAndRejectsNaN) {
     EXPECT_EQ(c->status().steps, 1u) << type;
   }
   ControllerConfig bad;
-  bad.type = "lqr";
+  bad.type = "mpc";
   EXPECT_THROW((void)make_controller("x", bad), std::invalid_argument);
 }
 

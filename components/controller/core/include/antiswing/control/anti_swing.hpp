@@ -40,6 +40,17 @@
 /// nu)] and kh_i >= 0 for any dt and any ||xi||. Anti-windup: while the allocation reports
 /// saturation the gains may decrease but not grow. kh_i is clamped to kappa_max (a documented
 /// safety limit, not part of the thesis). use_gamma = false holds gamma at 0 (the ablation).
+///
+/// Departures from the printed law (docs/controller.md, "Robust-adaptive modifications"),
+/// all off by default (so the defaults and anti_swing_thesis.yaml are the printed law):
+///   sigma-modification of (2.20a), eq. (2.20a'):
+///     kh_i' = (||r||_dz + ||chi||) ||xi||^i - kh_i (beta ||chi|| ||xi||^i + sigma)
+///     with ||r||_dz = max(0, ||r|| - r_dead_zone) (a dead zone on ||r||); kh_i projected
+///     onto [0, kappa_max]. With sigma > 0 kh_i decays when the swing is zero.
+///   adaptive gravity term, eq. (2.8'):  tau_z += m_hat g, m_hat(0) = gravity_ff_mass (the
+///     NOMINAL mass, a config value), m_hat' = -k_m g r_z - sigma_m (m_hat - m_nom),
+///     projected onto [mass_min, mass_max], no growth of |m_hat - m_nom| while saturated.
+///   robust_adaptive = false: Delta_tau = 0 and no adaptation (the anti_swing_linear ablation).
 #include <string>
 
 #include "antiswing/config/schema.hpp"
@@ -79,6 +90,13 @@ struct AntiSwingParams {
   double gravity_ff_mass = 0.0;           ///< m_ff: nominal (M_q + m_L) of the feed-forward, kg (0 = none)
   double kappa_max = 1000.0;              ///< safety clamp of kh_i
   bool freeze_on_saturation = true;       ///< anti-windup of (2.20)
+  double sigma = 0.0;                     ///< sigma-modification leakage of kh_i, 1/s (2.20a'); 0 = printed law
+  double r_dead_zone = 0.0;               ///< dead zone on ||r|| in (2.20a'), units of r; 0 = none
+  double mass_adapt_gain = 0.0;           ///< k_m of (2.8'), kg/(m^2/s); 0 = fixed feed-forward
+  double mass_leak = 0.0;                 ///< sigma_m of (2.8'): leakage of m_hat toward m_nom, 1/s
+  double mass_min = 0.0;                  ///< projection bounds of m_hat, kg
+  double mass_max = 5.0;                  ///< kg
+  bool robust_adaptive = true;            ///< false: Delta_tau = 0, no adaptation (anti_swing_linear)
   CascadeParams cascade;
   UnusedThesisGains unused;
 };
@@ -110,10 +128,12 @@ class AntiSwingController final : public Controller {
   /// Exact step of (2.20) over dt for frozen signals (static for tests).
   static double gamma_step(double gamma, double xi_norm, double gamma_1, double nu, double dt);
   static double kappa_step(double kappa, int i, double r_norm, double chi_norm, double xi_norm, double beta,
-                           double dt);
+                           double dt, double sigma = 0.0);
 
   [[nodiscard]] const std::array<double, 3>& kappa_hat() const { return kappa_hat_; }
   [[nodiscard]] double gamma() const { return gamma_; }
+  /// m_hat of (2.8'), kg.
+  [[nodiscard]] double mass_estimate() const { return m_hat_; }
 
  private:
   std::string name_;
@@ -121,6 +141,7 @@ class AntiSwingController final : public Controller {
   Vector6d Ya_, Ga_, Lambda_, gain_;  // gain_: the diagonal map v -> tau
   std::array<double, 3> kappa_hat_{};
   double gamma_ = 0.0;
+  double m_hat_ = 0.0;                  // kg, gravity term of (2.8')
   double phi_d_ = 0.0, theta_d_ = 0.0;  // rad, cascade output of the last step
   ControllerStatus status_;
 };

@@ -1,9 +1,10 @@
 #pragma once
 /// Controller settings by name and the file layout of config/controller/<name>.yaml:
-///   type: anti_swing | adaptive_baseline | pid
+///   type: anti_swing | adaptive_baseline | pid | lqr
 ///   anti_swing: {...}         (AntiSwingParams, when type = anti_swing)
 ///   adaptive_baseline: {...}  (AdaptiveBaselineParams)
 ///   pid: {...}                (PidParams)
+///   lqr: {...}                (LqrParams; its rate_hz is set from the top-level rate_hz)
 /// The core does no file I/O: the caller loads ControllerConfig with
 /// antiswing::config::load_file<ControllerConfig>(path).
 #include <memory>
@@ -11,6 +12,7 @@
 
 #include "antiswing/control/adaptive_baseline.hpp"
 #include "antiswing/control/anti_swing.hpp"
+#include "antiswing/control/lqr.hpp"
 #include "antiswing/control/pid.hpp"
 
 namespace antiswing::control {
@@ -21,6 +23,7 @@ struct ControllerConfig {
   AntiSwingParams anti_swing;
   AdaptiveBaselineParams adaptive_baseline;
   PidParams pid;
+  LqrParams lqr;
 };
 void visit_config(config::Visitor& v, ControllerConfig& c);
 
