@@ -1,7 +1,5 @@
-# anti_swing: gains from the automated search (components/tools/antiswing/src/tune.cpp).
-# command: antiswing tune --controller anti_swing --scenario config/scenarios/tune_push.yaml --from config/controller/tune_init/anti_swing.yaml --budget 800 --seeds 3 --rng-seed 1 --also-rate 200 --out config/controller/anti_swing.yaml
-# tuning seeds 10001..10003 (never evaluation seeds) at controller rate 250 Hz and 200 Hz; budget 800 evaluations; cost (mean over seeds and rates) initial 6.7654 -> best 5.1473; 148 accepted steps
-# cost = ||RMS pos||/0.05 m + ||RMS att||/5 deg + ||RMS swing||/5 deg + residual swing/2 deg (+100..200 if diverged)
+# anti_swing: PROVISIONAL (hand-set robust-adaptive keys on the round-3 gains); replaced by the
+# envelope tuning below when it has run.
 type: anti_swing
 rate_hz: 250
 anti_swing:
@@ -23,8 +21,15 @@ anti_swing:
   swing_scale: 57.29577951
   swing_sign: -1
   gravity_ff_mass: 1.7
-  kappa_max: 1000
+  kappa_max: 5
   freeze_on_saturation: true
+  sigma: 0.5
+  r_dead_zone: 0
+  mass_adapt_gain: 0.05
+  mass_leak: 0
+  mass_min: 1
+  mass_max: 3
+  robust_adaptive: true
   cascade:
     max_tilt_deg: 35
     thrust_projection: body_z

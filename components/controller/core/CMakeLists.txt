@@ -14,3 +14,8 @@ antiswing_target_defaults(antiswing_controller_core)
 antiswing_add_gtest(antiswing_controller_core_test
   SOURCES test/anti_swing_test.cpp test/cascade_test.cpp test/baselines_test.cpp test/lqr_test.cpp
   LIBS antiswing::controller_core)
+
+antiswing_add_gtest(antiswing_controller_hover_test
+  SOURCES test/hover_closed_loop_test.cpp
+  LIBS antiswing::controller_core antiswing::simulator_core antiswing::mixer_core antiswing::config
+  LABELS functional)

@@ -39,6 +39,8 @@ void visit_config(config::Visitor& v, Scenario& s) {
   field(v, "setpoint", s.setpoint, "position and yaw set-point");
   config::list(v, "events", s.events, "disturbance timeline");
   field(v, "sensors", s.sensors, "sensor models");
+  field(v, "command_latency", s.command_latency,
+        {.unit = "s", .min = 0.0, .max = 1.0, .description = "delay of the rotor command path (controller to ESC)"});
 }
 
 State8 Scenario::initial_state() const {

@@ -39,6 +39,10 @@ void visit_config(config::Visitor& v, MocapConfig& c) {
         {.unit = "deg", .min = 0.0, .max = 30.0, .description = "white attitude noise per axis"});
   field(v, "dropout_probability", c.dropout_probability,
         {.unit = "-", .min = 0.0, .max = 1.0, .description = "probability a frame has the body not tracked"});
+  field(v, "burst_probability", c.burst_probability,
+        {.unit = "-", .min = 0.0, .max = 1.0, .description = "per frame: probability a burst of lost frames starts"});
+  field(v, "burst_frames", c.burst_frames,
+        {.unit = "frames", .min = 0, .max = 100000, .description = "burst length: uniform in [1, burst_frames]"});
 }
 
 void visit_config(config::Visitor& v, ImuConfig& c) {
@@ -93,7 +97,16 @@ std::optional<MocapSample> MocapModel::update(const SensorTruth& truth) {
     // Draw every random number each frame so a dropout does not shift the stream.
     const Vector3d n_p(normal_(rng_), normal_(rng_), normal_(rng_));
     const Vector3d n_r(normal_(rng_), normal_(rng_), normal_(rng_));
-    const bool drop = uniform_(rng_) < c_.dropout_probability;
+    bool drop = uniform_(rng_) < c_.dropout_probability;
+    // Bursts draw from the stream only when enabled (runs without bursts are unchanged).
+    if (c_.burst_probability > 0.0 && c_.burst_frames > 0) {
+      if (burst_left_ == 0 && uniform_(rng_) < c_.burst_probability)
+        burst_left_ = 1 + static_cast<int>(uniform_(rng_) * c_.burst_frames) % c_.burst_frames;
+      if (burst_left_ > 0) {
+        drop = true;
+        --burst_left_;
+      }
+    }
     if (drop) {
       s.tracking_valid = false;
       ++dropouts_;

@@ -45,13 +45,24 @@ void Simulation::reset() {
   mocap_.reset();
   imu_.reset();
   swing_.reset();
+  commands_.clear();
+  applied_cmd_ = plant_.rotor_speeds();
 }
 
 void Simulation::step(const Vector4d& omega_cmd) {
   const double t_scenario = scenario_time();
   for (const auto& e : timeline_.take_switch_events(t_scenario)) plant_.set_payload_attached(e.kind == "clasp");
   disturbance_ = timeline_.sample(t_scenario, dt_);
-  report_ = plant_.step(dt_, omega_cmd, disturbance_);
+  if (scenario_.command_latency > 0.0) {
+    commands_.emplace_back(time_, omega_cmd);
+    while (!commands_.empty() && commands_.front().first + scenario_.command_latency <= time_ + 1e-9) {
+      applied_cmd_ = commands_.front().second;
+      commands_.pop_front();
+    }
+  } else {
+    applied_cmd_ = omega_cmd;
+  }
+  report_ = plant_.step(dt_, applied_cmd_, disturbance_);
   ++step_count_;
   update_sensors(plant_.acceleration());
 }

@@ -192,5 +192,40 @@ TEST(DeriveSeed, StreamsDiffer) {
   EXPECT_EQ(derive_seed(7, 3), derive_seed(7, 3));
 }
 
+TEST(MocapModel, DropoutBurstsLoseConsecutiveFrames) {
+  MocapConfig c;
+  c.latency = 0.0;
+  c.dropout_probability = 0.0;
+  c.burst_probability = 0.02;
+  c.burst_frames = 30;
+  MocapModel m(c, 7);
+  int run = 0, longest = 0, lost = 0, frames = 0;
+  for (int k = 0; k < 200000; ++k) {  // 200 s at 1 kHz, 24000 frames
+    const auto f = m.update(hover_truth(k * kDt));
+    if (!f) continue;
+    ++frames;
+    if (!f->tracking_valid) {
+      ++lost;
+      longest = std::max(longest, ++run);
+    } else {
+      run = 0;
+    }
+  }
+  EXPECT_GT(longest, 10);   // bursts, not isolated frames
+  EXPECT_LE(longest, 60);   // at most two bursts back to back
+  // Expected fraction lost: p L / (1 + p L) with mean length L = 15.5: 0.237.
+  EXPECT_NEAR(static_cast<double>(lost) / frames, 0.237, 0.04);
+  // Bursts off: the same stream as before (the existing dropout model unchanged).
+  MocapConfig off = c;
+  off.burst_probability = 0.0;
+  MocapModel a(off, 7);
+  for (int k = 0; k < 2000; ++k) {
+    const auto f = a.update(hover_truth(k * kDt));
+    if (f) {
+      EXPECT_TRUE(f->tracking_valid);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace antiswing::sim

@@ -212,5 +212,28 @@ TEST(Simulation, HoverPushWindPushGivesThesisSizedSwing) {
   EXPECT_LE(peak, 30.0);
 }
 
+TEST(Simulation, CommandLatencyDelaysTheRotorCommands) {
+  Scenario s;
+  s.duration = 0.1;
+  Scenario late = s;
+  late.command_latency = 0.010;  // 10 steps at 1 kHz
+  const VehicleParams p;
+  Simulation a(p, s, 1), b(p, late, 1);
+  const Vector4d hover = hover_rotor_speeds(p, true);
+  const Vector4d high = hover + Vector4d::Constant(100.0);
+  std::vector<Vector4d> ra, rb;
+  for (int k = 0; k < 60; ++k) {
+    const Vector4d cmd = k >= 5 ? high : hover;
+    a.step(cmd);
+    b.step(cmd);
+    ra.push_back(a.plant().rotor_speeds());
+    rb.push_back(b.plant().rotor_speeds());
+  }
+  // b's rotors follow a's exactly 10 steps later (a command at step k reaches b at k + 10).
+  for (int k = 0; k < 15; ++k) EXPECT_NEAR(rb[static_cast<std::size_t>(k)].norm(), ra[0].norm(), 1e-9) << k;
+  for (int k = 15; k < 60; ++k)
+    EXPECT_NEAR((rb[static_cast<std::size_t>(k)] - ra[static_cast<std::size_t>(k - 10)]).norm(), 0.0, 1e-9) << k;
+}
+
 }  // namespace
 }  // namespace antiswing::sim

@@ -43,6 +43,9 @@ struct Scenario {
   ScenarioSetpoint setpoint;
   std::vector<TimelineEvent> events;
   SensorConfig sensors;
+  /// Delay of the rotor-speed command path (controller -> mixer -> ESC), s: a command given
+  /// to Simulation::step at t acts on the plant from t + command_latency on.
+  double command_latency = 0.0;
 
   /// The initial state as State8 (rad).
   State8 initial_state() const;

@@ -30,6 +30,9 @@ struct MocapConfig {
   double position_noise_std = 0.0005; ///< m per axis
   double attitude_noise_std_deg = 0.1;  ///< deg, small rotation per axis
   double dropout_probability = 0.01;  ///< per frame: rigid body not tracked
+  /// Per frame: probability that a burst of lost frames starts (occlusion); 0 = none.
+  double burst_probability = 0.0;
+  int burst_frames = 0;               ///< burst length, frames: uniform in [1, burst_frames]
 };
 struct ImuConfig {
   bool enabled = true;
@@ -130,6 +133,7 @@ class MocapModel {
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   std::uint64_t next_index_ = 0;
   std::uint64_t dropouts_ = 0;
+  int burst_left_ = 0;  // frames still lost in the current burst
   DelayLine<MocapSample> line_;
 };
 

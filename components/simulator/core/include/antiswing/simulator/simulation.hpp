@@ -4,7 +4,9 @@
 /// Randomness (turbulence, sensor noise, dropouts) comes from `seed` only, through
 /// independent derived streams (derive_seed).
 #include <cstdint>
+#include <deque>
 #include <optional>
+#include <utility>
 
 #include "antiswing/simulator/disturbance.hpp"
 #include "antiswing/simulator/plant.hpp"
@@ -20,7 +22,9 @@ class Simulation {
 
   /// One step of dt(): applies due clasp/unclasp events, samples the disturbance
   /// timeline, advances the plant with rotor commands omega_cmd (rad/s), then updates
-  /// the sensors at the new time.
+  /// the sensors at the new time. With scenario.command_latency > 0 the plant gets the
+  /// newest command given at least command_latency ago (before any: the rotor speeds at
+  /// reset).
   void step(const Vector4d& omega_cmd);
   /// Advances time by dt() with the plant held still at its state (a vehicle on a test
   /// stand, e.g. until the simulator receives its first motor command): the sensors
@@ -72,6 +76,8 @@ class Simulation {
   std::optional<MocapSample> mocap_;
   std::optional<ImuSample> imu_;
   std::optional<SwingSample> swing_;
+  std::deque<std::pair<double, Vector4d>> commands_;  // (time given, s; omega, rad/s)
+  Vector4d applied_cmd_ = Vector4d::Zero();           // rad/s
 };
 
 }  // namespace antiswing::sim

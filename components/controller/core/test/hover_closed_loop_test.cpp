@@ -1,0 +1,139 @@
+// Functional tests: the shipped controller settings (config/controller/*.yaml) in closed loop
+// with the simulator core (8-DoF plant, rotor lag, wind) and the mixer core, 60 s each:
+// hover without a payload, and hover after an unclasp while the payload swings. The
+// controller sees the true state one control period late (the loop delay of the graph).
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "antiswing/config/yaml_loader.hpp"
+#include "antiswing/control/factory.hpp"
+#include "antiswing/mixer/mixer.hpp"
+#include "antiswing/simulator/simulation.hpp"
+
+namespace antiswing::control {
+namespace {
+
+std::filesystem::path repo_file(const std::string& relative) {
+  return std::filesystem::path(ANTISWING_SOURCE_DIR) / relative;
+}
+
+struct HoverResult {
+  bool diverged = false;
+  double max_pos_err_late = 0.0;    // m, over the last 30 s
+  double max_kappa = 0.0;           // max kappa_hat_i over the run
+  double kappa_end = 0.0;           // max kappa_hat_i at the end
+  double kappa_mid = 0.0;           // at t = 30 s
+  double gravity_end = 0.0;         // N
+  double max_tilt_deg_late = 0.0;   // deg, last 30 s
+};
+
+HoverResult fly(const std::string& setting, sim::Scenario sc, std::uint64_t seed) {
+  const auto vehicle = config::load_file<sim::VehicleParams>(repo_file(sc.vehicle));
+  const auto cfg = config::load_file<ControllerConfig>(repo_file("config/controller/" + setting + ".yaml"));
+  sim::Simulation simulation(vehicle, sc, seed);
+  auto ctrl = make_controller(setting, cfg);
+  mixer::MixerParams mp;
+  mp.geometry = vehicle.rotor_geometry();
+  mp.omega_min = vehicle.omega_min;
+  mp.omega_max = vehicle.omega_max;
+  mixer::Mixer mix(mp);
+  const double dt_c = 1.0 / cfg.rate_hz;
+  const auto every = static_cast<int>(std::lround(dt_c / simulation.dt()));
+  Vector4d omega = sim::hover_rotor_speeds(vehicle, sc.payload_attached);
+  State8 late = simulation.truth();  // one control period old
+  SaturationFeedback sat;
+  HoverResult r;
+  for (int k = 0; !simulation.done(); ++k) {
+    if (k % every == 0) {
+      if (const auto w = ctrl->update(late, sc.target(), dt_c, sat)) {
+        const auto& a = mix.allocate(*w);
+        omega = a.omega;
+        sat.thrust = a.saturation.thrust_changed;
+        sat.roll_pitch = a.saturation.roll_pitch_reduced;
+        sat.yaw = a.saturation.yaw_reduced;
+      }
+      late = simulation.truth();
+      const auto st = ctrl->status();
+      const double km = *std::max_element(st.kappa_hat.begin(), st.kappa_hat.end());
+      r.max_kappa = std::max(r.max_kappa, km);
+      r.kappa_end = km;
+      if (std::abs(simulation.time() - 30.0) < 0.5 * dt_c) r.kappa_mid = km;
+      r.gravity_end = st.gravity_estimate;
+    }
+    simulation.step(omega);
+    const State8& x = simulation.truth();
+    if (!x.q.allFinite() || std::abs(x.q(idx::kPhi)) > 1.5 || std::abs(x.q(idx::kTheta)) > 1.5 ||
+        x.q(idx::kZ) < 0.0) {
+      r.diverged = true;
+      break;
+    }
+    if (simulation.time() > sc.duration - 30.0) {
+      r.max_pos_err_late = std::max(r.max_pos_err_late, (x.q.head<3>() - sc.target().p_WB).norm());
+      r.max_tilt_deg_late = std::max(
+          r.max_tilt_deg_late, 57.3 * std::max(std::abs(x.q(idx::kPhi)), std::abs(x.q(idx::kTheta))));
+    }
+  }
+  return r;
+}
+
+sim::Scenario base(bool payload) {
+  sim::Scenario sc;
+  sc.name = "hover_test";
+  sc.duration = 60.0;
+  sc.payload_attached = payload;
+  sim::TimelineEvent wind;
+  wind.kind = "wind";
+  wind.wind = {0.0, 2.0, 0.0};
+  wind.turbulence_std = 0.3;
+  sc.events.push_back(wind);
+  return sc;
+}
+
+class HoverSixtySeconds : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(HoverSixtySeconds, WithoutPayloadGainsStayBoundedAndPositionHeld) {
+  for (std::uint64_t seed : {1u, 2u}) {
+    const HoverResult r = fly(GetParam(), base(false), seed);
+    ASSERT_FALSE(r.diverged) << GetParam() << " seed " << seed;
+    EXPECT_LT(r.max_pos_err_late, 0.15) << GetParam();
+    EXPECT_LT(r.max_tilt_deg_late, 10.0) << GetParam();
+    EXPECT_LT(r.max_kappa, 5.0) << GetParam();
+    // No drift: the gains at the end are not above the gains at half time (+ noise).
+    EXPECT_LE(r.kappa_end, r.kappa_mid * 1.5 + 0.05) << GetParam();
+  }
+}
+
+TEST_P(HoverSixtySeconds, AfterUnclaspWhileSwingingGainsStayBoundedAndPositionHeld) {
+  for (std::uint64_t seed : {1u, 2u}) {
+    sim::Scenario sc = base(true);
+    sim::TimelineEvent push;
+    push.kind = "push";
+    push.t = 1.0;
+    push.duration = 0.2;
+    push.force = {2.0, -1.0, 0.0};  // 0.45 N s: about twice the thesis's push
+    sc.events.push_back(push);
+    sim::TimelineEvent unclasp;
+    unclasp.kind = "unclasp";
+    unclasp.t = 1.8 + 0.1 * static_cast<double>(seed);  // mid-swing
+    sc.events.push_back(unclasp);
+    const HoverResult r = fly(GetParam(), sc, seed);
+    ASSERT_FALSE(r.diverged) << GetParam() << " seed " << seed;
+    EXPECT_LT(r.max_pos_err_late, 0.15) << GetParam();
+    EXPECT_LT(r.max_tilt_deg_late, 10.0) << GetParam();
+    EXPECT_LT(r.max_kappa, 5.0) << GetParam();
+    EXPECT_LE(r.kappa_end, r.kappa_mid * 1.5 + 0.05) << GetParam();
+    if (GetParam() != "anti_swing_linear") {
+      // The gravity term adapted down toward the vehicle alone (1.5 kg), away from 1.7 kg.
+      EXPECT_LT(r.gravity_end, 1.62 * 9.80665) << GetParam();
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(ShippedSettings, HoverSixtySeconds,
+                         ::testing::Values("anti_swing", "anti_swing_linear", "adaptive_baseline", "lqr"));
+
+}  // namespace
+}  // namespace antiswing::control
