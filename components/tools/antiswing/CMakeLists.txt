@@ -7,7 +7,9 @@ add_library(antiswing_eval STATIC
   src/cost.cpp
   src/tune.cpp
   src/eval.cpp
-  src/report.cpp)
+  src/report.cpp
+  src/cmaes.cpp
+  src/envelope.cpp)
 add_library(antiswing::eval ALIAS antiswing_eval)
 target_include_directories(antiswing_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(antiswing_eval PUBLIC antiswing::controller_core antiswing::mixer_core antiswing::simulator_core
@@ -29,3 +31,6 @@ if(ANTISWING_BUILD_BENCHMARKS)
   target_link_libraries(controller_bench PRIVATE antiswing::eval antiswing::config benchmark::benchmark benchmark::benchmark_main)
   target_compile_definitions(controller_bench PRIVATE ANTISWING_SOURCE_DIR="${ANTISWING_SOURCE_DIR}")
 endif()
+
+antiswing_add_gtest(antiswing_search_envelope_test SOURCES test/search_envelope_test.cpp
+  LIBS antiswing::eval antiswing::config LABELS unit)

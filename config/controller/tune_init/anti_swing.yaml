@@ -5,7 +5,10 @@
 #  - swing angles in degrees in r (swing_scale 57.2958) with swing_sign -1: with this plant's
 #    alpha convention (payload at +x for alpha_x > 0) the thesis's positive Upsilon_u would
 #    push the vehicle against the swing velocity, which excites the swing;
-#  - gravity feed-forward (M_q + m_L) g = 1.7 kg * g.
+#  - gravity term from the NOMINAL mass (M_q + m_L) = 1.7 kg (config, not the plant's), adapted
+#    by (2.8') (mass_adapt_gain, projected onto [1, 3] kg);
+#  - sigma-modification of kappa_hat (2.20a', sigma 0.5 1/s) and kappa_max 5 (projection):
+#    the robust-adaptive departures of docs/controller.md (issue 11).
 # beta = 30 instead of the thesis's 3: with beta = 3 the kappa_hat_i grow without bound in
 # hover (their only leakage is beta ||chi||, and chi ~ 0 in hover) and every point near the
 # start diverges at the first push, so the search has no slope to follow (checked: cost 181
@@ -35,6 +38,13 @@ anti_swing:
   swing_scale: 57.29577951308232
   swing_sign: -1.0
   gravity_ff_mass: 1.7
-  kappa_max: 1000.0
+  kappa_max: 5.0
   freeze_on_saturation: true
+  sigma: 0.5
+  r_dead_zone: 0.0
+  mass_adapt_gain: 0.05
+  mass_leak: 0.0
+  mass_min: 1.0
+  mass_max: 3.0
+  robust_adaptive: true
   cascade: {max_tilt_deg: 35.0, thrust_projection: body_z, u1_max: 37.0}

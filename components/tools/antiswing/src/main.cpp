@@ -1,6 +1,8 @@
 /// `antiswing`: the project's command-line tool.
 ///   antiswing [--root DIR] eval --scenario S --controller NAME [--controller NAME ...] --seeds N --out DIR
+///   antiswing [--root DIR] eval --envelope E --controller NAME [...] [--cases N] --out DIR
 ///   antiswing [--root DIR] tune --controller NAME --scenario S --budget N --seeds K --out FILE
+///   antiswing [--root DIR] tune --controller NAME --envelope E --search cmaes --cases N --budget B --out FILE
 ///   antiswing config-docs
 /// Paths are relative to --root (default: the current directory, the repository root);
 /// --root and --log-level are accepted before or after the subcommand. Exit codes as every
@@ -23,6 +25,7 @@
 #include "antiswing/simulator/scenario.hpp"
 #include "antiswing/simulator/vehicle_params.hpp"
 #include "antiswing/tools/cost.hpp"
+#include "antiswing/tools/envelope.hpp"
 #include "antiswing/tools/eval.hpp"
 #include "antiswing/tools/report.hpp"
 #include "antiswing/tools/tune.hpp"
@@ -62,13 +65,106 @@ int eval_command(const tools::EvalOptions& opt, const fs::path& out, const std::
   return runtime::kExitOk;
 }
 
+/// Loads an envelope file and draws its first `cases` cases (0: all).
+std::pair<tools::EnvelopeConfig, std::vector<tools::EnvelopeCase>> load_envelope(const fs::path& root,
+                                                                                 const std::string& file, int cases) {
+  const auto env = config::load_file<tools::EnvelopeConfig>(root / file);
+  const auto nominal = config::load_file<sim::VehicleParams>(root / env.vehicle);
+  std::vector<tools::EnvelopeCase> cs;
+  const int n = cases > 0 ? std::min(cases, env.cases) : env.cases;
+  for (int k = 0; k < n; ++k) cs.push_back(tools::draw_case(env, nominal, k));
+  return {env, cs};
+}
+
+int envelope_command(const fs::path& root, const std::string& file, const tools::EvalOptions& opt, int cases,
+                     const fs::path& out) {
+  const auto [env, cs] = load_envelope(root, file, cases);
+  if (!env.evaluation) spdlog::warn("'{}' is a tuning envelope (evaluation: false)", env.name);
+  std::vector<std::pair<std::string, std::vector<tools::CaseMetrics>>> results;
+  for (const auto& name : opt.controllers) {
+    const auto cfg = config::load_file<control::ControllerConfig>(root / opt.config_dir / (name + ".yaml"));
+    std::vector<tools::CaseMetrics> ms;
+    for (const auto& c : cs) ms.push_back(tools::run_case(c, name, cfg));
+    int div = 0;
+    for (const auto& m : ms) div += m.diverged ? 1 : 0;
+    spdlog::info("{}: {} cases, {} diverged", name, ms.size(), div);
+    results.emplace_back(name, std::move(ms));
+  }
+  const std::string table = tools::envelope_report(env, cs, results);
+  fs::create_directories(root / out);
+  std::ofstream(root / out / "envelope.md") << table;
+  std::ofstream(root / out / "envelope.csv") << tools::envelope_csv(cs, results);
+  {
+    std::ofstream os(root / out / "cases.txt");
+    for (const auto& c : cs) os << c.seed << ": " << c.summary << "\n";
+  }
+  std::cout << table;
+  return runtime::kExitOk;
+}
+
 struct TuneArgs {
   std::string name, scenario = "config/scenarios/tune_push.yaml", from, out;
   int budget = 200, seeds = tools::kDefaultTuningSeeds;
   std::uint64_t rng_seed = 1;
   double rate = 0.0;
   std::vector<double> also_rates;
+  std::string envelope, search = "es";
+  int cases = 12;
 };
+
+/// Tuning over a fixed sample of the tuning envelope with CMA-ES (same budget for every setting).
+int tune_envelope_command(const fs::path& root, const TuneArgs& a) {
+  const auto [env, cs] = load_envelope(root, a.envelope, a.cases);
+  if (env.evaluation)
+    throw config::ConfigError(fmt::format("{}: key 'evaluation': value 'true': expected false (tune on a tuning "
+                                          "envelope, never on an evaluation envelope)",
+                                          (root / a.envelope).string()));
+  const control::ControllerConfig init = config::load_file<control::ControllerConfig>(root / a.from);
+  auto cost = [&cs = cs, &a](const control::ControllerConfig& cfg) {
+    double s = 0.0;
+    for (const auto& c : cs) s += tools::case_cost(tools::run_case(c, a.name, cfg), c);
+    return s / static_cast<double>(cs.size());
+  };
+  tools::CmaesOptions co;
+  co.budget = a.budget;
+  co.rng_seed = a.rng_seed;
+  int restarts = 0;
+  const auto res = tools::tune_cmaes(a.name, init, cost, co, [](int e, double c, double sigma) {
+    spdlog::info("eval {:4d}  best cost {:.4f}  sigma {:.3f}", e, c, sigma);
+  }, &restarts);
+  control::ControllerConfig best = res.best;
+  config::validate(best, "tuned " + a.name);
+  auto write = [&](const fs::path& file, control::ControllerConfig c, const std::string& extra) {
+    std::ofstream os(root / file);
+    os << "# " << a.name << extra << ": gains from the envelope search (CMA-ES with IPOP restarts, "
+       << "components/tools/antiswing/src/cmaes.cpp, tune.cpp).\n"
+       << fmt::format("# command: antiswing tune --controller {} --envelope {} --search cmaes --cases {} --from {} "
+                      "--budget {} --rng-seed {} --out {}\n",
+                      a.name, a.envelope, a.cases, a.from, a.budget, a.rng_seed, a.out)
+       << fmt::format("# tuning envelope '{}' (evaluation: false), cases with seeds {}..{} (disjoint from the "
+                      "evaluation envelope); controllers at the drawn rates; budget {} evaluations, {} generations, "
+                      "{} restarts; mean case cost initial {:.4f} -> best {:.4f}\n",
+                      env.name, cs.front().seed, cs.back().seed, res.evaluations, res.accepted, restarts,
+                      res.initial_cost, res.best_cost)
+       << "# case cost (envelope.hpp case_cost): ||rms pos||/0.05 m + ||rms att||/5 deg + ||rms swing||/5 deg + "
+          "min(settling, 8 s)/2 s + max tilt/30 deg + altitude loss/0.1 m; diverged 200..300\n";
+    config::write_yaml(os, c);
+  };
+  write(a.out, best, "");
+  if (a.name == "anti_swing") {
+    control::ControllerConfig ng = best;
+    ng.anti_swing.use_gamma = false;
+    write(fs::path(a.out).parent_path() / "anti_swing_no_gamma.yaml", ng,
+          " with use_gamma: false (anti_swing_no_gamma: the anti_swing gains with gamma held at 0)");
+    control::ControllerConfig lin = best;
+    lin.anti_swing.robust_adaptive = false;
+    write(fs::path(a.out).parent_path() / "anti_swing_linear.yaml", lin,
+          " with robust_adaptive: false (anti_swing_linear: Delta_tau = 0, no adaptation, same gains)");
+  }
+  std::cout << fmt::format("{}: cost {:.4f} -> {:.4f} in {} evaluations; wrote {}\n", a.name, res.initial_cost,
+                           res.best_cost, res.evaluations, a.out);
+  return runtime::kExitOk;
+}
 
 int tune_command(const fs::path& root, const TuneArgs& a) {
   const fs::path scenario_path = root / a.scenario;
@@ -155,6 +251,10 @@ int main(int argc, char** argv) {
   bool no_plots = false;
   eval->add_option("--scenario", scenario, "scenario YAML");
   eval->add_option("--controller", eopt.controllers, "controller setting (config/controller/<name>.yaml)")->required();
+  std::string envelope;
+  int env_cases = 0;
+  eval->add_option("--envelope", envelope, "envelope YAML: Monte Carlo over the envelope instead of one scenario");
+  eval->add_option("--cases", env_cases, "with --envelope: only the first N cases (0: all)")->check(CLI::Range(0, 1000000));
   eval->add_option("--config-dir", config_dir, "directory of the controller YAML files");
   eval->add_option("--seeds", eopt.seeds, "number of seeds")->check(CLI::Range(1, 10000));
   eval->add_option("--first-seed", eopt.first_seed, "first seed");
@@ -184,6 +284,11 @@ int main(int argc, char** argv) {
                    "also run every candidate at this controller rate, Hz (repeatable; cost = mean over all rates)")
       ->check(CLI::Range(1.0, 1000.0));
   tune->add_option("--out", targs.out, "output YAML (default config/controller/<name>.yaml)");
+  tune->add_option("--envelope", targs.envelope, "tuning envelope YAML (with --search cmaes)");
+  tune->add_option("--search", targs.search, "es ((1+1)-ES on --scenario) or cmaes (CMA-ES on --envelope)")
+      ->check(CLI::IsMember({"es", "cmaes"}));
+  tune->add_option("--cases", targs.cases, "with --envelope: the first N cases are the sample of every evaluation")
+      ->check(CLI::Range(1, 100000));
 
   auto* docs = app.add_subcommand("config-docs", "print the key tables of every config struct");
   return runtime::run_main("antiswing", app, argc, argv, [&] {
@@ -191,11 +296,16 @@ int main(int argc, char** argv) {
       eopt.root = root;
       eopt.scenario = scenario;
       eopt.config_dir = config_dir;
+      if (!envelope.empty()) return envelope_command(root, envelope, eopt, env_cases, out);
       return eval_command(eopt, out, format, !no_plots);
     }
     if (tune->parsed()) {
       if (targs.from.empty()) targs.from = "config/controller/tune_init/" + targs.name + ".yaml";
       if (targs.out.empty()) targs.out = "config/controller/" + targs.name + ".yaml";
+      if (targs.search == "cmaes") {
+        if (targs.envelope.empty()) throw config::ConfigError("tune --search cmaes needs --envelope FILE");
+        return tune_envelope_command(root, targs);
+      }
       return tune_command(root, targs);
     }
     if (docs->parsed()) return config_docs_command();

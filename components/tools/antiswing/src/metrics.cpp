@@ -14,6 +14,30 @@ double push_end(const sim::Scenario& scenario) {
   return end;
 }
 
+bool is_disturbance(const sim::TimelineEvent& e) {
+  return e.kind == "push" || e.kind == "body_push" || e.kind == "gust" || e.kind == "clasp" || e.kind == "unclasp";
+}
+
+namespace {
+double event_end(const sim::TimelineEvent& e) {
+  return (e.kind == "clasp" || e.kind == "unclasp") ? e.t : e.t + e.duration;
+}
+}  // namespace
+
+double last_disturbance_end(const sim::Scenario& scenario) {
+  double end = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& e : scenario.events)
+    if (is_disturbance(e) && !(event_end(e) <= end)) end = event_end(e);
+  return end;
+}
+
+double first_disturbance_start(const sim::Scenario& scenario) {
+  double start = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& e : scenario.events)
+    if (is_disturbance(e) && !(e.t >= start)) start = e.t;
+  return start;
+}
+
 std::string divergence_reason(const State8& x) {
   const double lim = 90.0 * math::kDegToRad;
   if (!x.q.allFinite() || !x.qd.allFinite()) return "non-finite state";
@@ -33,13 +57,13 @@ Errors errors(const State8& x, const Setpoint& sp) {
 
 MetricsAccumulator::MetricsAccumulator(const sim::Scenario& scenario, const Vector4d& omega_hover)
     : omega_hover_(omega_hover),
-      t_push_end_(push_end(scenario)),
+      t_push_end_(last_disturbance_end(scenario)),
       t_push_start_(std::numeric_limits<double>::quiet_NaN()),
       t_first_end_(std::numeric_limits<double>::quiet_NaN()) {
   for (const auto& e : scenario.events)
-    if (e.kind == "push" && !(e.t >= t_push_start_)) {
+    if (is_disturbance(e) && !(e.t >= t_push_start_)) {
       t_push_start_ = e.t;
-      t_first_end_ = e.t + e.duration;
+      t_first_end_ = event_end(e);
     }
 }
 

@@ -1,5 +1,7 @@
 #include "antiswing/tools/tune.hpp"
 
+#include "antiswing/tools/cmaes.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -61,6 +63,11 @@ std::vector<Knob> knobs_for(const ControllerConfig& init, double span) {
     k.push_back(group("kappa_hat0", k0, {0, 1, 2}));
     k.push_back(scalar("beta", [](ControllerConfig& c) { return &c.anti_swing.beta; }, true, 1.5, 1000.0));
     k.push_back(scalar("eps", [](ControllerConfig& c) { return &c.anti_swing.eps; }, true, 1e-3, 100.0));
+    if (init.anti_swing.sigma > 0.0)
+      k.push_back(scalar("sigma", [](ControllerConfig& c) { return &c.anti_swing.sigma; }, true, 0.01, 20.0));
+    if (init.anti_swing.mass_adapt_gain > 0.0)
+      k.push_back(scalar("mass_adapt_gain", [](ControllerConfig& c) { return &c.anti_swing.mass_adapt_gain; }, true,
+                         1e-3, 2.0));
   } else if (init.type == "adaptive_baseline") {
     auto kp = [](ControllerConfig& c) { return &c.adaptive_baseline.kp; };
     auto kd = [](ControllerConfig& c) { return &c.adaptive_baseline.kd; };
@@ -88,6 +95,22 @@ std::vector<Knob> knobs_for(const ControllerConfig& init, double span) {
     k.push_back(group("vel_i.z", vi, {2}));
     k.push_back(group("att_p.roll_pitch", ap, {0, 1}));
     k.push_back(group("rate_p.roll_pitch", rp, {0, 1}));
+  } else if (init.type == "lqr") {
+    using M = double control::LqrParams::*;
+    const std::vector<std::pair<std::string, M>> weights{
+        {"q_pos_xy", &control::LqrParams::q_pos_xy},     {"q_pos_z", &control::LqrParams::q_pos_z},
+        {"q_att_rp", &control::LqrParams::q_att_rp},     {"q_swing", &control::LqrParams::q_swing},
+        {"q_vel_xy", &control::LqrParams::q_vel_xy},     {"q_vel_z", &control::LqrParams::q_vel_z},
+        {"q_rate_rp", &control::LqrParams::q_rate_rp},   {"q_swing_rate", &control::LqrParams::q_swing_rate},
+        {"q_int_xy", &control::LqrParams::q_int_xy},     {"q_int_z", &control::LqrParams::q_int_z},
+        {"r_thrust", &control::LqrParams::r_thrust},     {"r_torque_rp", &control::LqrParams::r_torque_rp}};
+    for (const auto& [n, mp] : weights) {
+      Knob kn;
+      kn.name = n;
+      kn.get = [mp](const ControllerConfig& c) { return c.lqr.*mp; };
+      kn.set = [mp](ControllerConfig& c, double v) { c.lqr.*mp = v; };
+      k.push_back(kn);
+    }
   } else {
     throw std::invalid_argument("no tuning knobs for controller type '" + init.type + "'");
   }
@@ -169,6 +192,52 @@ TuneResult tune(const sim::VehicleParams& v, const sim::Scenario& s, const std::
       sigma = std::max(1e-3, sigma * std::pow(1.5, -0.25));  // 1/5th success rule
     }
     if (progress) progress(res.evaluations, res.best_cost, sigma);
+  }
+  return res;
+}
+
+TuneResult tune_cmaes(const std::string& name, const ControllerConfig& init,
+                      const std::function<double(const ControllerConfig&)>& cost, const CmaesOptions& copt,
+                      const std::function<void(int, double, double)>& progress, int* restarts) {
+  (void)name;
+  const std::vector<Knob> knobs = knobs_for(init);
+  const std::size_t n = knobs.size();
+  auto from_unit = [&](const std::vector<double>& u) {
+    ControllerConfig c = init;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Knob& k = knobs[i];
+      const double x = k.log ? k.lo * std::pow(k.hi / k.lo, u[i]) : k.lo + u[i] * (k.hi - k.lo);
+      k.set(c, x);
+    }
+    return c;
+  };
+  std::vector<double> x0(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Knob& k = knobs[i];
+    const double x = std::clamp(k.get(init), k.lo, k.hi);
+    x0[i] = k.log ? std::log(x / k.lo) / std::log(k.hi / k.lo) : (x - k.lo) / (k.hi - k.lo);
+  }
+  TuneResult res;
+  res.best = init;
+  res.initial_cost = cost(init);
+  auto f = [&](const std::vector<double>& u) {
+    try {
+      return cost(from_unit(u));
+    } catch (const std::invalid_argument&) {
+      return TuningCost::kRefusedCost;
+    }
+  };
+  CmaesOptions o = copt;
+  o.budget = std::max(0, copt.budget - 1);  // the initial point is one evaluation of the budget
+  const CmaesResult r = cmaes_minimize(f, x0, o, progress);
+  res.evaluations = r.evaluations + 1;
+  res.accepted = r.generations;
+  if (restarts) *restarts = r.restarts;
+  if (r.best_f < res.initial_cost) {
+    res.best = from_unit(r.best_x);
+    res.best_cost = r.best_f;
+  } else {
+    res.best_cost = res.initial_cost;
   }
   return res;
 }

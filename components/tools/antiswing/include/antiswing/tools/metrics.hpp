@@ -22,15 +22,16 @@ struct Metrics {
   std::array<double, 3> rms_pos{};        ///< m
   std::array<double, 3> rms_att_deg{};    ///< deg
   std::array<double, 2> rms_swing_deg{};  ///< deg
-  /// Time after the (last) push ends until ||alpha - alpha_ref|| stays below 2 deg, s, where
-  /// alpha_ref is the mean swing over the 1 s before the first push (the equilibrium the
+  /// Time after the last disturbance ends (push, body_push, gust, clasp or unclasp:
+  /// last_disturbance_end) until ||alpha - alpha_ref|| stays below 2 deg, s, where
+  /// alpha_ref is the mean swing over the 1 s before the first disturbance (the equilibrium the
   /// wind holds the payload at, ~1.7 deg in hover_push_wind); NaN if the swing does not
-  /// stay below for at least the last 1 s of the run (or there is no push).
+  /// stay below for at least the last 1 s of the run (or there is no disturbance).
   double settling_time = std::numeric_limits<double>::quiet_NaN();
   bool settled = false;
-  double peak_swing_deg = 0.0;  ///< max ||alpha|| from the push on, deg
-  /// RMS of ||alpha - alpha_ref|| from the end of the first push to the end, deg: how well
-  /// the swing is damped after the push (alpha_ref as for settling_time).
+  double peak_swing_deg = 0.0;  ///< max ||alpha|| from the first disturbance on, deg
+  /// RMS of ||alpha - alpha_ref|| from the end of the first disturbance to the end, deg: how
+  /// well the swing is damped after it (alpha_ref as for settling_time).
   double residual_swing_deg = 0.0;
   double effort = 0.0;          ///< RMS rotor-speed deviation from hover, rad/s
   double duration = 0.0;        ///< simulated s
@@ -40,6 +41,16 @@ struct Metrics {
 
 /// End of the last push event of the scenario, s (NaN if none).
 double push_end(const sim::Scenario& scenario);
+
+/// True for the timeline events that count as a disturbance for settling: push, body_push,
+/// gust, clasp, unclasp (not the steady wind).
+bool is_disturbance(const sim::TimelineEvent& e);
+/// End of the last disturbance (push, body_push and gust: t + duration; clasp and unclasp:
+/// t), s (NaN if none). The settling time is measured from here.
+double last_disturbance_end(const sim::Scenario& scenario);
+/// Start of the first disturbance, s (NaN if none): the swing reference is the mean over
+/// the 1 s before it.
+double first_disturbance_start(const sim::Scenario& scenario);
 
 /// Why the flight counts as diverged at state `x` (non-finite state, tilt or swing beyond
 /// 90 deg, ground contact z < 0), or an empty string if it has not.
@@ -68,8 +79,8 @@ class MetricsAccumulator {
  private:
   Metrics m_;
   Vector4d omega_hover_;          // rad/s
-  double t_push_end_;             // end of the last push, s
-  double t_push_start_;           // start of the first push, s
+  double t_push_end_;             // end of the last disturbance (last_disturbance_end), s
+  double t_push_start_;           // start of the first disturbance, s
   double t_first_end_;            // end of the first push, s
   std::array<double, 3> s_pos_{}, s_att_{};  // sums of squares, m^2, rad^2
   std::array<double, 2> s_sw_{};             // rad^2

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "antiswing/tools/closed_loop.hpp"
+#include "antiswing/tools/cmaes.hpp"
 #include "antiswing/tools/cost.hpp"
 
 namespace antiswing::tools {
@@ -51,6 +52,14 @@ struct TuneResult {
 /// Mean tuning cost of `cfg` over the seeds and the rates (run rate + also_rates_hz).
 double evaluate_cost(const sim::VehicleParams& v, const sim::Scenario& s, const std::string& name,
                      const control::ControllerConfig& cfg, const TuneOptions& opt);
+
+/// The same knobs (knobs_for) searched by CMA-ES with IPOP restarts (cmaes.hpp) on the
+/// normalised box, minimising `cost` (e.g. the mean envelope case cost over a fixed sample of
+/// the tuning envelope). copt.budget counts the initial point. TuneResult::accepted is the
+/// number of CMA-ES generations; `restarts` (if set) receives the number of restarts.
+TuneResult tune_cmaes(const std::string& name, const control::ControllerConfig& init,
+                      const std::function<double(const control::ControllerConfig&)>& cost, const CmaesOptions& copt,
+                      const std::function<void(int, double, double)>& progress = {}, int* restarts = nullptr);
 
 TuneResult tune(const sim::VehicleParams& v, const sim::Scenario& s, const std::string& name,
                 const control::ControllerConfig& init, const TuneOptions& opt,

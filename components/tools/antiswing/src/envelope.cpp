@@ -1,0 +1,449 @@
+#include "antiswing/tools/envelope.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <random>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "antiswing/math/rotation.hpp"
+#include "antiswing/simulator/sensors.hpp"
+#include "antiswing/tools/closed_loop.hpp"
+#include "antiswing/tools/metrics.hpp"
+
+namespace antiswing::tools {
+
+void visit_config(config::Visitor& v, EnvelopeRanges& c) {
+  using config::field;
+  auto r = [&](const char* key, std::array<double, 2>& a, const char* unit, double lo, double hi, const char* d) {
+    field(v, key, a, {.unit = unit, .min = lo, .max = hi, .description = d});
+  };
+  r("payload_mass", c.payload_mass, "kg", 0.0, 10.0, "payload mass range (classes with a payload)");
+  r("cable_length", c.cable_length, "m", 0.05, 10.0, "cable length range");
+  r("vehicle_mass_scale", c.vehicle_mass_scale, "-", 0.1, 10.0, "factor on the nominal vehicle mass");
+  r("inertia_scale", c.inertia_scale, "-", 0.1, 10.0, "factor on each nominal inertia");
+  r("rotor_time_constant", c.rotor_time_constant, "s", 0.001, 1.0, "rotor lag range");
+  r("imu_latency", c.imu_latency, "s", 0.0, 1.0, "IMU latency range");
+  r("swing_latency", c.swing_latency, "s", 0.0, 1.0, "swing-sensor latency range");
+  r("mocap_latency", c.mocap_latency, "s", 0.0, 1.0, "mocap latency range");
+  r("command_latency", c.command_latency, "s", 0.0, 1.0, "command-path latency range (before extra periods)");
+  r("extra_periods", c.extra_periods, "periods", 0.0, 100.0, "extra control periods of command delay (integer)");
+  r("mocap_dropout", c.mocap_dropout, "-", 0.0, 1.0, "per-frame dropout probability");
+  r("mocap_burst_probability", c.mocap_burst_probability, "-", 0.0, 1.0, "per-frame burst start probability");
+  field(v, "mocap_burst_frames", c.mocap_burst_frames,
+        {.unit = "frames", .min = 0, .max = 100000, .description = "longest burst of lost frames"});
+  r("wind_speed", c.wind_speed, "m/s", 0.0, 50.0, "steady horizontal wind, any direction");
+  r("turbulence", c.turbulence, "m/s", 0.0, 10.0, "turbulence std per axis");
+  r("push_impulse", c.push_impulse, "N s", 0.0, 10.0, "impulse of each push on the payload");
+  r("push_duration", c.push_duration, "s", 0.01, 5.0, "duration of each push");
+  r("gust_peak", c.gust_peak, "m/s", 0.0, 50.0, "gust peak air velocity");
+  r("gust_duration", c.gust_duration, "s", 0.05, 20.0, "gust duration");
+  field(v, "rates_hz", c.rates_hz,
+        {.unit = "Hz", .min = 10.0, .max = 5000.0, .description = "control rates, one drawn per case"});
+}
+
+void visit_config(config::Visitor& v, EnvelopeClasses& c) {
+  using config::field;
+  const config::Meta w{.unit = "-", .min = 0.0, .max = 1e6, .description = "relative frequency of the class"};
+  field(v, "hover_empty", c.hover_empty, w);
+  field(v, "clasp", c.clasp, w);
+  field(v, "unclasp", c.unclasp, w);
+  field(v, "pushes", c.pushes, w);
+  field(v, "gust", c.gust, w);
+  field(v, "hover_empty_duration", c.hover_empty_duration,
+        {.unit = "s", .min = 1.0, .max = 3600.0, .description = "duration of a hover without payload"});
+  field(v, "settle_window", c.settle_window,
+        {.unit = "s", .min = 2.0, .max = 600.0, .description = "time flown after the last disturbance"});
+}
+
+void visit_config(config::Visitor& v, EnvelopeConfig& c) {
+  using config::field;
+  field(v, "name", c.name, "envelope name (reports)");
+  field(v, "description", c.description, "what it covers");
+  field(v, "evaluation", c.evaluation, "true: evaluation envelope; false: tuning only");
+  field(v, "vehicle", c.vehicle, "nominal vehicle file, relative to the repository root");
+  field(v, "first_seed", c.first_seed, {.description = "case k uses seed first_seed + k"});
+  field(v, "cases", c.cases, {.unit = "-", .min = 1, .max = 1000000, .description = "number of cases"});
+  field(v, "sim_rate_hz", c.sim_rate_hz, {.unit = "Hz", .min = 100.0, .max = 100000.0, .description = "plant rate"});
+  field(v, "ranges", c.ranges, "parameter and disturbance ranges");
+  field(v, "classes", c.classes, "disturbance sequences");
+}
+
+namespace {
+
+struct Draw {
+  std::mt19937_64 rng;
+  double u(const std::array<double, 2>& r) { return std::uniform_real_distribution<double>(r[0], r[1])(rng); }
+  double u(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
+  Vector3d horizontal(double magnitude) {
+    const double a = u(0.0, 2.0 * M_PI);
+    return {magnitude * std::cos(a), magnitude * std::sin(a), 0.0};
+  }
+};
+
+sim::TimelineEvent push_event(Draw& d, const EnvelopeRanges& r, double t) {
+  sim::TimelineEvent e;
+  e.kind = "push";
+  e.t = t;
+  e.duration = d.u(r.push_duration);
+  const Vector3d f = d.horizontal(d.u(r.push_impulse) / e.duration);
+  e.force = {f.x(), f.y(), f.z()};
+  return e;
+}
+
+sim::TimelineEvent gust_event(Draw& d, const EnvelopeRanges& r, double t) {
+  sim::TimelineEvent e;
+  e.kind = "gust";
+  e.t = t;
+  e.duration = d.u(r.gust_duration);
+  const Vector3d w = d.horizontal(d.u(r.gust_peak));
+  e.wind = {w.x(), w.y(), w.z()};
+  return e;
+}
+
+double end_of(const sim::TimelineEvent& e) { return (e.kind == "clasp" || e.kind == "unclasp") ? e.t : e.t + e.duration; }
+
+}  // namespace
+
+EnvelopeCase draw_case(const EnvelopeConfig& env, const sim::VehicleParams& nominal, int index) {
+  const EnvelopeRanges& r = env.ranges;
+  EnvelopeCase c;
+  c.index = index;
+  c.seed = env.first_seed + static_cast<std::uint64_t>(index);
+  Draw d{std::mt19937_64(sim::derive_seed(c.seed, 99))};
+
+  // Class.
+  const EnvelopeClasses& k = env.classes;
+  const std::vector<std::pair<std::string, double>> kinds{
+      {"hover_empty", k.hover_empty}, {"clasp", k.clasp}, {"unclasp", k.unclasp}, {"pushes", k.pushes}, {"gust", k.gust}};
+  double total = 0.0;
+  for (const auto& [n, w] : kinds) total += w;
+  double pick = d.u(0.0, total);
+  c.kind = kinds.back().first;
+  for (const auto& [n, w] : kinds) {
+    if (pick < w) {
+      c.kind = n;
+      break;
+    }
+    pick -= w;
+  }
+
+  // Plant.
+  sim::VehicleParams p = nominal;
+  p.mass_vehicle = nominal.mass_vehicle * d.u(r.vehicle_mass_scale);
+  for (auto& j : p.inertia) j *= d.u(r.inertia_scale);
+  p.rotor_time_constant = d.u(r.rotor_time_constant);
+  p.mass_payload = d.u(r.payload_mass);
+  p.cable_length = d.u(r.cable_length);
+  p.mass_payload = std::max(p.mass_payload, 1e-3);
+  c.vehicle = p;
+
+  // Rate and delays.
+  c.rate_hz = r.rates_hz.empty() ? 250.0
+                                 : r.rates_hz[static_cast<std::size_t>(d.u(0.0, 1.0) * r.rates_hz.size()) %
+                                              r.rates_hz.size()];
+  sim::Scenario& s = c.scenario;
+  s.name = fmt::format("{}#{}", env.name, index);
+  s.evaluation = env.evaluation;
+  s.vehicle = env.vehicle;
+  s.sim_rate_hz = env.sim_rate_hz;
+  s.seed = c.seed;
+  s.sensors.imu.latency = d.u(r.imu_latency);
+  s.sensors.swing.latency = d.u(r.swing_latency);
+  s.sensors.mocap.latency = d.u(r.mocap_latency);
+  s.sensors.mocap.dropout_probability = d.u(r.mocap_dropout);
+  s.sensors.mocap.burst_probability = d.u(r.mocap_burst_probability);
+  s.sensors.mocap.burst_frames = r.mocap_burst_frames;
+  const double extra = std::floor(d.u(r.extra_periods[0], r.extra_periods[1] + 1.0 - 1e-9));
+  s.command_latency = d.u(r.command_latency) + extra / c.rate_hz;
+
+  // Wind from t = 0.
+  sim::TimelineEvent wind;
+  wind.kind = "wind";
+  const Vector3d w = d.horizontal(d.u(r.wind_speed));
+  wind.wind = {w.x(), w.y(), w.z()};
+  wind.turbulence_std = d.u(r.turbulence);
+  s.events.push_back(wind);
+
+  // Sequence.
+  double t_end = 0.0;
+  if (c.kind == "hover_empty") {
+    s.payload_attached = false;
+    s.events.push_back(gust_event(d, r, d.u(5.0, 0.5 * k.hover_empty_duration)));
+    c.payload_at_end = false;
+  } else if (c.kind == "clasp") {
+    s.payload_attached = false;
+    sim::TimelineEvent e;
+    e.kind = "clasp";
+    e.t = d.u(2.0, 4.0);
+    s.events.push_back(e);
+    if (d.u(0.0, 1.0) < 0.5) s.events.push_back(push_event(d, r, e.t + d.u(2.0, 4.0)));
+  } else if (c.kind == "unclasp") {
+    s.payload_attached = true;
+    const sim::TimelineEvent push = push_event(d, r, d.u(1.5, 3.0));
+    s.events.push_back(push);
+    sim::TimelineEvent e;
+    e.kind = "unclasp";
+    e.t = push.t + push.duration + d.u(0.0, 2.2);  // any phase: the swing period is 1.1-2.2 s
+    s.events.push_back(e);
+    c.payload_at_end = false;
+  } else if (c.kind == "pushes") {
+    s.payload_attached = true;
+    const int n = 1 + static_cast<int>(d.u(0.0, 3.0));
+    double t = d.u(1.5, 3.0);
+    for (int i = 0; i < n; ++i) {
+      const sim::TimelineEvent e = push_event(d, r, t);
+      s.events.push_back(e);
+      t = e.t + e.duration + d.u(0.3, 4.0);
+    }
+  } else {  // gust
+    s.payload_attached = true;
+    const sim::TimelineEvent g = gust_event(d, r, d.u(2.0, 5.0));
+    s.events.push_back(g);
+    if (d.u(0.0, 1.0) < 0.5) s.events.push_back(push_event(d, r, g.t + d.u(0.0, g.duration + 2.0)));
+  }
+  for (const auto& e : s.events)
+    if (is_disturbance(e)) t_end = std::max(t_end, end_of(e));
+  c.t_last_end = t_end;
+  s.duration = c.kind == "hover_empty" ? k.hover_empty_duration : t_end + k.settle_window;
+
+  c.summary = fmt::format(
+      "{} rate {:.0f} Hz, payload {}, L {:.2f} m, M_q {:.2f} kg, T_m {:.0f} ms, lat imu/swing/mocap/cmd "
+      "{:.0f}/{:.0f}/{:.0f}/{:.1f} ms, wind {:.1f} m/s",
+      c.kind, c.rate_hz, s.payload_attached || c.kind == "clasp" ? fmt::format("{:.2f} kg", p.mass_payload) : "none",
+      p.cable_length, p.mass_vehicle, 1e3 * p.rotor_time_constant, 1e3 * s.sensors.imu.latency,
+      1e3 * s.sensors.swing.latency, 1e3 * s.sensors.mocap.latency, 1e3 * s.command_latency, w.norm());
+  return c;
+}
+
+CaseMetrics run_case(const EnvelopeCase& c, const std::string& name, const control::ControllerConfig& cfg) {
+  CaseMetrics m;
+  ClosedLoop loop(c.vehicle, c.scenario, name, cfg, c.seed, c.rate_hz);
+  const Setpoint sp = loop.setpoint();
+  double t_last_start = 0.0;
+  for (const auto& e : c.scenario.events)
+    if (is_disturbance(e)) t_last_start = std::max(t_last_start, e.t);
+  const double T = c.scenario.duration;
+  // Swing history after the last disturbance, for settling against the final mean.
+  std::vector<std::pair<double, Vector2d>> swing;
+  std::array<double, 3> s_pos{}, s_att{};
+  std::array<double, 2> s_sw{};
+  double s_eff = 0.0;
+  std::uint64_t n = 0;
+  while (!loop.done()) {
+    loop.step();
+    const double t = loop.time();
+    const State8& x = loop.truth();
+    std::string why = divergence_reason(x);
+    const Errors e = errors(x, sp);
+    if (why.empty() && e.e_p.norm() > 5.0) why = "position lost (> 5 m)";
+    if (!why.empty()) {
+      m.diverged = true;
+      m.t_diverged = t;
+      m.reason = why;
+      break;
+    }
+    for (int i = 0; i < 3; ++i) {
+      s_pos[static_cast<std::size_t>(i)] += e.e_p(i) * e.e_p(i);
+      s_att[static_cast<std::size_t>(i)] += e.att(i) * e.att(i);
+    }
+    for (int i = 0; i < 2; ++i) s_sw[static_cast<std::size_t>(i)] += e.swing(i) * e.swing(i);
+    s_eff += (loop.rotor_speeds() - loop.hover_rotor_speeds()).squaredNorm() / 4.0;
+    ++n;
+    const double tilt = std::acos(std::clamp(std::cos(x.q(idx::kPhi)) * std::cos(x.q(idx::kTheta)), -1.0, 1.0));
+    m.max_tilt_deg = std::max(m.max_tilt_deg, tilt * math::kRadToDeg);
+    m.altitude_loss = std::max(m.altitude_loss, -e.e_p.z());
+    m.max_pos_err = std::max(m.max_pos_err, e.e_p.norm());
+    if (t >= t_last_start) m.peak_swing_deg = std::max(m.peak_swing_deg, e.swing.norm() * math::kRadToDeg);
+    if (t >= c.t_last_end) swing.emplace_back(t, e.swing);
+    const auto st = loop.controller_status();
+    for (double k : st.kappa_hat) m.max_kappa = std::max(m.max_kappa, k);
+  }
+  const double N = std::max<double>(1.0, static_cast<double>(n));
+  for (std::size_t i = 0; i < 3; ++i) {
+    m.rms_pos[i] = std::sqrt(s_pos[i] / N);
+    m.rms_att_deg[i] = std::sqrt(s_att[i] / N) * math::kRadToDeg;
+  }
+  for (std::size_t i = 0; i < 2; ++i) m.rms_swing_deg[i] = std::sqrt(s_sw[i] / N) * math::kRadToDeg;
+  m.effort = std::sqrt(s_eff / N);
+  m.has_swing = c.payload_at_end;
+  if (!m.diverged && m.has_swing && !swing.empty()) {
+    Vector2d ref = Vector2d::Zero();
+    int nr = 0;
+    for (const auto& [t, a] : swing)
+      if (t >= T - 1.0) {
+        ref += a;
+        ++nr;
+      }
+    if (nr > 0) ref /= nr;
+    double last_above = c.t_last_end;
+    for (const auto& [t, a] : swing)
+      if ((a - ref).norm() * math::kRadToDeg > kSettleDeg) last_above = t;
+    if (last_above < T - 1.0) m.settling = last_above - c.t_last_end;
+  }
+  return m;
+}
+
+double case_cost(const CaseMetrics& m, const EnvelopeCase& c) {
+  const double T = c.scenario.duration;
+  if (m.diverged) return 200.0 + 100.0 * (1.0 - std::min(1.0, m.t_diverged / T));
+  auto norm = [](const auto& a) {
+    double s = 0.0;
+    for (double v : a) s += v * v;
+    return std::sqrt(s);
+  };
+  double settle = 0.0;
+  if (m.has_swing) settle = std::isfinite(m.settling) ? std::min(m.settling, 8.0) : 8.0;
+  const double cost = norm(m.rms_pos) / 0.05 + norm(m.rms_att_deg) / 5.0 + norm(m.rms_swing_deg) / 5.0 + settle / 2.0 +
+                      m.max_tilt_deg / 30.0 + m.altitude_loss / 0.1;
+  return std::isfinite(cost) ? cost : 1e3;
+}
+
+namespace {
+
+/// q-quantile (0..1) of v (nearest rank), with the index of that element in `idx`.
+std::pair<double, int> quantile(std::vector<std::pair<double, int>> v, double q) {
+  if (v.empty()) return {std::nan(""), -1};
+  std::sort(v.begin(), v.end());
+  const auto k = static_cast<std::size_t>(std::clamp(std::ceil(q * v.size()) - 1.0, 0.0, v.size() - 1.0));
+  return v[k];
+}
+
+}  // namespace
+
+std::string envelope_report(const EnvelopeConfig& env, const std::vector<EnvelopeCase>& cases,
+                            const std::vector<std::pair<std::string, std::vector<CaseMetrics>>>& results) {
+  std::ostringstream o;
+  std::map<std::string, int> per_kind;
+  for (const auto& c : cases) ++per_kind[c.kind];
+  o << fmt::format("Envelope '{}' ({}), {} cases, seeds {}..{}:", env.name, env.evaluation ? "evaluation" : "TUNING",
+                   cases.size(), env.first_seed, env.first_seed + cases.size() - 1);
+  for (const auto& [k, n] : per_kind) o << fmt::format(" {} {}", k, n);
+  o << "\n\n";
+  o << "| controller | diverged | tilt max (deg) [seed] | tilt p95 / p99 | altitude loss max (m) [seed] | alt p95 | "
+       "swing peak max (deg) [seed] | swing p95 | settled <2 deg in 3 s | settling p95 (s) | worst settling (s) [seed] | "
+       "effort (rad/s) | max kappa_hat |\n";
+  o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [name, ms] : results) {
+    std::vector<std::pair<double, int>> tilt, alt, peak, settle;
+    std::vector<int> div;
+    int with_swing = 0, within = 0;
+    double eff = 0.0, kmax = 0.0;
+    int nf = 0;
+    for (std::size_t i = 0; i < ms.size(); ++i) {
+      const auto& m = ms[i];
+      const int seed = static_cast<int>(cases[i].seed);
+      if (m.diverged) {
+        div.push_back(seed);
+        continue;
+      }
+      tilt.emplace_back(m.max_tilt_deg, seed);
+      alt.emplace_back(m.altitude_loss, seed);
+      eff += m.effort;
+      ++nf;
+      kmax = std::max(kmax, m.max_kappa);
+      if (m.has_swing) {
+        peak.emplace_back(m.peak_swing_deg, seed);
+        ++with_swing;
+        const double s = std::isfinite(m.settling) ? m.settling : 1e9;
+        settle.emplace_back(s, seed);
+        if (s <= 3.0) ++within;
+      }
+    }
+    std::string dtext = fmt::format("{}/{}", div.size(), ms.size());
+    if (!div.empty()) {
+      dtext += " [";
+      for (std::size_t i = 0; i < std::min<std::size_t>(div.size(), 6); ++i) dtext += (i ? " " : "") + std::to_string(div[i]);
+      dtext += div.size() > 6 ? " ...]" : "]";
+    }
+    auto f = [](const std::pair<double, int>& q, const char* fmtx) {
+      return q.second < 0 ? std::string("-") : fmt::format(fmt::runtime(fmtx), q.first, q.second);
+    };
+    auto sf = [](double s) { return s > 1e8 ? std::string("not settled") : fmt::format("{:.2f}", s); };
+    const auto sw = quantile(settle, 1.0), s95 = quantile(settle, 0.95);
+    o << fmt::format("| {} | {} | {} | {:.1f} / {:.1f} | {} | {:.3f} | {} | {:.1f} | {}/{} ({:.1f} %) | {} | {} | {:.1f} | {:.3g} |\n",
+                     name, dtext, f(quantile(tilt, 1.0), "{:.1f} [{}]"), quantile(tilt, 0.95).first,
+                     quantile(tilt, 0.99).first, f(quantile(alt, 1.0), "{:.3f} [{}]"), quantile(alt, 0.95).first,
+                     f(quantile(peak, 1.0), "{:.1f} [{}]"), quantile(peak, 0.95).first, within, with_swing,
+                     with_swing ? 100.0 * within / with_swing : 0.0, s95.second < 0 ? "-" : sf(s95.first),
+                     sw.second < 0 ? std::string("-") : sf(sw.first) + fmt::format(" [{}]", sw.second),
+                     nf ? eff / nf : 0.0, kmax);
+  }
+  // Table 3.1 layout: mean RMS over the cases that did not diverge.
+  o << "\nRMS over the run, mean over the cases that did not diverge (thesis Table 3.1 layout):\n\n";
+  o << "| controller | x (m) | y (m) | z (m) | phi (deg) | theta (deg) | psi (deg) | alpha_x (deg) | alpha_y (deg) |\n";
+  o << "|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [name, ms] : results) {
+    std::array<double, 8> s{};
+    int nf = 0, ns = 0;
+    for (const auto& m : ms) {
+      if (m.diverged) continue;
+      ++nf;
+      for (int i = 0; i < 3; ++i) s[static_cast<std::size_t>(i)] += m.rms_pos[static_cast<std::size_t>(i)];
+      for (int i = 0; i < 3; ++i) s[static_cast<std::size_t>(3 + i)] += m.rms_att_deg[static_cast<std::size_t>(i)];
+      if (m.has_swing) {
+        ++ns;
+        for (int i = 0; i < 2; ++i) s[static_cast<std::size_t>(6 + i)] += m.rms_swing_deg[static_cast<std::size_t>(i)];
+      }
+    }
+    const double a = std::max(1, nf), b = std::max(1, ns);
+    o << fmt::format("| {} | {:.3f} | {:.3f} | {:.3f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} |\n", name, s[0] / a,
+                     s[1] / a, s[2] / a, s[3] / a, s[4] / a, s[5] / a, s[6] / b, s[7] / b);
+  }
+  // Per class.
+  o << "\nPer class: diverged / cases, settled within 3 s / cases with a payload at the end, mean cost:\n\n";
+  o << "| controller |";
+  for (const auto& [k, n] : per_kind) o << " " << k << " |";
+  o << "\n|---|";
+  for (std::size_t i = 0; i < per_kind.size(); ++i) o << "---|";
+  o << "\n";
+  for (const auto& [name, ms] : results) {
+    o << "| " << name << " |";
+    for (const auto& [k, n] : per_kind) {
+      int d = 0, w = 0, sw = 0;
+      double cost = 0.0;
+      for (std::size_t i = 0; i < ms.size(); ++i) {
+        if (cases[i].kind != k) continue;
+        cost += case_cost(ms[i], cases[i]);
+        if (ms[i].diverged) {
+          ++d;
+        } else if (ms[i].has_swing) {
+          ++sw;
+          if (std::isfinite(ms[i].settling) && ms[i].settling <= 3.0) ++w;
+        }
+      }
+      o << fmt::format(" {}/{}, {}/{}, {:.2f} |", d, n, w, sw, cost / std::max(1, n));
+    }
+    o << "\n";
+  }
+  return o.str();
+}
+
+std::string envelope_csv(const std::vector<EnvelopeCase>& cases,
+                         const std::vector<std::pair<std::string, std::vector<CaseMetrics>>>& results) {
+  std::ostringstream o;
+  o << "controller,seed,kind,rate_hz,payload_kg,payload_at_start,cable_m,vehicle_kg,rotor_tau_s,imu_lat_s,swing_lat_s,"
+       "mocap_lat_s,cmd_lat_s,diverged,t_diverged,reason,max_tilt_deg,altitude_loss_m,peak_swing_deg,settling_s,"
+       "rms_x,rms_y,rms_z,rms_phi,rms_theta,rms_psi,rms_ax,rms_ay,effort,max_kappa,cost\n";
+  for (const auto& [name, ms] : results)
+    for (std::size_t i = 0; i < ms.size(); ++i) {
+      const auto& c = cases[i];
+      const auto& m = ms[i];
+      o << fmt::format("{},{},{},{},{:.3f},{},{:.3f},{:.3f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{},{},{:.2f},{:.4f},{:.2f},{},"
+                       "{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.2f},{:.4g},{:.3f}\n",
+                       name, c.seed, c.kind, c.rate_hz, c.vehicle.mass_payload, c.scenario.payload_attached,
+                       c.vehicle.cable_length, c.vehicle.mass_vehicle, c.vehicle.rotor_time_constant,
+                       c.scenario.sensors.imu.latency, c.scenario.sensors.swing.latency,
+                       c.scenario.sensors.mocap.latency, c.scenario.command_latency, m.diverged,
+                       std::isfinite(m.t_diverged) ? fmt::format("{:.3f}", m.t_diverged) : "", m.reason,
+                       m.max_tilt_deg, m.altitude_loss, m.peak_swing_deg,
+                       std::isfinite(m.settling) ? fmt::format("{:.3f}", m.settling) : "", m.rms_pos[0], m.rms_pos[1],
+                       m.rms_pos[2], m.rms_att_deg[0], m.rms_att_deg[1], m.rms_att_deg[2], m.rms_swing_deg[0],
+                       m.rms_swing_deg[1], m.effort, m.max_kappa, case_cost(m, c));
+    }
+  return o.str();
+}
+
+}  // namespace antiswing::tools

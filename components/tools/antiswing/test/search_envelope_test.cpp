@@ -1,0 +1,167 @@
+// Unit tests of the CMA-ES (standard test functions) and of the envelope draws and runner.
+#include <cmath>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "antiswing/config/yaml_loader.hpp"
+#include "antiswing/tools/cmaes.hpp"
+#include "antiswing/tools/envelope.hpp"
+#include "antiswing/tools/metrics.hpp"
+
+namespace antiswing::tools {
+namespace {
+
+std::filesystem::path repo_file(const std::string& relative) {
+  return std::filesystem::path(ANTISWING_SOURCE_DIR) / relative;
+}
+
+TEST(Cmaes, SphereShiftedInsideTheBox) {
+  // f = sum (x_i - 0.3)^2, minimum 0 at 0.3 (n = 6).
+  auto f = [](const std::vector<double>& x) {
+    double s = 0.0;
+    for (double v : x) s += (v - 0.3) * (v - 0.3);
+    return s;
+  };
+  CmaesOptions o;
+  o.budget = 1500;
+  const auto r = cmaes_minimize(f, std::vector<double>(6, 0.9), o);
+  EXPECT_LT(r.best_f, 1e-8);
+  for (double v : r.best_x) EXPECT_NEAR(v, 0.3, 1e-3);
+  EXPECT_LE(r.evaluations, 1500);
+}
+
+TEST(Cmaes, RosenbrockScaledIntoTheBox) {
+  // Rosenbrock in y = 4 x - 2 (x in [0, 1]^4, y in [-2, 2]^4): minimum 0 at y = 1, x = 0.75.
+  auto f = [](const std::vector<double>& x) {
+    double s = 0.0;
+    for (std::size_t i = 0; i + 1 < x.size(); ++i) {
+      const double a = 4 * x[i] - 2, b = 4 * x[i + 1] - 2;
+      s += 100 * (b - a * a) * (b - a * a) + (1 - a) * (1 - a);
+    }
+    return s;
+  };
+  CmaesOptions o;
+  o.budget = 6000;
+  o.sigma0 = 0.2;
+  const auto r = cmaes_minimize(f, std::vector<double>(4, 0.3), o);
+  EXPECT_LT(r.best_f, 1e-6);
+  for (double v : r.best_x) EXPECT_NEAR(v, 0.75, 1e-3);
+}
+
+TEST(Cmaes, RastriginRestartsFindTheGlobalMinimum) {
+  // Rastrigin on y = 10.24 x - 5.12, n = 3, optimum y = 0 (x = 0.5), many local minima:
+  // the IPOP restarts (population doubled) reach the global one from a poor start.
+  auto f = [](const std::vector<double>& x) {
+    double s = 10.0 * static_cast<double>(x.size());
+    for (double v : x) {
+      const double y = 10.24 * v - 5.12;
+      s += y * y - 10.0 * std::cos(2 * M_PI * y);
+    }
+    return s;
+  };
+  CmaesOptions o;
+  o.budget = 20000;
+  o.sigma0 = 0.3;
+  const auto r = cmaes_minimize(f, std::vector<double>(3, 0.1), o);
+  EXPECT_LT(r.best_f, 1e-6);
+  EXPECT_GE(r.restarts, 1);
+}
+
+TEST(Cmaes, OptimumOnTheBoundaryAndDeterministicForASeed) {
+  auto f = [](const std::vector<double>& x) { return x[0] + (x[1] - 0.5) * (x[1] - 0.5); };  // x0 -> 0 (edge)
+  CmaesOptions o;
+  o.budget = 600;
+  const auto a = cmaes_minimize(f, {0.8, 0.2}, o), b = cmaes_minimize(f, {0.8, 0.2}, o);
+  EXPECT_LT(a.best_x[0], 1e-3);
+  EXPECT_GE(a.best_x[0], 0.0);
+  EXPECT_EQ(a.best_x, b.best_x);
+  EXPECT_EQ(a.best_f, b.best_f);
+}
+
+TEST(Envelope, DrawsStayInTheRangesAndTuningAndEvalShareNoSeed) {
+  const auto ev = config::load_file<EnvelopeConfig>(repo_file("config/envelope/eval.yaml"));
+  const auto tu = config::load_file<EnvelopeConfig>(repo_file("config/envelope/tune.yaml"));
+  EXPECT_TRUE(ev.evaluation);
+  EXPECT_FALSE(tu.evaluation);
+  EXPECT_TRUE(ev.first_seed + static_cast<std::uint64_t>(ev.cases) <= tu.first_seed ||
+              tu.first_seed + static_cast<std::uint64_t>(tu.cases) <= ev.first_seed);
+  const sim::VehicleParams nominal;
+  std::set<std::string> kinds;
+  std::set<double> rates;
+  for (int k = 0; k < 200; ++k) {
+    const EnvelopeCase c = draw_case(ev, nominal, k);
+    kinds.insert(c.kind);
+    rates.insert(c.rate_hz);
+    EXPECT_GE(c.vehicle.cable_length, 0.3);
+    EXPECT_LE(c.vehicle.cable_length, 1.2);
+    EXPECT_LE(c.vehicle.mass_payload, 0.5);
+    EXPECT_GE(c.vehicle.mass_vehicle, 1.5 * 0.8 - 1e-12);
+    EXPECT_LE(c.vehicle.mass_vehicle, 1.5 * 1.2 + 1e-12);
+    EXPECT_LE(c.scenario.sensors.imu.latency, 0.015);
+    EXPECT_LE(c.scenario.sensors.mocap.latency, 0.03);
+    EXPECT_GE(c.scenario.command_latency, 1.0 / c.rate_hz - 1e-12);  // at least one extra control period
+    EXPECT_LE(c.scenario.command_latency, 0.01 + 2.0 / c.rate_hz + 1e-12);
+    EXPECT_NEAR(c.t_last_end, last_disturbance_end(c.scenario), 1e-12);
+    if (c.kind == "hover_empty") {
+      EXPECT_FALSE(c.scenario.payload_attached);
+      EXPECT_DOUBLE_EQ(c.scenario.duration, 60.0);
+    }
+    for (const auto& e : c.scenario.events)
+      if (e.kind == "push") {
+        const double impulse = std::hypot(e.force[0], e.force[1]) * e.duration;
+        EXPECT_LE(impulse, 0.5 + 1e-9);
+      }
+  }
+  EXPECT_EQ(kinds.size(), 5u);
+  EXPECT_EQ(rates.size(), 5u);
+  // Same index, same draw.
+  EXPECT_EQ(draw_case(ev, nominal, 17).summary, draw_case(ev, nominal, 17).summary);
+  EXPECT_NE(draw_case(ev, nominal, 17).summary, draw_case(tu, nominal, 17).summary);
+}
+
+TEST(Envelope, SettlingIsMeasuredFromAGustAndAClaspToo) {
+  // The settling metric covers any last disturbance, not only pushes.
+  sim::Scenario s;
+  sim::TimelineEvent g;
+  g.kind = "gust";
+  g.t = 2.0;
+  g.duration = 1.5;
+  s.events.push_back(g);
+  EXPECT_DOUBLE_EQ(last_disturbance_end(s), 3.5);
+  sim::TimelineEvent c;
+  c.kind = "clasp";
+  c.t = 5.0;
+  s.events.push_back(c);
+  EXPECT_DOUBLE_EQ(last_disturbance_end(s), 5.0);
+  EXPECT_DOUBLE_EQ(first_disturbance_start(s), 2.0);
+  sim::TimelineEvent w;
+  w.kind = "wind";
+  w.t = 0.0;
+  s.events.push_back(w);
+  EXPECT_DOUBLE_EQ(first_disturbance_start(s), 2.0);  // the steady wind is not a disturbance
+}
+
+TEST(Envelope, OneCaseFliesAndDivergenceIsPenalised) {
+  auto env = config::load_file<EnvelopeConfig>(repo_file("config/envelope/eval.yaml"));
+  env.classes = EnvelopeClasses{};
+  env.classes.hover_empty = 0.0;
+  env.classes.clasp = env.classes.unclasp = env.classes.gust = 0.0;  // pushes only
+  env.classes.settle_window = 4.0;
+  const sim::VehicleParams nominal;
+  const EnvelopeCase c = draw_case(env, nominal, 3);
+  ASSERT_EQ(c.kind, "pushes");
+  const auto cfg = config::load_file<control::ControllerConfig>(repo_file("config/controller/lqr.yaml"));
+  const CaseMetrics m = run_case(c, "lqr", cfg);
+  EXPECT_FALSE(m.diverged) << m.reason << " " << c.summary;
+  EXPECT_GT(m.peak_swing_deg, 0.0);
+  const double cost = case_cost(m, c);
+  EXPECT_LT(cost, 200.0);
+  CaseMetrics bad = m;
+  bad.diverged = true;
+  bad.t_diverged = 0.0;
+  EXPECT_DOUBLE_EQ(case_cost(bad, c), 300.0);
+}
+
+}  // namespace
+}  // namespace antiswing::tools
