@@ -1,7 +1,7 @@
-# adaptive_baseline: gains from the automated search (components/tools/antiswing/src/tune.cpp).
-# command: antiswing tune --controller adaptive_baseline --scenario config/scenarios/tune_push.yaml --from config/controller/tune_init/adaptive_baseline.yaml --budget 800 --seeds 3 --rng-seed 1 --also-rate 200 --out config/controller/adaptive_baseline.yaml
-# tuning seeds 10001..10003 (never evaluation seeds) at controller rate 250 Hz and 200 Hz; budget 800 evaluations; cost (mean over seeds and rates) initial 9.6079 -> best 5.0389; 88 accepted steps
-# cost = ||RMS pos||/0.05 m + ||RMS att||/5 deg + ||RMS swing||/5 deg + residual swing/2 deg (+100..200 if diverged)
+# adaptive_baseline: gains from the envelope search (CMA-ES with IPOP restarts, components/tools/antiswing/src/cmaes.cpp, tune.cpp).
+# command: antiswing tune --controller adaptive_baseline --envelope config/envelope/tune.yaml --search cmaes --cases 6 --from config/controller/tune_init/adaptive_baseline.yaml --budget 64 --rng-seed 1 --out config/controller/adaptive_baseline.yaml
+# tuning envelope 'tune' (evaluation: false), cases with seeds 500000..500005 (disjoint from the evaluation envelope); controllers at the drawn rates; budget 64 evaluations, 7 generations, 0 restarts; mean case cost initial 93.1722 -> best 11.2284
+# case cost (envelope.hpp case_cost): ||rms pos||/0.05 m + ||rms att||/5 deg + ||rms swing||/5 deg + min(settling, 8 s)/2 s + max tilt/30 deg + altitude loss/0.1 m; diverged 200..300
 type: adaptive_baseline
 rate_hz: 250
 anti_swing:
@@ -25,6 +25,13 @@ anti_swing:
   gravity_ff_mass: 0
   kappa_max: 1000
   freeze_on_saturation: true
+  sigma: 0
+  r_dead_zone: 0
+  mass_adapt_gain: 0
+  mass_leak: 0
+  mass_min: 0
+  mass_max: 5
+  robust_adaptive: true
   cascade:
     max_tilt_deg: 35
     thrust_projection: body_z
@@ -35,12 +42,12 @@ anti_swing:
     gamma_0: 2
     gamma_2: 2
 adaptive_baseline:
-  kp: [7.726884475, 7.726884475, 10.25914382]
-  kd: [3.879033615, 3.879033615, 3.89617731]
-  lambda_s: -0.8014212065
+  kp: [1.867527991, 1.867527991, 3.209629186]
+  kd: [6.902791666, 6.902791666, 14.51608316]
+  lambda_s: -0.8530779179
   cable_length: 0.6
   theta_hat0: 15
-  k_theta: 41.53750058
+  k_theta: 7.66255088
   c_theta: 1
   theta_min: 0
   theta_max: 37
@@ -49,8 +56,8 @@ adaptive_baseline:
     thrust_projection: body_z
     u1_max: 37
   attitude:
-    kp: [1330.084308, 1330.084308, 60]
-    kd: [64.67997523, 64.67997523, 15]
+    kp: [67.57424553, 67.57424553, 60]
+    kd: [28.05289221, 28.05289221, 15]
     inertia: [0.0125, 0.0125, 0.0244]
 pid:
   pos_p: [1, 1, 1.5]
@@ -73,3 +80,29 @@ pid:
     max_tilt_deg: 35
     thrust_projection: body_z
     u1_max: 40
+lqr:
+  mass_vehicle: 1.5
+  mass_payload: 0.2
+  cable_length: 0.6
+  inertia: [0.0125, 0.0125, 0.0244]
+  rotor_time_constant: 0.03
+  rate_hz: 250
+  q_pos_xy: 10
+  q_pos_z: 20
+  q_att_rp: 1
+  q_yaw: 1
+  q_swing: 2
+  q_vel_xy: 1
+  q_vel_z: 2
+  q_rate_rp: 0.05
+  q_rate_yaw: 0.05
+  q_swing_rate: 0.2
+  q_int_xy: 2
+  q_int_z: 4
+  q_wrench: 1e-06
+  r_thrust: 0.05
+  r_torque_rp: 50
+  r_torque_yaw: 50
+  max_position_error: 1
+  integral_limit: 1
+  u1_max: 40

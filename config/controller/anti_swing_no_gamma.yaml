@@ -1,30 +1,37 @@
-# anti_swing with use_gamma: false (anti_swing_no_gamma: the anti_swing gains with gamma held at 0): gains from the automated search (components/tools/antiswing/src/tune.cpp).
-# command: antiswing tune --controller anti_swing --scenario config/scenarios/tune_push.yaml --from config/controller/tune_init/anti_swing.yaml --budget 800 --seeds 3 --rng-seed 1 --also-rate 200 --out config/controller/anti_swing.yaml
-# tuning seeds 10001..10003 (never evaluation seeds) at controller rate 250 Hz and 200 Hz; budget 800 evaluations; cost (mean over seeds and rates) initial 6.7654 -> best 5.1473; 148 accepted steps
-# cost = ||RMS pos||/0.05 m + ||RMS att||/5 deg + ||RMS swing||/5 deg + residual swing/2 deg (+100..200 if diverged)
+# anti_swing with use_gamma: false (anti_swing_no_gamma: the anti_swing gains with gamma held at 0): gains from the envelope search (CMA-ES with IPOP restarts, components/tools/antiswing/src/cmaes.cpp, tune.cpp).
+# command: antiswing tune --controller anti_swing --envelope config/envelope/tune.yaml --search cmaes --cases 6 --from config/controller/tune_init/anti_swing.yaml --budget 64 --rng-seed 1 --out config/controller/anti_swing.yaml
+# tuning envelope 'tune' (evaluation: false), cases with seeds 500000..500005 (disjoint from the evaluation envelope); controllers at the drawn rates; budget 64 evaluations, 6 generations, 0 restarts; mean case cost initial 271.7320 -> best 11.2538
+# case cost (envelope.hpp case_cost): ||rms pos||/0.05 m + ||rms att||/5 deg + ||rms swing||/5 deg + min(settling, 8 s)/2 s + max tilt/30 deg + altitude loss/0.1 m; diverged 200..300
 type: anti_swing
 rate_hz: 250
 anti_swing:
-  upsilon_a: [2.801317707, 2.801317707, 3.305653845, 0.7606122394, 0.7606122394, 2]
-  gamma_a: [3.474948127, 3.474948127, 51.96585324, 29.82358451, 29.82358451, 3.125293052]
-  upsilon_u: [0.0006829615905, 0.0006829615905]
-  gamma_u: [0.08970737067, 0.08970737067]
-  lambda: [7.692319609, 7.692319609, 1.16357329, 29.67973814, 29.67973814, 21.07940036]
+  upsilon_a: [0.5656064155, 0.5656064155, 14.13366064, 6.640774624, 6.640774624, 2]
+  gamma_a: [3.419430089, 3.419430089, 15.48326857, 67.36140803, 67.36140803, 64.94623455]
+  upsilon_u: [0.002492947978, 0.002492947978]
+  gamma_u: [0.008552941322, 0.008552941322]
+  lambda: [0.1794510267, 0.1794510267, 0.5171004191, 4.470869046, 4.470869046, 12.88359395]
   b_hat: [1.5, 1.5, 1.5, 0.02, 0.02, 0.04]
   b_hat_reading: nominal_inertia
   E: 0.3
-  beta: 40.06744232
+  beta: 22.06789693
   gamma_1: 1
   nu: 0.001
-  eps: 0.2869746945
-  kappa_hat0: [0.02714481838, 0.02714481838, 0.02714481838]
+  eps: 1.124872109
+  kappa_hat0: [0.002746126601, 0.002746126601, 0.002746126601]
   gamma0: 0.1
   use_gamma: false
   swing_scale: 57.29577951
   swing_sign: -1
   gravity_ff_mass: 1.7
-  kappa_max: 1000
+  kappa_max: 5
   freeze_on_saturation: true
+  sigma: 0.2767860217
+  r_dead_zone: 0
+  mass_adapt_gain: 0.0212184877
+  mass_leak: 0
+  mass_min: 1
+  mass_max: 3
+  robust_adaptive: true
   cascade:
     max_tilt_deg: 35
     thrust_projection: body_z
@@ -73,3 +80,29 @@ pid:
     max_tilt_deg: 35
     thrust_projection: body_z
     u1_max: 40
+lqr:
+  mass_vehicle: 1.5
+  mass_payload: 0.2
+  cable_length: 0.6
+  inertia: [0.0125, 0.0125, 0.0244]
+  rotor_time_constant: 0.03
+  rate_hz: 250
+  q_pos_xy: 10
+  q_pos_z: 20
+  q_att_rp: 1
+  q_yaw: 1
+  q_swing: 2
+  q_vel_xy: 1
+  q_vel_z: 2
+  q_rate_rp: 0.05
+  q_rate_yaw: 0.05
+  q_swing_rate: 0.2
+  q_int_xy: 2
+  q_int_z: 4
+  q_wrench: 1e-06
+  r_thrust: 0.05
+  r_torque_rp: 50
+  r_torque_yaw: 50
+  max_position_error: 1
+  integral_limit: 1
+  u1_max: 40

@@ -1,7 +1,7 @@
-# pid: gains from the automated search (components/tools/antiswing/src/tune.cpp).
-# command: antiswing tune --controller pid --scenario config/scenarios/tune_push.yaml --from config/controller/tune_init/pid.yaml --budget 800 --seeds 3 --rng-seed 1 --also-rate 200 --out config/controller/pid.yaml
-# tuning seeds 10001..10003 (never evaluation seeds) at controller rate 250 Hz and 200 Hz; budget 800 evaluations; cost (mean over seeds and rates) initial 8.0646 -> best 6.1290; 93 accepted steps
-# cost = ||RMS pos||/0.05 m + ||RMS att||/5 deg + ||RMS swing||/5 deg + residual swing/2 deg (+100..200 if diverged)
+# pid: gains from the envelope search (CMA-ES with IPOP restarts, components/tools/antiswing/src/cmaes.cpp, tune.cpp).
+# command: antiswing tune --controller pid --envelope config/envelope/tune.yaml --search cmaes --cases 6 --from config/controller/tune_init/pid.yaml --budget 64 --rng-seed 1 --out config/controller/pid.yaml
+# tuning envelope 'tune' (evaluation: false), cases with seeds 500000..500005 (disjoint from the evaluation envelope); controllers at the drawn rates; budget 64 evaluations, 7 generations, 0 restarts; mean case cost initial 83.3355 -> best 5.1380
+# case cost (envelope.hpp case_cost): ||rms pos||/0.05 m + ||rms att||/5 deg + ||rms swing||/5 deg + min(settling, 8 s)/2 s + max tilt/30 deg + altitude loss/0.1 m; diverged 200..300
 type: pid
 rate_hz: 250
 anti_swing:
@@ -25,6 +25,13 @@ anti_swing:
   gravity_ff_mass: 0
   kappa_max: 1000
   freeze_on_saturation: true
+  sigma: 0
+  r_dead_zone: 0
+  mass_adapt_gain: 0
+  mass_leak: 0
+  mass_min: 0
+  mass_max: 5
+  robust_adaptive: true
   cascade:
     max_tilt_deg: 35
     thrust_projection: body_z
@@ -53,16 +60,16 @@ adaptive_baseline:
     kd: [28, 28, 15]
     inertia: [0.0125, 0.0125, 0.023]
 pid:
-  pos_p: [1.559269977, 1.559269977, 1.70469184]
-  vel_p: [2.605320643, 2.605320643, 8.232711024]
-  vel_i: [2.152240721, 2.152240721, 2.491798701]
+  pos_p: [0.7983609366, 0.7983609366, 0.8105760303]
+  vel_p: [3.612344347, 3.612344347, 3.098414482]
+  vel_i: [0.457779658, 0.457779658, 11.20513109]
   vel_d: [0, 0, 0]
   vel_max: 2
   vel_i_limit: 3
   d_filter: 0.02
-  att_p: [7.910205469, 7.910205469, 4]
+  att_p: [7.103232423, 7.103232423, 4]
   rate_max: 4
-  rate_p: [6.376140573, 6.376140573, 12]
+  rate_p: [21.72621585, 21.72621585, 12]
   rate_i: [2, 2, 1]
   rate_i_limit: 5
   mass: 1.7
@@ -73,3 +80,29 @@ pid:
     max_tilt_deg: 35
     thrust_projection: body_z
     u1_max: 37
+lqr:
+  mass_vehicle: 1.5
+  mass_payload: 0.2
+  cable_length: 0.6
+  inertia: [0.0125, 0.0125, 0.0244]
+  rotor_time_constant: 0.03
+  rate_hz: 250
+  q_pos_xy: 10
+  q_pos_z: 20
+  q_att_rp: 1
+  q_yaw: 1
+  q_swing: 2
+  q_vel_xy: 1
+  q_vel_z: 2
+  q_rate_rp: 0.05
+  q_rate_yaw: 0.05
+  q_swing_rate: 0.2
+  q_int_xy: 2
+  q_int_z: 4
+  q_wrench: 1e-06
+  r_thrust: 0.05
+  r_torque_rp: 50
+  r_torque_yaw: 50
+  max_position_error: 1
+  integral_limit: 1
+  u1_max: 40
