@@ -1,0 +1,4 @@
+add_subdirectory(core)
+if(ANTISWING_WITH_DDS)
+  add_subdirectory(node)
+endif()

@@ -1,0 +1,289 @@
+// Unit tests of the estimator core on synthetic inputs (docs/estimator.md, "Tests").
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "antiswing/estimator/estimator.hpp"
+#include "antiswing/math/rotation.hpp"
+
+namespace antiswing::estimator {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+
+ImuMeasurement imu_at(std::int64_t t, const Vector3d& gyro = Vector3d::Zero(),
+                      const Vector3d& accel = Vector3d(0.0, 0.0, math::kGravity)) {
+  return ImuMeasurement{t, gyro, accel};
+}
+PoseMeasurement pose_at(std::int64_t t, const Vector3d& p = Vector3d(0.0, 0.0, 1.0),
+                        const Eigen::Quaterniond& q = Eigen::Quaterniond::Identity()) {
+  return PoseMeasurement{t, p, q};
+}
+
+/// A vehicle at rest: IMU every 2 ms, pose every 8 ms (delivered with `latency_ms`), swing every 5 ms.
+struct Hover {
+  Estimator est;
+  Vector3d gyro_bias = Vector3d::Zero(), accel_bias = Vector3d::Zero();
+  Vector3d p = Vector3d(0.3, -0.2, 1.0);
+  Vector2d alpha = Vector2d(0.05, -0.02);
+  explicit Hover(const EstimatorParams& prm = {}) : est(prm) {}
+  /// Runs from t0 to t1 (ms). Poses in [drop_from, drop_to) are not delivered.
+  void run(int t0, int t1, int latency_ms = 8, int drop_from = -1, int drop_to = -1) {
+    for (int t = t0; t < t1; ++t) {
+      const std::int64_t tn = t * kMs;
+      if (t % 2 == 0) est.add_imu(imu_at(tn, gyro_bias, Vector3d(0.0, 0.0, math::kGravity) + accel_bias));
+      const int tp = t - latency_ms;
+      if (tp >= 0 && tp % 8 == 0 && !(tp >= drop_from && tp < drop_to)) est.add_pose(pose_at(tp * kMs, p));
+      if (t % 5 == 0 && t >= 20) est.add_swing(SwingMeasurement{(t - 2) * kMs, alpha, std::nullopt});
+    }
+  }
+};
+
+TEST(EstimatorParams, RejectsNonPositiveAndNonFinite) {
+  EstimatorParams p;
+  p.mocap_position_std = 0.0;
+  EXPECT_THROW(Estimator{p}, std::invalid_argument);
+  p = {};
+  p.history_s = kNan;
+  EXPECT_THROW(Estimator{p}, std::invalid_argument);
+  p = {};
+  p.reset_after_rejections = 0;
+  EXPECT_THROW(Estimator{p}, std::invalid_argument);
+  EXPECT_NO_THROW(Estimator{EstimatorParams{}});
+}
+
+TEST(EulerZyx, InvertsTheProjectsRotation) {
+  for (const Vector3d& e : {Vector3d(0.1, -0.2, 0.3), Vector3d(-0.7, 0.5, -2.9), Vector3d(0.0, 1.2, 3.0)}) {
+    const Vector3d back = euler_zyx(math::R_WB(e.x(), e.y(), e.z()));
+    EXPECT_NEAR(back.x(), e.x(), 1e-12);
+    EXPECT_NEAR(back.y(), e.y(), 1e-12);
+    EXPECT_NEAR(back.z(), e.z(), 1e-12);
+  }
+}
+
+TEST(SwingModel, SmallAnglePendulumAndTiltedEquilibrium) {
+  const double L = 0.6;
+  // At rest below a still attachment point: ax'' = -(g/L) ax, ay'' = -(g/L) ay (small angles).
+  const Vector2d acc = swing_acceleration(Vector4d(0.01, -0.02, 0.0, 0.0), Vector3d::Zero(), L);
+  EXPECT_NEAR(acc.x(), -math::kGravity / L * std::sin(0.01) / std::cos(0.02), 1e-9);
+  EXPECT_NEAR(acc.y(), -math::kGravity / L * std::cos(0.01) * std::sin(-0.02), 1e-9);
+  // Attachment accelerating along +X_W at a: the payload hangs back at ax = -atan(a/g).
+  const double a = 2.0;
+  const Vector2d eq = swing_acceleration(Vector4d(-std::atan(a / math::kGravity), 0.0, 0.0, 0.0),
+                                         Vector3d(a, 0.0, 0.0), L);
+  EXPECT_NEAR(eq.x(), 0.0, 1e-12);
+  EXPECT_NEAR(eq.y(), 0.0, 1e-12);
+  // Along +Y_W: ay = -atan(a/g).
+  const Vector2d eqy = swing_acceleration(Vector4d(0.0, -std::atan(a / math::kGravity), 0.0, 0.0),
+                                          Vector3d(0.0, a, 0.0), L);
+  EXPECT_NEAR(eqy.y(), 0.0, 1e-12);
+}
+
+TEST(SwingBodyToWorld, LevelIsIdentityAndYawRotatesTheAxes) {
+  const Vector2d b(0.2, -0.1);
+  const Vector2d w = swing_body_to_world(b, Matrix3d::Identity());
+  EXPECT_NEAR(w.x(), b.x(), 1e-12);
+  EXPECT_NEAR(w.y(), b.y(), 1e-12);
+  // Yawed by 90 deg: a cable toward +X_B points toward +Y_W.
+  const Vector2d w90 = swing_body_to_world(Vector2d(0.2, 0.0), math::R_WB(0.0, 0.0, M_PI / 2.0));
+  EXPECT_NEAR(w90.x(), 0.0, 1e-12);
+  EXPECT_NEAR(w90.y(), 0.2, 1e-12);
+  // Pitched by theta (nose down) with the cable hanging straight down in W: the pot reads +theta.
+  const double th = 0.1;
+  const Vector2d wp = swing_body_to_world(Vector2d(th, 0.0), math::R_WB(0.0, th, 0.0));
+  EXPECT_NEAR(wp.x(), 0.0, 1e-12);
+}
+
+TEST(Estimator, NoStateBeforeTheFirstPoseAndImu) {
+  Estimator est;
+  EXPECT_FALSE(est.estimate(0));
+  EXPECT_EQ(est.add_pose(pose_at(0)), InputResult::kNotReady);  // no IMU yet
+  EXPECT_EQ(est.add_swing(SwingMeasurement{0, Vector2d::Zero(), std::nullopt}), InputResult::kNotReady);
+  EXPECT_EQ(est.add_imu(imu_at(1 * kMs)), InputResult::kAccepted);
+  EXPECT_FALSE(est.estimate(1 * kMs));
+  EXPECT_EQ(est.add_pose(pose_at(2 * kMs)), InputResult::kAccepted);
+  const auto e = est.estimate(2 * kMs);
+  ASSERT_TRUE(e);
+  EXPECT_TRUE(e->pose_valid);
+  EXPECT_FALSE(e->swing_valid);
+  EXPECT_FALSE(e->valid);  // require_swing
+  EXPECT_NEAR(e->x.q[idx::kZ], 1.0, 1e-12);
+}
+
+TEST(Estimator, HoverConvergesAndEstimatesTheBiases) {
+  Hover h;
+  h.gyro_bias = Vector3d(0.01, -0.008, 0.005);
+  h.accel_bias = Vector3d(0.08, -0.05, 0.1);
+  h.run(0, 20000);
+  const auto e = h.est.estimate(20000 * kMs);
+  ASSERT_TRUE(e);
+  EXPECT_TRUE(e->valid);
+  EXPECT_LT((e->x.q.head<3>() - h.p).norm(), 1e-3);
+  EXPECT_LT(e->x.qd.head<3>().norm(), 1e-3);
+  EXPECT_LT(e->x.q.segment<3>(3).norm(), 1e-3);
+  EXPECT_LT(e->x.qd.segment<3>(3).norm(), 1e-3);
+  EXPECT_LT((h.est.gyro_bias() - h.gyro_bias).norm(), 1e-3);
+  EXPECT_LT((h.est.accel_bias() - h.accel_bias).norm(), 0.01);
+  EXPECT_NEAR(e->x.q[idx::kAlphaX], h.alpha.x(), 1e-3);
+  EXPECT_NEAR(e->x.q[idx::kAlphaY], h.alpha.y(), 1e-3);
+  // The quality figure: small and finite, positions better than one mocap sample.
+  for (int i = 0; i < 8; ++i) {
+    EXPECT_GT(e->q_std[i], 0.0);
+    EXPECT_LT(e->q_std[i], 0.01);
+  }
+  EXPECT_LT(e->q_std[0], 0.001);
+  EXPECT_EQ(h.est.stats().rejected(), 0u);
+  EXPECT_EQ(h.est.stats().pose_gated, 0u);
+}
+
+TEST(Estimator, RejectsAndCountsBadInputs) {
+  Hover h;
+  h.run(0, 200);
+  const auto before = h.est.estimate(200 * kMs);
+  ASSERT_TRUE(before);
+  Estimator& est = h.est;
+  EXPECT_EQ(est.add_imu(imu_at(201 * kMs, Vector3d(kNan, 0, 0))), InputResult::kNonFinite);
+  EXPECT_EQ(est.add_imu(imu_at(202 * kMs, Vector3d::Zero(), Vector3d(0, 0, INFINITY))), InputResult::kNonFinite);
+  EXPECT_EQ(est.add_pose(pose_at(195 * kMs, Vector3d(kNan, 0, 1))), InputResult::kNonFinite);
+  Eigen::Quaterniond qnan(kNan, 0, 0, 0);
+  EXPECT_EQ(est.add_pose(pose_at(195 * kMs, Vector3d(0, 0, 1), qnan)), InputResult::kNonFinite);
+  EXPECT_EQ(est.add_swing(SwingMeasurement{199 * kMs, Vector2d(kNan, 0), std::nullopt}), InputResult::kNonFinite);
+  EXPECT_EQ(est.stats().non_finite, 5u);
+  // Out of order: not newer than the last of its kind.
+  EXPECT_EQ(est.add_imu(imu_at(100 * kMs)), InputResult::kOutOfOrder);
+  EXPECT_EQ(est.add_pose(pose_at(100 * kMs)), InputResult::kOutOfOrder);
+  EXPECT_EQ(est.add_swing(SwingMeasurement{100 * kMs, Vector2d::Zero(), std::nullopt}), InputResult::kOutOfOrder);
+  EXPECT_EQ(est.stats().out_of_order, 3u);
+  // Absurd: beyond the plausibility limits.
+  EXPECT_EQ(est.add_imu(imu_at(203 * kMs, Vector3d(100.0, 0, 0))), InputResult::kAbsurd);
+  EXPECT_EQ(est.add_pose(pose_at(199 * kMs, Vector3d(1e4, 0, 0))), InputResult::kAbsurd);
+  EXPECT_EQ(est.add_pose(pose_at(199 * kMs, Vector3d(0, 0, 1), Eigen::Quaterniond(2.0, 0, 0, 0))),
+            InputResult::kAbsurd);
+  EXPECT_EQ(est.add_swing(SwingMeasurement{199 * kMs, Vector2d(1.6, 0), std::nullopt}), InputResult::kAbsurd);
+  EXPECT_EQ(est.stats().absurd, 4u);
+  const auto after = est.estimate(200 * kMs);
+  ASSERT_TRUE(after);
+  EXPECT_TRUE(after->x.q.allFinite());
+  EXPECT_EQ(after->x.q, before->x.q);  // nothing rejected reached the state
+}
+
+TEST(Estimator, LateMeasurementOlderThanTheHistoryIsTooOld) {
+  EstimatorParams p;
+  p.history_s = 0.05;
+  Estimator fresh(p);
+  for (int t = 0; t <= 200; t += 2) fresh.add_imu(imu_at(t * kMs));
+  ASSERT_EQ(fresh.add_pose(pose_at(196 * kMs)), InputResult::kAccepted);
+  for (int t = 202; t <= 400; t += 2) fresh.add_imu(imu_at(t * kMs));
+  EXPECT_EQ(fresh.add_swing(SwingMeasurement{300 * kMs, Vector2d::Zero(), std::nullopt}), InputResult::kTooOld);
+  EXPECT_EQ(fresh.stats().too_old, 1u);
+  EXPECT_EQ(fresh.add_swing(SwingMeasurement{390 * kMs, Vector2d::Zero(), std::nullopt}), InputResult::kAccepted);
+}
+
+TEST(Estimator, GatesAnOutlierPoseAndReinitialisesAfterConsecutiveOnes) {
+  EstimatorParams prm;
+  prm.reset_after_rejections = 5;
+  Hover h(prm);
+  h.run(0, 2000);
+  const std::uint64_t resets = h.est.stats().nav_resets;
+  // One pose 0.5 m off: gated, counted, no effect.
+  EXPECT_EQ(h.est.add_pose(pose_at(1995 * kMs, h.p + Vector3d(0.5, 0, 0))), InputResult::kGated);
+  EXPECT_EQ(h.est.stats().pose_gated, 1u);
+  EXPECT_LT((h.est.estimate(2000 * kMs)->x.q.head<3>() - h.p).norm(), 1e-3);
+  // The vehicle "teleports" (or the mocap re-origins): after 5 consecutive gated poses the
+  // filter re-initialises from the new pose instead of rejecting it forever.
+  h.p += Vector3d(0.5, 0.0, 0.0);
+  h.run(2000, 2100);
+  EXPECT_EQ(h.est.stats().nav_resets, resets + 1);
+  EXPECT_EQ(h.est.stats().pose_gated, 5u);
+  const auto e = h.est.estimate(2100 * kMs);
+  ASSERT_TRUE(e);
+  EXPECT_LT((e->x.q.head<3>() - h.p).norm(), 0.01);
+}
+
+TEST(Estimator, PredictsThroughADropoutThenInvalidThenRecovers) {
+  EstimatorParams prm;
+  prm.pose_timeout_s = 0.2;
+  Hover h(prm);
+  h.run(0, 3000);
+  // No pose with a sample time in [3000, 3300) ms.
+  h.run(3000, 3150, 8, 3000, 3300);
+  auto e = h.est.estimate(3150 * kMs);
+  ASSERT_TRUE(e);
+  EXPECT_TRUE(e->pose_valid);  // 150 ms without a pose: still predicting
+  EXPECT_LT((e->x.q.head<3>() - h.p).norm(), 0.01);
+  h.run(3150, 3250, 8, 3000, 3300);
+  e = h.est.estimate(3250 * kMs);
+  ASSERT_TRUE(e);
+  EXPECT_FALSE(e->pose_valid);  // > 0.2 s since the last fused pose
+  EXPECT_FALSE(e->valid);
+  EXPECT_TRUE(e->x.q.allFinite());
+  EXPECT_GT(e->q_std[0], 1e-4);  // the covariance grew
+  h.run(3250, 3400, 8, 3000, 3300);
+  e = h.est.estimate(3400 * kMs);
+  ASSERT_TRUE(e);
+  EXPECT_TRUE(e->pose_valid);
+  EXPECT_TRUE(e->valid);
+  EXPECT_LT((e->x.q.head<3>() - h.p).norm(), 2e-3);
+}
+
+TEST(Estimator, ImuSilenceInvalidatesAndALongGapReinitialises) {
+  Hover h;
+  h.run(0, 500);
+  EXPECT_TRUE(h.est.estimate(500 * kMs)->valid);
+  EXPECT_FALSE(h.est.estimate(600 * kMs)->pose_valid);  // imu_timeout_s 0.05
+  const std::uint64_t resets = h.est.stats().nav_resets;
+  h.run(700, 800);  // IMU resumes after a 0.2 s gap > max_imu_gap_s
+  EXPECT_EQ(h.est.stats().nav_resets, resets + 1);
+  const auto e = h.est.estimate(800 * kMs);
+  ASSERT_TRUE(e);
+  EXPECT_TRUE(e->pose_valid);
+}
+
+TEST(Estimator, MeasurementNewerThanTheImuWaitsForIt) {
+  Estimator est;
+  for (int t = 0; t <= 100; t += 2) est.add_imu(imu_at(t * kMs));
+  ASSERT_EQ(est.add_pose(pose_at(100 * kMs)), InputResult::kAccepted);
+  // A pose 5 ms ahead of the newest IMU sample: queued, fused when the IMU passes it.
+  EXPECT_EQ(est.add_pose(pose_at(105 * kMs, Vector3d(0.0, 0.0, 1.002))), InputResult::kAccepted);
+  EXPECT_EQ(est.stats().pose_accepted, 1u);
+  for (int t = 102; t <= 110; t += 2) est.add_imu(imu_at(t * kMs));
+  EXPECT_EQ(est.stats().pose_accepted, 2u);
+  EXPECT_GT(est.estimate(110 * kMs)->x.q[idx::kZ], 1.0005);
+}
+
+TEST(Estimator, LateSwingIsFusedAtItsSampleTime) {
+  // A swinging payload under a still vehicle: measurements 20 ms late still track it.
+  EstimatorParams prm;
+  Estimator est(prm);
+  const double w = std::sqrt(math::kGravity / prm.cable_length), A = 0.2;
+  double err2 = 0.0, rate_err2 = 0.0;
+  int n = 0;
+  for (int t = 0; t < 6000; ++t) {
+    const std::int64_t tn = t * kMs;
+    if (t % 2 == 0) est.add_imu(imu_at(tn));
+    if (t >= 8 && (t - 8) % 8 == 0) est.add_pose(pose_at((t - 8) * kMs));
+    const int ts = t - 20;
+    if (ts >= 20 && ts % 5 == 0) {
+      const double s = 1e-3 * ts;
+      est.add_swing(SwingMeasurement{ts * kMs, Vector2d(A * std::cos(w * s), 0.5 * A * std::sin(w * s)), std::nullopt});
+    }
+    if (t > 3000 && t % 2 == 0) {
+      const auto e = est.estimate(tn);
+      ASSERT_TRUE(e);
+      const double s = 1e-3 * static_cast<double>(e->t_ns) / 1e6;
+      err2 += std::pow(e->x.q[idx::kAlphaX] - A * std::cos(w * s), 2);
+      rate_err2 += std::pow(e->x.qd[idx::kAlphaX] + A * w * std::sin(w * s), 2);
+      ++n;
+    }
+  }
+  // Small-amplitude cos is only approximately the nonlinear pendulum: bounds with room.
+  EXPECT_LT(std::sqrt(err2 / n), 0.01);       // rad, 0.6 deg at 20 ms latency
+  EXPECT_LT(std::sqrt(rate_err2 / n), 0.06);  // rad/s
+  EXPECT_EQ(est.stats().swing_gated, 0u);
+}
+
+}  // namespace
+}  // namespace antiswing::estimator

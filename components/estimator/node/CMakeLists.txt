@@ -1,0 +1,1 @@
+# antiswing-estimator (filled in below)
