@@ -24,5 +24,6 @@ section() {
 section antiswing-controller config/controller_node.yaml
 section antiswing-simulator config/simulator.yaml
 section antiswing-heartbeat FILE
+section antiswing-estimator config/estimator.yaml
 printf '\n## `antiswing` (tool): gains, vehicle and scenario files\n\n'
 "$bin/antiswing" config-docs | sed 's/^## /### /'

@@ -19,7 +19,7 @@
 #define AS_FIELDS_ImuSample(F) F(timestamp_sample) F(timestamp) F(gyro_B) F(accel_B) F(valid)
 #define AS_FIELDS_SwingRaw(F) F(timestamp_sample) F(timestamp) F(adc_x) F(adc_y)
 #define AS_FIELDS_SwingState(F) F(timestamp_sample) F(timestamp) F(alpha_x) F(alpha_y) F(alpha_x_rate) F(alpha_y_rate) F(valid)
-#define AS_FIELDS_VehicleState(F) F(timestamp_sample) F(timestamp) F(q) F(qd) F(pose_valid) F(swing_valid) F(valid)
+#define AS_FIELDS_VehicleState(F) F(timestamp_sample) F(timestamp) F(q) F(qd) F(pose_valid) F(swing_valid) F(valid) F(q_std) F(qd_std)
 #define AS_FIELDS_Setpoint(F) F(timestamp_sample) F(timestamp) F(p_WB) F(psi)
 #define AS_FIELDS_ControlWrench(F) F(timestamp_sample) F(timestamp) F(u1) F(tau_B) F(controller_id)
 #define AS_FIELDS_ControllerStatus(F) F(timestamp_sample) F(timestamp) F(rho) F(kappa_hat) F(gamma) F(r_norm) F(xi_norm) F(saturated) F(rejected_inputs) F(controller_id)

@@ -15,7 +15,8 @@ inline constexpr std::int64_t kSensorDeadlineNs = 100'000'000;
 namespace topic_info {
 // clang-format off
 inline constexpr TopicInfo kMocapPose{"mocap/pose", "antiswing::msg::MocapPose", sensor_qos(kSensorDeadlineNs)};
-inline constexpr TopicInfo kImu{"sensors/imu", "antiswing::msg::ImuSample", sensor_qos(kSensorDeadlineNs)};
+/// Depth 8: the estimator polls at 250 Hz and must see every sample of a 500 Hz (or faster) IMU.
+inline constexpr TopicInfo kImu{"sensors/imu", "antiswing::msg::ImuSample", sensor_qos(kSensorDeadlineNs, 8)};
 inline constexpr TopicInfo kSwingRaw{"payload/swing_raw", "antiswing::msg::SwingRaw", sensor_qos(kSensorDeadlineNs)};
 inline constexpr TopicInfo kSwing{"payload/swing", "antiswing::msg::SwingState", sensor_qos(kSensorDeadlineNs)};
 inline constexpr TopicInfo kVehicleState{"vehicle/state", "antiswing::msg::VehicleState", sensor_qos(kSensorDeadlineNs)};
