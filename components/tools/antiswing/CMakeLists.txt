@@ -1,12 +1,13 @@
 add_library(antiswing_eval STATIC
   src/state_source.cpp
+  src/estimated_state_source.cpp
   src/closed_loop.cpp
   src/tune.cpp
   src/yaml_writer.cpp)
 add_library(antiswing::eval ALIAS antiswing_eval)
 target_include_directories(antiswing_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(antiswing_eval PUBLIC antiswing::controller_core antiswing::mixer_core antiswing::simulator_core
-  antiswing::config fmt::fmt)
+  antiswing::estimator_core antiswing::config fmt::fmt)
 antiswing_target_defaults(antiswing_eval)
 
 add_executable(antiswing src/main.cpp)

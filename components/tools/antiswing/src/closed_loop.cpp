@@ -1,11 +1,13 @@
 #include "antiswing/tools/closed_loop.hpp"
 
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 
 #include "antiswing/math/rotation.hpp"
 #include "antiswing/mixer/mixer.hpp"
 #include "antiswing/simulator/simulation.hpp"
+#include "antiswing/tools/estimated_state_source.hpp"
 #include "antiswing/tools/state_source.hpp"
 
 namespace antiswing::tools {
@@ -42,7 +44,15 @@ RunResult run_closed_loop(const sim::VehicleParams& vehicle, const sim::Scenario
   mp.omega_min = vehicle.omega_min;
   mp.omega_max = vehicle.omega_max;
   mixer::Mixer mix(mp);
-  DelayedTruthSource source;
+  estimator::EstimatorParams est_params;
+  est_params.cable_length = vehicle.cable_length;
+  std::unique_ptr<StateSource> source_ptr;
+  if (opt.state == StateKind::kEstimated) {
+    source_ptr = std::make_unique<EstimatedStateSource>(est_params, scenario.sensors);
+  } else {
+    source_ptr = std::make_unique<DelayedTruthSource>();
+  }
+  StateSource& source = *source_ptr;
 
   const double rate = opt.controller_rate_hz > 0.0 ? opt.controller_rate_hz : cfg.rate_hz;
   const double dt_ctrl = 1.0 / rate;

@@ -1,5 +1,5 @@
 /// `antiswing`: the project's command-line tool.
-///   antiswing eval --scenario S --controller NAME [--controller NAME ...] --seeds N --out DIR
+///   antiswing eval --scenario S --controller NAME [--controller NAME ...] --seeds N --out DIR [--state estimated|truth]
 ///   antiswing tune --controller NAME --scenario S --budget N --seeds K --out FILE
 ///   antiswing config-docs
 /// Paths are relative to --root (default: the current directory, the repository root).
@@ -122,7 +122,7 @@ void write_plots(const fs::path& out, const std::vector<std::string>& names, con
 
 int run_eval(const fs::path& root, const std::string& scenario_file, const std::vector<std::string>& names,
              const fs::path& config_dir, int seeds, std::uint64_t first_seed, const fs::path& out,
-             const std::string& format, double rate, double duration, bool plots) {
+             const std::string& format, double rate, double duration, bool plots, tools::StateKind state) {
   const sim::Scenario scenario = config::load_file<sim::Scenario>(root / scenario_file);
   scenario.check();
   if (!scenario.evaluation)
@@ -132,6 +132,7 @@ int run_eval(const fs::path& root, const std::string& scenario_file, const std::
   tools::RunOptions ro;
   ro.controller_rate_hz = rate;
   ro.duration = duration;
+  ro.state = state;
   std::vector<ControllerRuns> all;
   std::ofstream summary(out / "summary.csv");
   summary << "controller,seed,diverged,t_diverged,reason,rms_x,rms_y,rms_z,rms_phi_deg,rms_theta_deg,rms_psi_deg,"
@@ -156,8 +157,10 @@ int run_eval(const fs::path& root, const std::string& scenario_file, const std::
   }
   // Table (layout of thesis Table 3.1 plus settling, peak, effort).
   std::ostringstream table;
-  table << fmt::format("Scenario {} ({} s), {} seeds from {}; RMS over the run, mean±std over seeds that did not diverge\n\n",
-                       scenario.name, duration > 0 ? duration : scenario.duration, seeds, first_seed);
+  table << fmt::format("Scenario {} ({} s), {} seeds from {}, controllers on the {} state; RMS over the run, mean±std "
+                       "over seeds that did not diverge\n\n",
+                       scenario.name, duration > 0 ? duration : scenario.duration, seeds, first_seed,
+                       state == tools::StateKind::kEstimated ? "estimated" : "true (delayed)");
   table << "| controller | x (m) | y (m) | z (m) | phi (deg) | theta (deg) | psi (deg) | alpha_x (deg) | alpha_y (deg) | "
            "settle <2 deg (s) | settled | peak swing (deg) | residual swing (deg) | effort (rad/s) | diverged |\n";
   table << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -296,6 +299,11 @@ int main(int argc, char** argv) {
   eval->add_option("--rate", rate, "controller rate, Hz (default: the controller config's rate_hz)");
   eval->add_option("--duration", duration, "override the scenario duration, s");
   eval->add_flag("--no-plots", no_plots, "do not call gnuplot");
+  std::string state_kind = "estimated";
+  eval->add_option("--state", state_kind,
+                   "controller input: estimated (the estimator core on the modelled sensors) or truth (the true state "
+                   "sampled and delayed as the sensors deliver it)")
+      ->check(CLI::IsMember({"estimated", "truth"}));
 
   auto* tune = app.add_subcommand("tune", "automated gain search on a tuning scenario");
   std::string tname, tscenario = "config/scenarios/tune_push.yaml", tfrom, tout;
@@ -319,7 +327,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     if (eval->parsed())
-      return run_eval(root, scenario, controllers, config_dir, seeds, first_seed, out, format, rate, duration, !no_plots);
+      return run_eval(root, scenario, controllers, config_dir, seeds, first_seed, out, format, rate, duration, !no_plots,
+                      state_kind == "truth" ? tools::StateKind::kTruth : tools::StateKind::kEstimated);
     if (tune->parsed()) {
       if (tfrom.empty()) tfrom = "config/controller/tune_init/" + tname + ".yaml";
       if (tout.empty()) tout = "config/controller/" + tname + ".yaml";

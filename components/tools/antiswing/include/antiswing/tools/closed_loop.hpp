@@ -14,11 +14,19 @@
 
 namespace antiswing::tools {
 
+/// Where the controller's state comes from (state_source.hpp, estimated_state_source.hpp).
+enum class StateKind : std::uint8_t {
+  kTruth = 0,      ///< DelayedTruthSource: the true state sampled and delayed as the sensors deliver it
+  kEstimated = 1,  ///< EstimatedStateSource: the estimator core on the modelled sensor samples
+};
+
 struct RunOptions {
   double controller_rate_hz = 0.0;  ///< 0: the controller config's rate_hz
   double duration = 0.0;            ///< 0: the scenario's duration, s
   double trace_rate_hz = 100.0;     ///< rate of the recorded trace, Hz
   bool record_trace = true;
+  /// The library default stays truth (tune, tests, benchmarks); `antiswing eval` defaults to estimated.
+  StateKind state = StateKind::kTruth;
 };
 
 /// One row of the trace (true state, set-point errors).
