@@ -15,7 +15,7 @@ filter:
   init_accel_bias_std: 0.1          # m/s^2 [1e-6, 10], initial accelerometer bias uncertainty
   cable_length: 0.6                 # m [0.05, 10], cable length, attachment point to payload
   swing_angle_std_deg: 0.2          # deg [1e-3, 20], noise of a measured swing angle (W)
-  swing_accel_noise_density: 2.0    # rad/s^2/sqrt(Hz) [1e-4, 1000], unmodelled swing acceleration
+  swing_accel_noise_density: 0.5    # rad/s^2/sqrt(Hz) [1e-4, 1000], unmodelled swing acceleration
   init_swing_rate_std: 1.0          # rad/s [1e-4, 100], initial swing-rate uncertainty
   use_swing_rate: false             # bool, also fuse the swing rates of payload/swing
   swing_rate_std: 0.1               # rad/s [1e-4, 100], noise of a measured swing rate (if fused)

@@ -61,7 +61,7 @@ struct EstimatorParams {
   // Swing filter.
   double cable_length = 0.6;                  ///< m, attachment point to payload
   double swing_angle_std_deg = 0.2;           ///< deg, measured swing angle noise (W)
-  double swing_accel_noise_density = 2.0;     ///< rad/s^2/sqrt(Hz), unmodelled swing acceleration
+  double swing_accel_noise_density = 0.5;     ///< rad/s^2/sqrt(Hz), unmodelled swing acceleration
   double init_swing_rate_std = 1.0;           ///< rad/s
   bool use_swing_rate = false;                ///< also fuse the measured swing rates
   double swing_rate_std = 0.1;                ///< rad/s, measured swing rate noise (if used)
