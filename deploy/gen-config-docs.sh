@@ -30,5 +30,6 @@ section antiswing-record config/recording.yaml
 section antiswing-mixer config/mixer.yaml
 section antiswing-mocap-bridge config/mocap_bridge.yaml
 section antiswing-safety-monitor config/safety_monitor.yaml
+section antiswing-estimator config/estimator.yaml
 printf '\n## `antiswing` (tool): gains, vehicle and scenario files\n\n'
 "$bin/antiswing" config-docs | sed 's/^## /### /'

@@ -2,6 +2,7 @@
 # the `antiswing` tool (eval, tune, config-docs) on top.
 add_library(antiswing_eval STATIC
   src/state_source.cpp
+  src/estimated_state_source.cpp
   src/metrics.cpp
   src/closed_loop.cpp
   src/cost.cpp
@@ -13,7 +14,7 @@ add_library(antiswing_eval STATIC
 add_library(antiswing::eval ALIAS antiswing_eval)
 target_include_directories(antiswing_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(antiswing_eval PUBLIC antiswing::controller_core antiswing::mixer_core antiswing::simulator_core
-  antiswing::config fmt::fmt PRIVATE nlohmann_json::nlohmann_json spdlog::spdlog)
+  antiswing::estimator_core antiswing::config fmt::fmt PRIVATE nlohmann_json::nlohmann_json spdlog::spdlog)
 antiswing_target_defaults(antiswing_eval)
 
 add_executable(antiswing src/main.cpp)

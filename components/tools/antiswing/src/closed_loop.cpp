@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "antiswing/math/rotation.hpp"
+#include "antiswing/tools/estimated_state_source.hpp"
 
 namespace antiswing::tools {
 namespace {
@@ -15,14 +16,23 @@ mixer::MixerParams mixer_params(const sim::VehicleParams& vehicle) {
   return mp;
 }
 
+std::unique_ptr<StateSource> make_source(StateKind kind, const sim::VehicleParams& vehicle,
+                                         const sim::Scenario& scenario) {
+  if (kind == StateKind::kTruth) return std::make_unique<DelayedTruthSource>();
+  estimator::EstimatorParams p;
+  p.cable_length = vehicle.cable_length;
+  return std::make_unique<EstimatedStateSource>(p, scenario.sensors);
+}
+
 }  // namespace
 
 ClosedLoop::ClosedLoop(const sim::VehicleParams& vehicle, const sim::Scenario& scenario,
                        const std::string& controller_name, const control::ControllerConfig& cfg, std::uint64_t seed,
-                       double rate_hz)
+                       double rate_hz, StateKind state)
     : simulation_(vehicle, scenario, seed),
       controller_(control::make_controller(controller_name, cfg)),
       mixer_(mixer_params(vehicle)),
+      source_(make_source(state, vehicle, scenario)),
       dt_ctrl_(1.0 / rate_hz),
       sp_(scenario.target()),
       omega_hover_(sim::hover_rotor_speeds(vehicle, scenario.payload_attached)),
@@ -33,7 +43,7 @@ ClosedLoop::ClosedLoop(const sim::VehicleParams& vehicle, const sim::Scenario& s
 void ClosedLoop::step() {
   if (simulation_.time() >= next_ctrl_ - 1e-9) {
     next_ctrl_ += dt_ctrl_;
-    if (const auto x = source_.state()) {
+    if (const auto x = source_->state()) {
       if (const auto w = controller_->update(*x, sp_, dt_ctrl_, sat_)) {
         const mixer::Allocation& a = mixer_.allocate(*w);
         omega_cmd_ = a.omega;
@@ -46,7 +56,7 @@ void ClosedLoop::step() {
     }
   }
   simulation_.step(omega_cmd_);
-  source_.observe(simulation_);
+  source_->observe(simulation_);
 }
 
 RunResult run_closed_loop(const sim::VehicleParams& vehicle, const sim::Scenario& scenario_in,
@@ -55,7 +65,7 @@ RunResult run_closed_loop(const sim::VehicleParams& vehicle, const sim::Scenario
   sim::Scenario scenario = scenario_in;
   if (opt.duration > 0.0) scenario.duration = opt.duration;
   const double rate = opt.controller_rate_hz > 0.0 ? opt.controller_rate_hz : cfg.rate_hz;
-  ClosedLoop loop(vehicle, scenario, controller_name, cfg, seed, rate);
+  ClosedLoop loop(vehicle, scenario, controller_name, cfg, seed, rate, opt.state);
   MetricsAccumulator acc(scenario, loop.hover_rotor_speeds());
   RunResult out;
   double next_trace = 0.0;

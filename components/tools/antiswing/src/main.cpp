@@ -1,6 +1,7 @@
 /// `antiswing`: the project's command-line tool.
 ///   antiswing [--root DIR] eval --scenario S --controller NAME [--controller NAME ...] --seeds N --out DIR
 ///   antiswing [--root DIR] eval --envelope E --controller NAME [...] [--cases N] --out DIR
+///             [--state estimated|truth]
 ///   antiswing [--root DIR] tune --controller NAME --scenario S --budget N --seeds K --out FILE
 ///   antiswing [--root DIR] tune --controller NAME --envelope E --search cmaes --cases N --budget B --out FILE
 ///   antiswing config-docs
@@ -263,6 +264,11 @@ int main(int argc, char** argv) {
   eval->add_option("--rate", eopt.run.controller_rate_hz, "controller rate, Hz (default: the controller config's rate_hz)");
   eval->add_option("--duration", eopt.run.duration, "override the scenario duration, s");
   eval->add_flag("--no-plots", no_plots, "do not call gnuplot");
+  std::string state_kind = "estimated";
+  eval->add_option("--state", state_kind,
+                   "controller input: estimated (the estimator core on the modelled sensors) or truth (the true state "
+                   "sampled and delayed as the sensors deliver it)")
+      ->check(CLI::IsMember({"estimated", "truth"}));
 
   auto* tune = app.add_subcommand("tune", "automated gain search on a tuning scenario");
   TuneArgs targs;
@@ -296,6 +302,7 @@ int main(int argc, char** argv) {
       eopt.root = root;
       eopt.scenario = scenario;
       eopt.config_dir = config_dir;
+      eopt.run.state = state_kind == "truth" ? tools::StateKind::kTruth : tools::StateKind::kEstimated;
       if (!envelope.empty()) return envelope_command(root, envelope, eopt, env_cases, out);
       return eval_command(eopt, out, format, !no_plots);
     }

@@ -17,6 +17,7 @@
 #include "antiswing/math/rotation.hpp"
 #include "antiswing/simulator/simulation.hpp"
 #include "antiswing/tools/closed_loop.hpp"
+#include "antiswing/tools/estimated_state_source.hpp"
 #include "antiswing/tools/state_source.hpp"
 #include "antiswing/tools/tune.hpp"
 #include "antiswing/tools/cost.hpp"
@@ -123,6 +124,35 @@ TEST(ClosedLoop, SameSeedSameResult) {
   const auto b = run_closed_loop(vehicle(), scenario(), "pid", cfg, 7, ro).metrics;
   EXPECT_EQ(a.rms_pos, b.rms_pos);
   EXPECT_EQ(a.rms_swing_deg, b.rms_swing_deg);
+}
+
+TEST(ClosedLoop, FliesOnTheEstimatedStateCloseToTheTruthFedRun) {
+  // pid on the estimator's output (modelled sensors) against pid on the delayed truth.
+  RunOptions ro;
+  ro.duration = 6.0;
+  ro.record_trace = false;
+  const auto cfg = controller("pid.yaml");
+  const auto truth = run_closed_loop(vehicle(), scenario(), "pid", cfg, 3, ro).metrics;
+  ro.state = StateKind::kEstimated;
+  const auto est = run_closed_loop(vehicle(), scenario(), "pid", cfg, 3, ro).metrics;
+  ASSERT_FALSE(est.diverged) << est.divergence_reason;
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(est.rms_pos[static_cast<std::size_t>(i)], truth.rms_pos[static_cast<std::size_t>(i)], 0.005);
+  for (int i = 0; i < 2; ++i)
+    EXPECT_NEAR(est.rms_swing_deg[static_cast<std::size_t>(i)], truth.rms_swing_deg[static_cast<std::size_t>(i)], 0.5);
+  EXPECT_NE(est.rms_pos, truth.rms_pos);  // a different state source really was used
+}
+
+TEST(EstimatedStateSource, NeedsMocapAndImuAndDecodesPotCounts) {
+  sim::SensorConfig s;
+  s.mocap.enabled = false;
+  EXPECT_THROW(EstimatedStateSource({}, s), std::invalid_argument);
+  s = {};
+  const EstimatedStateSource src({}, s);
+  sim::SwingSensorModel pot(s.swing, 1);
+  for (int c : {0, 100, 511, 512, 1023}) {
+    EXPECT_NEAR(src.counts_to_beta({c, c})[0], pot.decode(c), 1e-12);  // the simulated pot's calibration
+  }
+  EXPECT_FALSE(src.state());  // nothing observed yet
 }
 
 TEST_F(TempDir, YamlWriterRoundTrips) {

@@ -20,11 +20,19 @@
 
 namespace antiswing::tools {
 
+/// Where the controller's state comes from (state_source.hpp, estimated_state_source.hpp).
+enum class StateKind : std::uint8_t {
+  kTruth = 0,      ///< DelayedTruthSource: the true state sampled and delayed as the sensors deliver it
+  kEstimated = 1,  ///< EstimatedStateSource: the estimator core on the modelled sensor samples
+};
+
 struct RunOptions {
   double controller_rate_hz = 0.0;  ///< 0: the controller config's rate_hz
   double duration = 0.0;            ///< 0: the scenario's duration, s
   double trace_rate_hz = 100.0;     ///< rate of the recorded trace, Hz
   bool record_trace = true;
+  /// The library default stays truth (tune, tests, benchmarks); `antiswing eval` defaults to estimated.
+  StateKind state = StateKind::kTruth;
 };
 
 /// One row of the trace (true state, set-point errors).
@@ -48,11 +56,13 @@ struct RunResult {
 /// between updates. Deterministic for a seed.
 class ClosedLoop {
  public:
-  /// `scenario` as flown (its duration included); `rate_hz` the controller rate, Hz.
-  /// @throws std::invalid_argument if the controller rate exceeds the simulation rate or
-  /// the gains are invalid.
+  /// `scenario` as flown (its duration included); `rate_hz` the controller rate, Hz; `state`
+  /// where the controller's state comes from.
+  /// @throws std::invalid_argument if the controller rate exceeds the simulation rate,
+  /// the gains are invalid, or the state source cannot run on the scenario's sensors.
   ClosedLoop(const sim::VehicleParams& vehicle, const sim::Scenario& scenario, const std::string& controller_name,
-             const control::ControllerConfig& cfg, std::uint64_t seed, double rate_hz);
+             const control::ControllerConfig& cfg, std::uint64_t seed, double rate_hz,
+             StateKind state = StateKind::kTruth);
 
   /// Updates the controller if it is due, then advances the simulation by one step.
   void step();
@@ -70,7 +80,7 @@ class ClosedLoop {
   sim::Simulation simulation_;
   std::unique_ptr<control::Controller> controller_;
   mixer::Mixer mixer_;
-  DelayedTruthSource source_;
+  std::unique_ptr<StateSource> source_;
   double dt_ctrl_;  // s
   Setpoint sp_;
   Vector4d omega_hover_;  // rad/s
