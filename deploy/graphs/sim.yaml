@@ -32,7 +32,7 @@ components:
   - name: swing_sensor
     kind: swing_sensor
     binary: antiswing-swing-sensor
-    config: config/swing_sensor.yaml
+    config: config/swing_sensor_sim.yaml
     after: [simulator]
   - name: estimator
     kind: estimator

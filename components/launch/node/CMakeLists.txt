@@ -15,3 +15,17 @@ antiswing_add_gtest(antiswing_launch_process_test SOURCES test/launch_process_te
 target_compile_definitions(antiswing_launch_process_test PRIVATE
   LAUNCH_BIN="$<TARGET_FILE:antiswing_launch>" HEARTBEAT_BIN="$<TARGET_FILE:antiswing_heartbeat>")
 add_dependencies(antiswing_launch_process_test antiswing_launch antiswing_heartbeat)
+
+# The shipped simulation graph passes every check against the binaries this build made.
+add_test(NAME launch_sim_graph_dry_run
+  COMMAND $<TARGET_FILE:antiswing_launch> ${ANTISWING_SOURCE_DIR}/deploy/graphs/sim.yaml --dry-run
+    --root ${ANTISWING_SOURCE_DIR})
+set_tests_properties(launch_sim_graph_dry_run PROPERTIES LABELS functional
+  PASS_REGULAR_EXPRESSION "7\\. controller +antiswing-controller")
+
+# `antiswing launch ...` is antiswing-launch (components/tools/antiswing dispatches to it).
+add_test(NAME antiswing_launch_subcommand_dry_run
+  COMMAND $<TARGET_FILE:antiswing> launch ${ANTISWING_SOURCE_DIR}/deploy/graphs/sim.yaml --dry-run
+    --root ${ANTISWING_SOURCE_DIR})
+set_tests_properties(antiswing_launch_subcommand_dry_run PROPERTIES LABELS functional
+  PASS_REGULAR_EXPRESSION "1\\. safety_monitor +antiswing-safety-monitor")

@@ -5,13 +5,20 @@
 ///   antiswing [--root DIR] tune --controller NAME --scenario S --budget N --seeds K --out FILE
 ///   antiswing [--root DIR] tune --controller NAME --envelope E --search cmaes --cases N --budget B --out FILE
 ///   antiswing config-docs
+///   antiswing record|info|plot|repair|view ...   (runs antiswing-record, docs/recording.md)
+///   antiswing launch GRAPH ... | restart NAME --run-dir DIR   (runs antiswing-launch, docs/graph.md)
 /// Paths are relative to --root (default: the current directory, the repository root);
 /// --root and --log-level are accepted before or after the subcommand. Exit codes as every
 /// antiswing process (docs/runtime.md): 2 with one line on a bad command line or config file.
+#include <unistd.h>
+
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -236,7 +243,43 @@ int config_docs_command() {
 
 }  // namespace
 
+namespace {
+
+/// `antiswing SUB ...` for the subcommands that live in their own executables beside this one
+/// (built with DDS): record, info, plot, repair, view -> antiswing-record (docs/recording.md);
+/// launch, restart -> antiswing-launch (docs/graph.md). Replaces this process; returns an exit
+/// code only if that is impossible.
+std::optional<int> dispatch_to_sibling(int argc, char** argv) {
+  if (argc < 2) return std::nullopt;
+  const std::string_view sub = argv[1];
+  std::string exe_name;
+  bool keep_sub = true;
+  if (sub == "record" || sub == "info" || sub == "plot" || sub == "repair" || sub == "view") {
+    exe_name = "antiswing-record";
+  } else if (sub == "launch") {
+    exe_name = "antiswing-launch";
+    keep_sub = false;  // antiswing launch GRAPH ... = antiswing-launch GRAPH ...
+  } else if (sub == "restart") {
+    exe_name = "antiswing-launch";
+  } else {
+    return std::nullopt;
+  }
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::string exe = ((ec ? std::filesystem::path(".") : self.parent_path()) / exe_name).string();
+  std::vector<char*> args{const_cast<char*>(exe.c_str())};
+  for (int i = keep_sub ? 1 : 2; i < argc; ++i) args.push_back(argv[i]);
+  args.push_back(nullptr);
+  ::execv(exe.c_str(), args.data());
+  std::fprintf(stderr, "antiswing: '%s' needs %s, which is not beside this binary (%s); a build without DDS has none\n",
+               argv[1], exe_name.c_str(), exe.c_str());
+  return 1;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  if (const auto rc = dispatch_to_sibling(argc, argv)) return *rc;
   CLI::App app{"antiswing: evaluation, tuning and documentation tool"};
   app.require_subcommand(1);
   app.fallthrough();  // --root and --log-level also after the subcommand
