@@ -33,8 +33,8 @@ void visit_config(config::Visitor& v, AntiSwingParams& c) {
         {.unit = "m/rad", .min = 0.0, .max = 1e5, .description = "Gamma_u entries (x, alpha_x), (y, alpha_y), (2.6)"});
   field(v, "lambda", c.lambda, {.unit = "1/s", .min = 1e-4, .max = 1e4, .description = "Lambda diagonal, (2.8)"});
   field(v, "b_hat", c.b_hat, {.unit = "see b_hat_reading", .min = 1e-6, .max = 1e4, .description = "b_hat diagonal (3.0.2)"});
-  v.choice("b_hat_reading", c.b_hat_reading, {"inverse", "nominal_inertia"},
-           "tau = b_hat^-1 v (inverse, verbatim) or tau = diag(b_hat) Upsilon_a^-1 v (nominal mass/inertia)");
+  config::choice(v, "b_hat_reading", c.b_hat_reading, kBHatReadingNames,
+                 "tau = b_hat^-1 v (inverse, verbatim) or tau = diag(b_hat) Upsilon_a^-1 v (nominal mass/inertia)");
   field(v, "E", c.E, {.unit = "-", .min = 0.0, .max = 0.99, .description = "bound of (2.9)"});
   field(v, "beta", c.beta, {.unit = "-", .min = 0.0, .max = 1e3, .description = "leakage of (2.20a)"});
   field(v, "gamma_1", c.gamma_1, {.unit = "-", .min = 0.0, .max = 1e3, .description = "(2.20b)"});
@@ -45,7 +45,7 @@ void visit_config(config::Visitor& v, AntiSwingParams& c) {
   field(v, "use_gamma", c.use_gamma, "false: gamma held at 0 (the thesis's 'proposed without gamma')");
   field(v, "swing_scale", c.swing_scale,
         {.unit = "1/rad", .min = 1e-3, .max = 1e3, .description = "|s_u|: swing angles in r and S_r multiplied by it (57.2958: degrees)"});
-  field(v, "swing_sign", c.swing_sign, {.unit = "-", .min = -1.0, .max = 1.0, .description = "+1 or -1: sign of alpha in r"});
+  field(v, "swing_sign", c.swing_sign, {.unit = "-", .description = "+1 or -1: sign of alpha in r", .allowed = config::kSigns});
   field(v, "gravity_ff_mass", c.gravity_ff_mass,
         {.unit = "kg", .min = 0.0, .max = 50.0, .description = "nominal (M_q + m_L) of the gravity feed-forward on tau_z; 0 = none"});
   field(v, "kappa_max", c.kappa_max, {.unit = "-", .min = 0.0, .max = 1e9, .description = "safety clamp of kappa_hat_i"});
@@ -63,7 +63,7 @@ AntiSwingController::AntiSwingController(std::string name, const AntiSwingParams
   const Vector6d b = to_vec(p.b_hat);
   if ((Ya_.array() <= 0).any() || (Ga_.array() <= 0).any() || (Lambda_.array() <= 0).any() || (b.array() <= 0).any())
     throw std::invalid_argument("anti_swing: diagonal gains and b_hat must be > 0");
-  gain_ = p.b_hat_reading == "inverse" ? Vector6d(b.cwiseInverse()) : Vector6d(b.cwiseQuotient(Ya_));
+  gain_ = p.b_hat_reading == BHatReading::kInverse ? Vector6d(b.cwiseInverse()) : Vector6d(b.cwiseQuotient(Ya_));
   reset();
 }
 

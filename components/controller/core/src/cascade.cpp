@@ -11,8 +11,8 @@ void visit_config(config::Visitor& v, CascadeParams& c) {
   using config::field;
   field(v, "max_tilt_deg", c.max_tilt_deg,
         {.unit = "deg", .min = 1.0, .max = 80.0, .description = "limit of the desired roll/pitch tilt"});
-  v.choice("thrust_projection", c.thrust_projection, {"body_z", "norm"},
-           "u1 = F_W . (R_WB e3) (body_z) or ||F_W|| (norm)");
+  config::choice(v, "thrust_projection", c.thrust_projection, kThrustProjectionNames,
+                 "u1 = F_W . (R_WB e3) (body_z) or ||F_W|| (norm)");
   field(v, "u1_max", c.u1_max, {.unit = "N", .min = 0.1, .max = 500.0, .description = "thrust command limit"});
 }
 
@@ -33,7 +33,7 @@ CascadeOutput force_to_attitude(const Vector3d& F_W, double psi, const Matrix3d&
   const Vector3d fp(c * f.x() + s * f.y(), -s * f.x() + c * f.y(), f.z());  // Rz(-psi) f
   out.theta_d = std::atan2(fp.x(), fp.z());
   out.phi_d = std::atan2(-fp.y(), std::hypot(fp.x(), fp.z()));
-  const double u1 = p.thrust_projection == "norm" ? n : F_W.dot(R_WB.col(2));
+  const double u1 = p.thrust_projection == ThrustProjection::kNorm ? n : F_W.dot(R_WB.col(2));
   out.u1 = std::clamp(u1, 0.0, p.u1_max);
   return out;
 }

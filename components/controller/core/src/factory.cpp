@@ -12,18 +12,22 @@ bool inputs_finite(const State8& x, const Setpoint& sp, double dt) {
 
 void visit_config(config::Visitor& v, ControllerConfig& c) {
   using config::field;
-  v.choice("type", c.type, {"anti_swing", "adaptive_baseline", "pid"}, "which control law the settings below feed");
+  config::choice(v, "type", c.type, kControllerTypeNames, "which control law the settings below feed");
   field(v, "rate_hz", c.rate_hz, {.unit = "Hz", .min = 10.0, .max = 5000.0, .description = "control rate"});
   field(v, "anti_swing", c.anti_swing, "thesis law (chapter 2), used when type = anti_swing");
   field(v, "adaptive_baseline", c.adaptive_baseline, "reconstructed adaptive [50], used when type = adaptive_baseline");
   field(v, "pid", c.pid, "cascaded PID, used when type = pid");
 }
 
+std::string to_string(ControllerType t) { return std::string(config::name_of(t, kControllerTypeNames)); }
+
 std::unique_ptr<Controller> make_controller(const std::string& name, const ControllerConfig& cfg) {
-  if (cfg.type == "anti_swing") return std::make_unique<AntiSwingController>(name, cfg.anti_swing);
-  if (cfg.type == "adaptive_baseline") return std::make_unique<AdaptiveBaselineController>(cfg.adaptive_baseline);
-  if (cfg.type == "pid") return std::make_unique<PidController>(cfg.pid);
-  throw std::invalid_argument("unknown controller type '" + cfg.type + "'");
+  switch (cfg.type) {
+    case ControllerType::kAntiSwing: return std::make_unique<AntiSwingController>(name, cfg.anti_swing);
+    case ControllerType::kAdaptiveBaseline: return std::make_unique<AdaptiveBaselineController>(cfg.adaptive_baseline);
+    case ControllerType::kPid: return std::make_unique<PidController>(cfg.pid);
+  }
+  throw std::invalid_argument("unknown controller type");
 }
 
 }  // namespace antiswing::control

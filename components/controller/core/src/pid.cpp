@@ -27,7 +27,7 @@ void visit_config(config::Visitor& v, PidParams& c) {
   field(v, "inertia", c.inertia, {.unit = "kg m^2", .min = 1e-5, .max = 10.0, .description = "nominal inertia diagonal"});
   field(v, "swing_rate_gain", c.swing_rate_gain,
         {.unit = "m/(s rad)", .min = 0.0, .max = 100.0, .description = "optional swing-rate feedback (0 = none)"});
-  field(v, "swing_sign", c.swing_sign, {.unit = "-", .min = -1.0, .max = 1.0, .description = "sign of the swing-rate feedback"});
+  field(v, "swing_sign", c.swing_sign, {.unit = "-", .description = "sign of the swing-rate feedback", .allowed = config::kSigns});
   field(v, "cascade", c.cascade, "thrust vector -> u1, roll/pitch set-points");
 }
 

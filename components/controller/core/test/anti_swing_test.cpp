@@ -67,7 +67,7 @@ TEST(AntiSwingLaw, VerbatimTermsMatchHandComputation) {
 
 TEST(AntiSwingLaw, ProductReadingScalesSwingAndUsesNominalInertia) {
   AntiSwingParams p;
-  p.b_hat_reading = "nominal_inertia";
+  p.b_hat_reading = BHatReading::kNominalInertia;
   p.swing_scale = 57.29577951308232;
   p.swing_sign = -1.0;
   p.gravity_ff_mass = 1.7;
@@ -227,7 +227,7 @@ TEST(AntiSwingController, NonFiniteInputsRejectedAndCounted) {
 TEST(AntiSwingController, TorquesMapThroughWInverseTranspose) {
   // At a tilted attitude, tau_B = W^-T tau_q: check W^T tau_B equals the law's tau_q.
   AntiSwingParams p;
-  p.b_hat_reading = "nominal_inertia";
+  p.b_hat_reading = BHatReading::kNominalInertia;
   p.gravity_ff_mass = 1.7;
   AntiSwingController c("a", p);
   State8 x;

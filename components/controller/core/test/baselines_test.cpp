@@ -91,9 +91,11 @@ TEST(AdaptiveBaseline, CompositeErrorAndGravityAdaptation) {
 }
 
 TEST(Factory, BuildsEveryTypeAndRejectsNaN) {
-  for (const char* type : {"anti_swing", "adaptive_baseline", "pid"}) {
+  for (const auto& [t, name] : kControllerTypeNames) {
+    const std::string type(name);
     ControllerConfig cfg;
-    cfg.type = type;
+    cfg.type = t;
+    EXPECT_EQ(to_string(t), type);
     auto c = make_controller(type, cfg);
     ASSERT_NE(c, nullptr);
     State8 x = hover();
@@ -104,7 +106,7 @@ TEST(Factory, BuildsEveryTypeAndRejectsNaN) {
     EXPECT_EQ(c->status().steps, 1u) << type;
   }
   ControllerConfig bad;
-  bad.type = "lqr";
+  bad.type = static_cast<ControllerType>(42);  // a file cannot say this: unknown names fail at load
   EXPECT_THROW((void)make_controller("x", bad), std::invalid_argument);
 }
 

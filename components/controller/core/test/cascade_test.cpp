@@ -26,7 +26,7 @@ TEST(Cascade, TiltedForceGivesTheAnglesAndThrust) {
   EXPECT_NEAR(c.phi_d, 0.0, 1e-12);
   EXPECT_NEAR(c.u1, T * std::cos(10 * kDeg), 1e-12);  // body_z projection at level attitude
   CascadeParams norm;
-  norm.thrust_projection = "norm";
+  norm.thrust_projection = ThrustProjection::kNorm;
   EXPECT_NEAR(force_to_attitude(F, 0.0, Matrix3d::Identity(), norm).u1, T, 1e-12);
   // At the desired attitude the projection is the full force.
   EXPECT_NEAR(force_to_attitude(F, 0.0, math::R_WB(0.0, 10 * kDeg, 0.0), CascadeParams{}).u1, T, 1e-12);

@@ -3,9 +3,11 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
+#include <string_view>
 #include <utility>
 
 #include "antiswing/bus/text.hpp"
@@ -46,9 +48,22 @@ State8 to_state(const msg::VehicleState& s) {
 
 }  // namespace
 
+namespace {
+/// Every controller setting the node accepts and the law its gains file must feed.
+constexpr std::array<std::pair<std::string_view, control::ControllerType>, 5> kSettings{
+    {{"anti_swing", control::ControllerType::kAntiSwing},
+     {"anti_swing_thesis", control::ControllerType::kAntiSwing},
+     {"anti_swing_no_gamma", control::ControllerType::kAntiSwing},
+     {"adaptive_baseline", control::ControllerType::kAdaptiveBaseline},
+     {"pid", control::ControllerType::kPid}}};
+}  // namespace
+
 const std::vector<std::string>& controller_names() {
-  static const std::vector<std::string> kNames{"anti_swing", "anti_swing_thesis", "anti_swing_no_gamma",
-                                               "adaptive_baseline", "pid"};
+  static const std::vector<std::string> kNames = [] {
+    std::vector<std::string> n;
+    for (const auto& s : kSettings) n.emplace_back(s.first);
+    return n;
+  }();
   return kNames;
 }
 
@@ -80,9 +95,10 @@ void visit_config(config::Visitor& v, ControllerNodeConfig& c) {
         {.unit = "s", .min = 0.0, .max = 3600.0, .description = "at most one rejection warning per period"});
 }
 
-std::string law_of(const std::string& controller) {
-  if (controller.rfind("anti_swing", 0) == 0) return "anti_swing";
-  return controller;
+control::ControllerType law_of(const std::string& controller) {
+  for (const auto& s : kSettings)
+    if (s.first == controller) return s.second;
+  throw std::invalid_argument("unknown controller setting '" + controller + "'");
 }
 
 std::string resolve_controller_file(const std::string& file, const std::string& node_config_file,
@@ -108,15 +124,17 @@ std::string resolve_controller_file(const std::string& file, const std::string& 
 
 control::ControllerConfig load_gains(const ControllerNodeConfig& cfg, const std::string& resolved_file) {
   auto gains = config::load_file<control::ControllerConfig>(resolved_file);
-  const std::string law = law_of(cfg.controller);
+  const control::ControllerType law = law_of(cfg.controller);
   if (gains.type != law) {
-    throw config::ConfigError(resolved_file + ": key 'type': value '" + gains.type + "': expected '" + law +
-                              "' (the law of controller '" + cfg.controller + "')");
+    throw config::ConfigError(resolved_file + ": key 'type': value '" + control::to_string(gains.type) +
+                              "': expected '" + control::to_string(law) + "' (the law of controller '" +
+                              cfg.controller + "')");
   }
   try {
     (void)control::make_controller(cfg.controller, gains);
   } catch (const std::invalid_argument& e) {
-    throw config::ConfigError(resolved_file + ": key '" + law + "': value '<gains>': expected gains the controller accepts (" +
+    throw config::ConfigError(resolved_file + ": key '" + control::to_string(law) +
+                              "': value '<gains>': expected gains the controller accepts (" +
                               e.what() + ")");
   }
   return gains;

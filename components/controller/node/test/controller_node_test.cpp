@@ -462,7 +462,7 @@ TEST_F(NodeConfig, ShippedConfigLoadsAndItsGainsResolve) {
   EXPECT_EQ(cfg.failsafe_descent_rate, 0.3);
   const std::string f = resolve_controller_file(cfg.controller_file, node_file.string(), ANTISWING_SOURCE_DIR);
   EXPECT_TRUE(fs::equivalent(f, fs::path(ANTISWING_SOURCE_DIR) / "config/controller/anti_swing.yaml"));
-  EXPECT_EQ(load_gains(cfg, f).type, "anti_swing");
+  EXPECT_EQ(load_gains(cfg, f).type, control::ControllerType::kAntiSwing);
 }
 
 TEST_F(NodeConfig, EverySettingNameLoadsItsShippedGains) {
@@ -509,8 +509,9 @@ TEST_F(NodeConfig, GainsOfAnotherLawAreRefused) {
     EXPECT_NE(m.find("key 'type'"), std::string::npos) << m;
     EXPECT_NE(m.find("expected 'pid'"), std::string::npos) << m;
   }
-  EXPECT_EQ(law_of("anti_swing_no_gamma"), "anti_swing");
-  EXPECT_EQ(law_of("adaptive_baseline"), "adaptive_baseline");
+  EXPECT_EQ(law_of("anti_swing_no_gamma"), control::ControllerType::kAntiSwing);
+  EXPECT_EQ(law_of("adaptive_baseline"), control::ControllerType::kAdaptiveBaseline);
+  EXPECT_THROW((void)law_of("anti_swing_foo"), std::invalid_argument);  // no prefix rule: the table
 }
 
 TEST_F(NodeConfig, OutOfRangeAndUnknownNamesAreRefused) {

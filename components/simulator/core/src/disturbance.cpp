@@ -7,13 +7,13 @@ namespace antiswing::sim {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 Vector3d vec(const std::array<double, 3>& a) { return Vector3d(a[0], a[1], a[2]); }
-bool is_switch(const TimelineEvent& e) { return e.kind == "clasp" || e.kind == "unclasp"; }
+bool is_switch(const TimelineEvent& e) { return e.kind == EventKind::kClasp || e.kind == EventKind::kUnclasp; }
 }  // namespace
 
 void visit_config(config::Visitor& v, TimelineEvent& e) {
   using config::field;
-  v.choice("kind", e.kind, {"push", "body_push", "wind", "gust", "clasp", "unclasp"},
-           "push/body_push: force for a duration; wind: steady + turbulence from t on; gust: (1-cos) gust; "
+  config::choice(v, "kind", e.kind, kEventKindNames,
+                 "push/body_push: force for a duration; wind: steady + turbulence from t on; gust: (1-cos) gust; "
            "clasp/unclasp: attach/release the payload");
   field(v, "t", e.t, {.unit = "s", .min = 0.0, .max = 1e5, .description = "start time"});
   field(v, "duration", e.duration,
@@ -72,7 +72,7 @@ Disturbance DisturbanceTimeline::sample(double t, double dt) {
   int latest = -1;
   for (std::size_t i = 0; i < events_.size(); ++i) {
     const auto& e = events_[i];
-    if (e.kind == "wind" && e.t <= t && (latest < 0 || e.t >= events_[static_cast<std::size_t>(latest)].t))
+    if (e.kind == EventKind::kWind && e.t <= t && (latest < 0 || e.t >= events_[static_cast<std::size_t>(latest)].t))
       latest = static_cast<int>(i);
   }
   if (latest != active_wind_) {
@@ -88,9 +88,9 @@ Disturbance DisturbanceTimeline::sample(double t, double dt) {
   for (const auto& e : events_) {
     const bool active = t >= e.t && t < e.t + e.duration;
     if (!active) continue;
-    if (e.kind == "push") d.f_payload_W += vec(e.force);
-    if (e.kind == "body_push") d.f_body_W += vec(e.force);
-    if (e.kind == "gust" && e.duration > 0.0)
+    if (e.kind == EventKind::kPush) d.f_payload_W += vec(e.force);
+    if (e.kind == EventKind::kBodyPush) d.f_body_W += vec(e.force);
+    if (e.kind == EventKind::kGust && e.duration > 0.0)
       d.wind_W += vec(e.wind) * 0.5 * (1.0 - std::cos(2.0 * kPi * (t - e.t) / e.duration));
   }
   return d;

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 #include "antiswing/math/rotation.hpp"
 
 namespace antiswing::sim {
@@ -65,12 +67,14 @@ Setpoint Scenario::target() const {
 void Scenario::check() const {
   auto faster = [&](const char* sensor, bool enabled, double rate) {
     if (enabled && rate > sim_rate_hz)
-      throw std::invalid_argument(std::string("scenario '") + this->name + "': sensors." + sensor +
-                                  ".rate_hz exceeds sim_rate_hz");
+      throw config::RuleViolation(std::string("sensors.") + sensor + ".rate_hz", fmt::format("{}", rate),
+                                  fmt::format("at most sim_rate_hz ({} Hz)", sim_rate_hz));
   };
   faster("mocap", sensors.mocap.enabled, sensors.mocap.rate_hz);
   faster("imu", sensors.imu.enabled, sensors.imu.rate_hz);
   faster("swing", sensors.swing.enabled, sensors.swing.rate_hz);
 }
+
+void check_config(const Scenario& s) { s.check(); }
 
 }  // namespace antiswing::sim

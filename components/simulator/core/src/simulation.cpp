@@ -49,7 +49,7 @@ void Simulation::reset() {
 
 void Simulation::step(const Vector4d& omega_cmd) {
   const double t_scenario = scenario_time();
-  for (const auto& e : timeline_.take_switch_events(t_scenario)) plant_.set_payload_attached(e.kind == "clasp");
+  for (const auto& e : timeline_.take_switch_events(t_scenario)) plant_.set_payload_attached(e.kind == EventKind::kClasp);
   disturbance_ = timeline_.sample(t_scenario, dt_);
   report_ = plant_.step(dt_, omega_cmd, disturbance_);
   ++step_count_;

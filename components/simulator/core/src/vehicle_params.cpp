@@ -5,6 +5,7 @@
 #include <string>
 
 #include <Eigen/LU>
+#include <fmt/format.h>
 
 #include "antiswing/math/rotation.hpp"
 
@@ -27,9 +28,11 @@ Matrix3d VehicleParams::inertia_matrix() const {
 }
 
 void VehicleParams::check() const {
-  auto fail = [](const std::string& what) { throw std::invalid_argument("vehicle parameters: " + what); };
+  auto fail = [](const char* key, double value, const std::string& expected) {
+    throw config::RuleViolation(key, fmt::format("{}", value), expected);
+  };
   auto positive = [&](double x, const char* name) {
-    if (!std::isfinite(x) || x <= 0.0) fail(std::string(name) + " must be finite and > 0");
+    if (!std::isfinite(x) || x <= 0.0) fail(name, x, "a finite number > 0");
   };
   positive(mass_vehicle, "mass_vehicle");
   positive(mass_payload, "mass_payload");
@@ -40,15 +43,18 @@ void VehicleParams::check() const {
   positive(rotor_time_constant, "rotor_time_constant");
   for (double j : inertia) positive(j, "inertia");
   for (double s : rotor_spin)
-    if (s != 1.0 && s != -1.0) fail("rotor_spin entries must be +1 or -1");
+    if (s != 1.0 && s != -1.0) fail("rotor_spin", s, "one of {-1, 1}");
   if (!(omega_min >= 0.0 && omega_min < omega_max && std::isfinite(omega_max)))
-    fail("need 0 <= omega_min < omega_max");
+    fail("omega_min", omega_min, fmt::format(">= 0 and < omega_max ({})", omega_max));
   for (double k : {drag_lin_vehicle, drag_quad_vehicle, drag_quad_payload})
-    if (!std::isfinite(k) || k < 0.0) fail("drag coefficients must be >= 0");
+    if (!std::isfinite(k) || k < 0.0) fail("drag_lin_vehicle/drag_quad_vehicle/drag_quad_payload", k, ">= 0");
   // The allocation must be invertible (four independent rotors).
   const Matrix4d B = math::effectiveness(rotor_geometry());
-  if (std::abs(B.determinant()) < 1e-30) fail("rotor geometry gives a singular effectiveness matrix");
+  if (std::abs(B.determinant()) < 1e-30)
+    fail("rotor_angle_deg", rotor_angle_deg[0], "rotor azimuths and spins with an invertible effectiveness matrix");
 }
+
+void check_config(const VehicleParams& p) { p.check(); }
 
 void visit_config(config::Visitor& v, VehicleParams& p) {
   using config::field;
@@ -63,7 +69,7 @@ void visit_config(config::Visitor& v, VehicleParams& p) {
   field(v, "rotor_angle_deg", p.rotor_angle_deg,
         {.unit = "deg", .min = -360.0, .max = 360.0, .description = "rotor azimuths from +X_B, counter-clockwise"});
   field(v, "rotor_spin", p.rotor_spin,
-        {.unit = "-", .min = -1.0, .max = 1.0, .description = "sign (+1/-1) of each rotor's reaction torque about +Z_B"});
+        {.unit = "-", .description = "sign (+1/-1) of each rotor's reaction torque about +Z_B", .allowed = config::kSigns});
   field(v, "rotor_time_constant", p.rotor_time_constant,
         {.unit = "s", .min = 1e-4, .max = 1.0, .description = "first-order rotor speed time constant"});
   field(v, "omega_min", p.omega_min, {.unit = "rad/s", .min = 0.0, .max = 5000.0, .description = "idle rotor speed"});

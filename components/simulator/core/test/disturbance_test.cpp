@@ -45,7 +45,7 @@ TEST(WindModel, SameSeedSameSequenceDifferentSeedDifferent) {
 
 TimelineEvent push(double t, double dur, Vector3d f) {
   TimelineEvent e;
-  e.kind = "push";
+  e.kind = EventKind::kPush;
   e.t = t;
   e.duration = dur;
   e.force = {f.x(), f.y(), f.z()};
@@ -63,14 +63,14 @@ TEST(DisturbanceTimeline, PushIsActiveOnlyDuringItsWindow) {
 
 TEST(DisturbanceTimeline, WindEventsReplaceEachOtherAndGustsAdd) {
   TimelineEvent w1;
-  w1.kind = "wind";
+  w1.kind = EventKind::kWind;
   w1.t = 0.0;
   w1.wind = {1.0, 0.0, 0.0};
   TimelineEvent w2 = w1;
   w2.t = 5.0;
   w2.wind = {0.0, 2.0, 0.0};
   TimelineEvent g;
-  g.kind = "gust";
+  g.kind = EventKind::kGust;
   g.t = 10.0;
   g.duration = 2.0;
   g.wind = {0.0, 0.0, 4.0};
@@ -90,20 +90,20 @@ TEST(DisturbanceTimeline, WindEventsReplaceEachOtherAndGustsAdd) {
 
 TEST(DisturbanceTimeline, SwitchEventsAreReturnedOnceInOrder) {
   TimelineEvent u;
-  u.kind = "unclasp";
+  u.kind = EventKind::kUnclasp;
   u.t = 3.0;
   TimelineEvent c;
-  c.kind = "clasp";
+  c.kind = EventKind::kClasp;
   c.t = 6.0;
   DisturbanceTimeline tl({c, u, push(1.0, 0.1, Vector3d::UnitX())}, 1);
   EXPECT_TRUE(tl.take_switch_events(2.9).empty());
   auto a = tl.take_switch_events(3.0);
   ASSERT_EQ(a.size(), 1u);
-  EXPECT_EQ(a[0].kind, "unclasp");
+  EXPECT_EQ(a[0].kind, EventKind::kUnclasp);
   EXPECT_TRUE(tl.take_switch_events(3.5).empty());
   auto b = tl.take_switch_events(100.0);
   ASSERT_EQ(b.size(), 1u);
-  EXPECT_EQ(b[0].kind, "clasp");
+  EXPECT_EQ(b[0].kind, EventKind::kClasp);
 }
 
 }  // namespace

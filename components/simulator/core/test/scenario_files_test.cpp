@@ -54,8 +54,8 @@ TEST(ScenarioFiles, HoverPushWindIsTheThesisExperiment) {
   EXPECT_EQ(s.initial_state().q.head<3>(), Vector3d(0.0, 0.0, 1.0));
   bool push_at_2 = false, wind = false;
   for (const auto& e : s.events) {
-    push_at_2 |= (e.kind == "push" && e.t == 2.0);
-    wind |= (e.kind == "wind");
+    push_at_2 |= (e.kind == EventKind::kPush && e.t == 2.0);
+    wind |= (e.kind == EventKind::kWind);
   }
   EXPECT_TRUE(push_at_2);
   EXPECT_TRUE(wind);
@@ -68,7 +68,7 @@ TEST(ScenarioFiles, TuningScenarioIsMarkedAndDiffersFromEvaluation) {
   EXPECT_NE(tune.seed, eval.seed);
   auto first_push = [](const Scenario& s) {
     for (const auto& e : s.events)
-      if (e.kind == "push") return e;
+      if (e.kind == EventKind::kPush) return e;
     return TimelineEvent{};
   };
   EXPECT_NE(first_push(tune).t, first_push(eval).t);
@@ -89,6 +89,38 @@ TEST(ScenarioFiles, BadScenarioStopsWithOneLine) {
     EXPECT_EQ(m.find('\n'), std::string::npos);
   }
   std::filesystem::remove_all(dir);
+}
+
+/// The ConfigError of loading `text` as T ("" if it loads).
+template <class T>
+std::string load_error(const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("antiswing_scenario_rules_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+  std::filesystem::create_directories(dir);
+  const auto f = dir / "f.yaml";
+  std::ofstream(f) << text;
+  std::string msg;
+  try {
+    (void)config::load_file<T>(f);
+  } catch (const config::ConfigError& e) {
+    msg = e.what();
+  }
+  std::filesystem::remove_all(dir);
+  return msg.empty() ? msg : msg.substr(msg.find(": key") + 2);
+}
+
+TEST(ScenarioFiles, EveryVehicleRuleIsAStandardConfigError) {
+  EXPECT_EQ(load_error<VehicleParams>("rotor_spin: [1, 0.5, -1, 1]\n"), "key 'rotor_spin[1]': value '0.5': expected one of {-1, 1}");
+  EXPECT_EQ(load_error<VehicleParams>("rotor_spin: [1, 0, -1, 1]\n"), "key 'rotor_spin[1]': value '0': expected one of {-1, 1}");
+  EXPECT_EQ(load_error<VehicleParams>("omega_min: 900\nomega_max: 800\n"),
+            "key 'omega_min': value '900': expected >= 0 and < omega_max (800)");
+  EXPECT_EQ(load_error<VehicleParams>("rotor_angle_deg: [45, 45, 45, 45]\n").rfind("key 'rotor_angle_deg'", 0), 0u);
+  EXPECT_EQ(load_error<VehicleParams>("mass_vehicle: 2\n"), "");
+}
+
+TEST(ScenarioFiles, EveryScenarioRuleIsAStandardConfigError) {
+  EXPECT_EQ(load_error<Scenario>("sim_rate_hz: 400\n"),
+            "key 'sensors.imu.rate_hz': value '500': expected at most sim_rate_hz (400 Hz)");
 }
 
 }  // namespace

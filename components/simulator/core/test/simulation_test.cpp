@@ -19,11 +19,11 @@ Scenario short_scenario() {
   Scenario s;
   s.duration = 3.0;
   TimelineEvent wind;
-  wind.kind = "wind";
+  wind.kind = EventKind::kWind;
   wind.wind = {0.0, 2.0, 0.0};
   wind.turbulence_std = 0.5;
   TimelineEvent push;
-  push.kind = "push";
+  push.kind = EventKind::kPush;
   push.t = 1.0;
   push.duration = 0.2;
   push.force = {1.0, 0.5, 0.0};
@@ -89,10 +89,10 @@ TEST(Simulation, ClaspAndUnclaspEventsSwitchThePlantOnTime) {
   s.duration = 4.0;
   s.payload_attached = false;
   TimelineEvent c;
-  c.kind = "clasp";
+  c.kind = EventKind::kClasp;
   c.t = 1.0;
   TimelineEvent u;
-  u.kind = "unclasp";
+  u.kind = EventKind::kUnclasp;
   u.t = 2.5;
   s.events = {u, c};
   const VehicleParams p;
@@ -138,7 +138,7 @@ TEST(Simulation, HeldStepsAdvanceSensorsButNotThePlantOrTheTimeline) {
   Scenario s;
   s.duration = 3.0;
   TimelineEvent push;
-  push.kind = "push";
+  push.kind = EventKind::kPush;
   push.t = 0.5;
   push.duration = 0.1;
   push.force = {1.0, 0.0, 0.0};

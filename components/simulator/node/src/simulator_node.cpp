@@ -89,7 +89,7 @@ void SimulatorNode::handle_command(const msg::SimCommand& c) {
         ++counters_.sim_commands_rejected;
         return;
       }
-      e.kind = "push";
+      e.kind = sim::EventKind::kPush;
       e.duration = c.duration_s();
       e.force = c.force_W();
       sim_.add_event(e);
@@ -99,14 +99,14 @@ void SimulatorNode::handle_command(const msg::SimCommand& c) {
         ++counters_.sim_commands_rejected;
         return;
       }
-      e.kind = "wind";
+      e.kind = sim::EventKind::kWind;
       e.wind = c.wind_W();
       e.turbulence_std = 0.0;
       sim_.add_event(e);
       return;
     case msg::SIM_CLASP:
     case msg::SIM_UNCLASP:
-      e.kind = c.kind() == msg::SIM_CLASP ? "clasp" : "unclasp";
+      e.kind = c.kind() == msg::SIM_CLASP ? sim::EventKind::kClasp : sim::EventKind::kUnclasp;
       sim_.add_event(e);
       return;
     case msg::SIM_RESET:

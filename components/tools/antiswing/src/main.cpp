@@ -114,10 +114,12 @@ int tune_command(const fs::path& root, const TuneArgs& a) {
   };
   write(a.out, best, "");
   if (a.name == "anti_swing") {
-    control::ControllerConfig ng = best;
-    ng.anti_swing.use_gamma = false;
-    write(fs::path(a.out).parent_path() / "anti_swing_no_gamma.yaml", ng,
-          " with use_gamma: false (anti_swing_no_gamma: the anti_swing gains with gamma held at 0)");
+    // The ablation names the tuned file as its base and overrides one key (docs/config.md).
+    const fs::path out(a.out);
+    std::ofstream os(root / out.parent_path() / "anti_swing_no_gamma.yaml");
+    os << "# anti_swing_no_gamma: the anti_swing gains with gamma held at 0 (the thesis' gamma ablation),\n"
+       << "# written by antiswing tune --controller anti_swing: every key from the base, only use_gamma differs.\n"
+       << "base: " << out.filename().string() << "\nanti_swing:\n  use_gamma: false\n";
   }
   std::cout << fmt::format("{}: cost {:.4f} -> {:.4f} in {} evaluations; wrote {}\n", a.name, res.initial_cost,
                            res.best_cost, res.evaluations, a.out);

@@ -10,7 +10,7 @@ namespace antiswing::tools {
 double push_end(const sim::Scenario& scenario) {
   double end = std::numeric_limits<double>::quiet_NaN();
   for (const auto& e : scenario.events)
-    if (e.kind == "push" && !(e.t + e.duration <= end)) end = e.t + e.duration;
+    if (e.kind == sim::EventKind::kPush && !(e.t + e.duration <= end)) end = e.t + e.duration;
   return end;
 }
 
@@ -37,7 +37,7 @@ MetricsAccumulator::MetricsAccumulator(const sim::Scenario& scenario, const Vect
       t_push_start_(std::numeric_limits<double>::quiet_NaN()),
       t_first_end_(std::numeric_limits<double>::quiet_NaN()) {
   for (const auto& e : scenario.events)
-    if (e.kind == "push" && !(e.t >= t_push_start_)) {
+    if (e.kind == sim::EventKind::kPush && !(e.t >= t_push_start_)) {
       t_push_start_ = e.t;
       t_first_end_ = e.t + e.duration;
     }

@@ -38,7 +38,7 @@ Knob scalar(const std::string& name, Member m, bool log, double lo = 0, double h
 
 std::vector<Knob> knobs_for(const ControllerConfig& init, double span) {
   std::vector<Knob> k;
-  if (init.type == "anti_swing") {
+  if (init.type == control::ControllerType::kAntiSwing) {
     auto ya = [](ControllerConfig& c) { return &c.anti_swing.upsilon_a; };
     auto ga = [](ControllerConfig& c) { return &c.anti_swing.gamma_a; };
     auto la = [](ControllerConfig& c) { return &c.anti_swing.lambda; };
@@ -61,7 +61,7 @@ std::vector<Knob> knobs_for(const ControllerConfig& init, double span) {
     k.push_back(group("kappa_hat0", k0, {0, 1, 2}));
     k.push_back(scalar("beta", [](ControllerConfig& c) { return &c.anti_swing.beta; }, true, 1.5, 1000.0));
     k.push_back(scalar("eps", [](ControllerConfig& c) { return &c.anti_swing.eps; }, true, 1e-3, 100.0));
-  } else if (init.type == "adaptive_baseline") {
+  } else if (init.type == control::ControllerType::kAdaptiveBaseline) {
     auto kp = [](ControllerConfig& c) { return &c.adaptive_baseline.kp; };
     auto kd = [](ControllerConfig& c) { return &c.adaptive_baseline.kd; };
     auto akp = [](ControllerConfig& c) { return &c.adaptive_baseline.attitude.kp; };
@@ -74,7 +74,7 @@ std::vector<Knob> knobs_for(const ControllerConfig& init, double span) {
     k.push_back(scalar("k_theta", [](ControllerConfig& c) { return &c.adaptive_baseline.k_theta; }, true));
     k.push_back(group("attitude.kp.roll_pitch", akp, {0, 1}));
     k.push_back(group("attitude.kd.roll_pitch", akd, {0, 1}));
-  } else if (init.type == "pid") {
+  } else if (init.type == control::ControllerType::kPid) {
     auto pp = [](ControllerConfig& c) { return &c.pid.pos_p; };
     auto vp = [](ControllerConfig& c) { return &c.pid.vel_p; };
     auto vi = [](ControllerConfig& c) { return &c.pid.vel_i; };
@@ -89,7 +89,7 @@ std::vector<Knob> knobs_for(const ControllerConfig& init, double span) {
     k.push_back(group("att_p.roll_pitch", ap, {0, 1}));
     k.push_back(group("rate_p.roll_pitch", rp, {0, 1}));
   } else {
-    throw std::invalid_argument("no tuning knobs for controller type '" + init.type + "'");
+    throw std::invalid_argument("no tuning knobs for controller type '" + control::to_string(init.type) + "'");
   }
   for (Knob& kn : k) {
     if (!kn.log || kn.hi > kn.lo) continue;  // explicit bounds kept

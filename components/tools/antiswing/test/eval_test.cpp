@@ -135,8 +135,34 @@ TEST_F(TempDir, YamlWriterRoundTrips) {
   const auto back = config::load_file<control::ControllerConfig>(dir_ / "c.yaml");
   EXPECT_EQ(back.type, c.type);
   EXPECT_DOUBLE_EQ(back.anti_swing.lambda[2], 2.345678901);
-  EXPECT_EQ(back.anti_swing.b_hat_reading, "nominal_inertia");
+  EXPECT_EQ(back.anti_swing.b_hat_reading, control::BHatReading::kNominalInertia);
   EXPECT_EQ(back.anti_swing.swing_sign, -1.0);
+}
+
+TEST(ControllerSettings, NoGammaIsAntiSwingWithOneKeyChanged) {
+  control::ControllerConfig a = controller("anti_swing.yaml");
+  control::ControllerConfig b = controller("anti_swing_no_gamma.yaml");
+  ASSERT_TRUE(a.anti_swing.use_gamma);
+  ASSERT_FALSE(b.anti_swing.use_gamma);
+  b.anti_swing.use_gamma = true;
+  std::ostringstream wa, wb;
+  config::write_yaml(wa, a);
+  config::write_yaml(wb, b);
+  EXPECT_EQ(wa.str(), wb.str());
+}
+
+TEST_F(TempDir, TuningAntiSwingWritesTheAblationAsABaseFile) {
+  const int rc = run_tool(root_arg() + " tune --controller anti_swing --budget 1 --seeds 1 --out '" +
+                              (dir_ / "anti_swing.yaml").string() + "'",
+                          dir_ / "out.txt", dir_ / "err.txt");
+  ASSERT_EQ(rc, 0) << slurp(dir_ / "err.txt");
+  const std::string text = slurp(dir_ / "anti_swing_no_gamma.yaml");
+  EXPECT_NE(text.find("base: anti_swing.yaml\n"), std::string::npos) << text;
+  const auto tuned = config::load_file<control::ControllerConfig>(dir_ / "anti_swing.yaml");
+  const auto ablation = config::load_file<control::ControllerConfig>(dir_ / "anti_swing_no_gamma.yaml");
+  EXPECT_FALSE(ablation.anti_swing.use_gamma);
+  EXPECT_EQ(ablation.anti_swing.lambda, tuned.anti_swing.lambda);
+  EXPECT_EQ(ablation.rate_hz, tuned.rate_hz);
 }
 
 TEST(Tune, CostIsTheDocumentedWeightedSum) {
@@ -331,7 +357,7 @@ TEST(Metrics, AccumulatorRmsSettlingAndResidual) {
   // (the reference), 5 deg from 1 s until 2 s, then 0 again.
   sim::Scenario s;
   s.events.resize(1);
-  s.events[0].kind = "push";
+  s.events[0].kind = sim::EventKind::kPush;
   s.events[0].t = 1.0;
   s.events[0].duration = 0.5;
   const Vector4d hover(100, 100, 100, 100);

@@ -15,6 +15,7 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace antiswing::config {
@@ -23,6 +24,24 @@ namespace antiswing::config {
 class ConfigError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+/// A rule across keys broken (e.g. omega_min < omega_max), thrown by a struct's
+/// `check_config(const T&)` (found by ADL). load_file and validate run that check after
+/// every key is loaded and in range, and turn this into a ConfigError naming the file.
+class RuleViolation : public std::invalid_argument {
+ public:
+  RuleViolation(std::string key, std::string value, std::string expected)
+      : std::invalid_argument(key + ": value '" + value + "': expected " + expected),
+        key_(std::move(key)),
+        value_(std::move(value)),
+        expected_(std::move(expected)) {}
+  [[nodiscard]] const std::string& key() const { return key_; }
+  [[nodiscard]] const std::string& value() const { return value_; }
+  [[nodiscard]] const std::string& expected() const { return expected_; }
+
+ private:
+  std::string key_, value_, expected_;
 };
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();

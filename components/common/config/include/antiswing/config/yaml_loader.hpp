@@ -34,10 +34,27 @@ std::vector<std::pair<YAML::Node, std::string>> parse_with_bases(const std::file
 /// (recursively, if it names one with `base:`), then every key of the file itself, each file
 /// checked against visit_config(Visitor&, T&) and named in the error of its own keys.
 template <class T>
+T load_file(const std::filesystem::path& file);
+
+/// Runs T's cross-key rules (`check_config(const T&)`, if T has one) and reports a broken
+/// one as a ConfigError naming `origin`.
+template <class T>
+void check_rules(const T& value, const std::string& origin) {
+  if constexpr (requires(const T& t) { check_config(t); }) {
+    try {
+      check_config(value);
+    } catch (const RuleViolation& r) {
+      throw ConfigError(origin + ": key '" + r.key() + "': value '" + r.value() + "': expected " + r.expected());
+    }
+  }
+}
+
+template <class T>
 T load_file(const std::filesystem::path& file) {
   T out{};
   for (const auto& [root, name] : parse_with_bases(file))
     load_node(root, name, [&out](Visitor& v) { visit_config(v, out); });
+  check_rules(out, file.string());
   return out;
 }
 
@@ -54,5 +71,6 @@ void validate(T& value, const std::string& origin) {
   // Round-trip through an empty map: every key keeps its value, ranges are checked.
   YAML::Node empty(YAML::NodeType::Map);
   load_node(empty, origin, [&value](Visitor& v) { visit_config(v, value); });
+  check_rules(value, origin);
 }
 }  // namespace antiswing::config

@@ -1,7 +1,7 @@
 #pragma once
 /// NatNet frame-of-data codec (OptiTrack Motive's streaming protocol), written from
-/// the public NatNet SDK documentation and open-source format descriptions (see
-/// docs/natnet.md). One bitstream version is supported: NatNet 3.1 (also 3.0, same
+/// the public NatNet SDK documentation and open-source format descriptions (the layout
+/// is written out below; the emitter's settings: docs/simulator.md). One bitstream version is supported: NatNet 3.1 (also 3.0, same
 /// frame layout). All fields little-endian, packed, no padding:
 ///
 ///   header:   u16 message id (NAT_FRAMEOFDATA = 7), u16 payload byte count

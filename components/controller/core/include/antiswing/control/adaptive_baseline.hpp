@@ -1,8 +1,11 @@
 #pragma once
-/// Reconstruction of the adaptive controller the thesis compares against ("[50]", most
-/// likely S. Yang and B. Xian, "Energy-based nonlinear adaptive control design for the
-/// quadrotor UAV system with a suspended payload", IEEE TIE 67(3), 2020). Reconstructed
-/// from its published structure, not from its text (docs/controller.md says exactly what):
+/// Reconstruction of the adaptive controller the thesis compares against ("[50]"; our guess:
+/// S. Yang and B. Xian, "Energy-based nonlinear adaptive control design for the quadrotor
+/// UAV system with a suspended payload", IEEE TIE 67(3), 2020). Known from the thesis: the
+/// citation, that it is adaptive and has no measure against state-dependent uncertainty,
+/// and that its gains were "selected as in [50]". The structure below is a reconstruction
+/// typical of that family (composite-error adaptive slung-load control), not the published
+/// law, whose text was not available (docs/controller.md):
 ///   composite (energy-coupled) error   eta   = e_p + lambda_s L_hat s(alpha),
 ///                                      s(alpha) = [sin ax cos ay, sin ay, 0]
 ///   (the horizontal payload offset; lambda_s = 1 makes eta the payload position error),

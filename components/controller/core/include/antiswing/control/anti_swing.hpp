@@ -58,6 +58,11 @@ struct UnusedThesisGains {
 };
 void visit_config(config::Visitor& v, UnusedThesisGains& c);
 
+/// How b_hat is read (see above): "inverse" or "nominal_inertia" in the file.
+enum class BHatReading { kInverse, kNominalInertia };
+inline constexpr std::array<config::EnumName<BHatReading>, 2> kBHatReadingNames{
+    {{BHatReading::kInverse, "inverse"}, {BHatReading::kNominalInertia, "nominal_inertia"}}};
+
 struct AntiSwingParams {
   std::array<double, 6> upsilon_a{1, 1, 3, 2, 2, 2};   ///< Ya, diag, s (rate weight of r)
   std::array<double, 6> gamma_a{1, 1, 2, 4, 4, 4};     ///< Ga, diag
@@ -65,7 +70,7 @@ struct AntiSwingParams {
   std::array<double, 2> gamma_u{0.05, 0.05};            ///< Gu = 2.5 Yu (thesis 3.0.2)
   std::array<double, 6> lambda{1.0, 1.0, 1.2, 0.5, 0.5, 0.2};  ///< Lambda, diag, 1/s
   std::array<double, 6> b_hat{1.5, 1.5, 1.5, 0.02, 0.02, 0.04};  ///< b_hat values of 3.0.2
-  std::string b_hat_reading = "inverse";  ///< "inverse" (verbatim) or "nominal_inertia"
+  BHatReading b_hat_reading = BHatReading::kInverse;  ///< inverse (verbatim) or nominal_inertia
   double E = 0.3;                         ///< (2.9) bound, < 1
   double beta = 3.0;                      ///< (2.20a) leakage gain
   double gamma_1 = 1.0;                   ///< (2.20b)

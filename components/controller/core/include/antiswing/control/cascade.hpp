@@ -16,9 +16,14 @@
 
 namespace antiswing::control {
 
+/// How u1 is taken from F_W (step 3): "body_z" or "norm" in the file.
+enum class ThrustProjection { kBodyZ, kNorm };
+inline constexpr std::array<config::EnumName<ThrustProjection>, 2> kThrustProjectionNames{
+    {{ThrustProjection::kBodyZ, "body_z"}, {ThrustProjection::kNorm, "norm"}}};
+
 struct CascadeParams {
   double max_tilt_deg = 35.0;            ///< limit of the desired tilt, deg
-  std::string thrust_projection = "body_z";  ///< "body_z" or "norm"
+  ThrustProjection thrust_projection = ThrustProjection::kBodyZ;
   double u1_max = 40.0;                  ///< N
 };
 void visit_config(config::Visitor& v, CascadeParams& c);

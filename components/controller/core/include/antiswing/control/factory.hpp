@@ -15,9 +15,22 @@
 
 namespace antiswing::control {
 
+/// The control law a setting feeds: "anti_swing", "adaptive_baseline" or "pid" in the file.
+enum class ControllerType { kAntiSwing, kAdaptiveBaseline, kPid };
+inline constexpr std::array<config::EnumName<ControllerType>, 3> kControllerTypeNames{
+    {{ControllerType::kAntiSwing, "anti_swing"},
+     {ControllerType::kAdaptiveBaseline, "adaptive_baseline"},
+     {ControllerType::kPid, "pid"}}};
+/// The name of `t` in a file ("anti_swing", ...).
+std::string to_string(ControllerType t);
+
+/// The product's control rate, Hz: the one default of ControllerConfig::rate_hz and of the
+/// controller node's loop rate (config/controller_node.yaml states it too).
+inline constexpr double kProductRateHz = 250.0;
+
 struct ControllerConfig {
-  std::string type = "anti_swing";
-  double rate_hz = 500.0;  ///< control rate used by the node and the eval, Hz
+  ControllerType type = ControllerType::kAntiSwing;
+  double rate_hz = kProductRateHz;  ///< control rate used by the node and the eval, Hz
   AntiSwingParams anti_swing;
   AdaptiveBaselineParams adaptive_baseline;
   PidParams pid;

@@ -54,7 +54,7 @@ struct ControllerNodeConfig {
   /// Gains file (ControllerConfig). Relative: to the node config file's directory, then to the
   /// repository root the runtime uses (see resolve_controller_file()).
   std::string controller_file = "config/controller/anti_swing.yaml";
-  double rate_hz = 250.0;                 ///< loop rate, Hz
+  double rate_hz = control::kProductRateHz;  ///< loop rate, Hz
   double state_timeout_s = 0.1;           ///< no accepted vehicle/state for this long = stale, s
   double max_dt_s = 0.02;                 ///< upper clamp of the control dt, s
   double failsafe_descent_rate = 0.3;     ///< FAILSAFE set-point ramp in z, m/s
@@ -67,8 +67,9 @@ struct ControllerNodeConfig {
 };
 void visit_config(config::Visitor& v, ControllerNodeConfig& c);
 
-/// The law of a setting name: "anti_swing" for anti_swing*, else the name itself.
-std::string law_of(const std::string& controller);
+/// The law of a setting name (one of controller_names(); decided at load, from one table).
+/// @throws std::invalid_argument for a name not in controller_names().
+control::ControllerType law_of(const std::string& controller);
 
 /// Where the gains file is: absolute as is; relative: <dir of node_config_file>/file if it
 /// exists, else <repo_root>/file. Throws config::ConfigError (key 'controller_file', the

@@ -29,8 +29,17 @@ struct Disturbance {
 ///              `turbulence_time` (s); replaces the previous wind event
 ///   gust:      a (1 - cos) gust of peak air velocity `wind` (m/s) over [t, t + duration)
 ///   clasp / unclasp: payload attached / released at t (handled by Simulation)
+/// The kind of a timeline event (above), by its name in the file.
+enum class EventKind { kPush, kBodyPush, kWind, kGust, kClasp, kUnclasp };
+inline constexpr std::array<config::EnumName<EventKind>, 6> kEventKindNames{{{EventKind::kPush, "push"},
+                                                                           {EventKind::kBodyPush, "body_push"},
+                                                                           {EventKind::kWind, "wind"},
+                                                                           {EventKind::kGust, "gust"},
+                                                                           {EventKind::kClasp, "clasp"},
+                                                                           {EventKind::kUnclasp, "unclasp"}}};
+
 struct TimelineEvent {
-  std::string kind = "push";
+  EventKind kind = EventKind::kPush;
   double t = 0.0;                             ///< start, s
   double duration = 0.1;                      ///< s (push, body_push, gust)
   std::array<double, 3> force{0.0, 0.0, 0.0};  ///< N, world (push, body_push)

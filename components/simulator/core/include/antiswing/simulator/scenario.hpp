@@ -48,10 +48,12 @@ struct Scenario {
   State8 initial_state() const;
   /// The set-point as math Setpoint (rad).
   Setpoint target() const;
-  /// Throws std::invalid_argument when settings are inconsistent (a sensor faster
-  /// than the simulation).
+  /// Throws config::RuleViolation (a std::invalid_argument) when settings are inconsistent
+  /// (a sensor faster than the simulation).
   void check() const;
 };
 void visit_config(config::Visitor& v, Scenario& s);
+/// The cross-key rules (check()), run by config::load_file: a bad file exits 2 with one line.
+void check_config(const Scenario& s);
 
 }  // namespace antiswing::sim

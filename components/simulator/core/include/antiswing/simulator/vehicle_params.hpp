@@ -31,11 +31,14 @@ struct VehicleParams {
   math::RotorGeometry rotor_geometry() const;
   /// J = diag(inertia), kg m^2.
   Matrix3d inertia_matrix() const;
-  /// Throws std::invalid_argument naming the problem (spins not +-1, omega_min > omega_max, ...).
+  /// Throws config::RuleViolation (a std::invalid_argument) naming the key (spins not +-1,
+  /// omega_min >= omega_max, a singular rotor geometry, ...).
   void check() const;
 };
 
 void visit_config(config::Visitor& v, VehicleParams& p);
+/// The cross-key rules (check()), run by config::load_file: a bad file exits 2 with one line.
+void check_config(const VehicleParams& p);
 
 /// Rotor speeds (rad/s) whose thrust balances gravity of the vehicle plus, if
 /// `payload_attached`, the payload, with zero body torque: omega^2 = B^-1 [m g 0 0 0]

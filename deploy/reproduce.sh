@@ -1,0 +1,105 @@
+#!/usr/bin/env bash
+# Regenerates the generated parts of docs/results.md and the figures in docs/img from the
+# code, with the `antiswing eval` commands that docs/results.md names:
+#   - section 2: the evaluation table (hover_push_wind, five settings, seeds 0-19) and the
+#     three figures (seed 0);
+#   - section 4: the table of the check variants (config/controller/checks, seeds 0-4).
+# Only the text between the marker comments `<!-- generated:NAME -->` and
+# `<!-- /generated:NAME -->` is rewritten; the rest of docs/results.md is prose and tables
+# of history (tuning rounds, rate sweep, benchmarks) that this script does not touch.
+#
+#   deploy/reproduce.sh [--short] [--bin DIR] [--out DIR]
+#     --short    2 seeds, 4 s runs (checks: 1 seed, 3 s), and docs/ is NOT changed: the
+#                rewritten results.md and figures go to OUT/docs/; checks that every block
+#                was replaced and nothing outside the markers changed. CTest runs this
+#                (test `reproduce_short`), so a change that breaks the pipeline fails.
+#     --bin DIR  where `antiswing` is (default build/default/bin)
+#     --out DIR  run directory (default runs/reproduce)
+# Exits non-zero if a command fails or a marker is missing.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+short=0
+bin=build/default/bin
+out=runs/reproduce
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --short) short=1 ;;
+    --bin) bin="$2"; shift ;;
+    --out) out="$2"; shift ;;
+    -h | --help) sed -n '2,19p' "$0"; exit 0 ;;
+    *) echo "reproduce: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+  esac
+  shift
+done
+tool="$bin/antiswing"
+[[ -x "$tool" ]] || { echo "reproduce: $tool not found (build first: ./deploy/setup.sh)" >&2; exit 2; }
+
+eval_args=(--seeds 20)
+checks_args=(--seeds 5)
+if ((short)); then
+  eval_args=(--seeds 2 --duration 4)
+  checks_args=(--seeds 1 --duration 3)
+fi
+rm -rf "$out"
+mkdir -p "$out"
+
+# Section 2 (the commands are the ones docs/results.md shows).
+"$tool" --log-level warn eval --scenario config/scenarios/hover_push_wind.yaml --controller anti_swing \
+  --controller anti_swing_thesis --controller anti_swing_no_gamma --controller adaptive_baseline \
+  --controller pid "${eval_args[@]}" --out "$out/eval" > /dev/null
+# Section 4.
+"$tool" --log-level warn eval --scenario config/scenarios/hover_push_wind.yaml --config-dir config/controller/checks \
+  --controller thesis_ff --controller thesis_ff_nominal --controller thesis_ff_nominal_norobust \
+  --controller as_rad --controller as_plus --controller as_noswing --controller as_beta3 \
+  --controller as_norobust --controller round1_anti_swing --controller round1_adaptive_baseline \
+  --controller round1_pid --controller pid_swing_rate_plus --controller pid_swing_rate_minus \
+  "${checks_args[@]}" --out "$out/checks" --no-plots > /dev/null
+
+docs_out=docs
+if ((short)); then
+  docs_out="$out/docs"
+  mkdir -p "$docs_out/img"
+fi
+results_in=docs/results.md
+results_new="$out/results.md.new"
+
+# replace_block NAME FILE: the lines between the NAME markers of $results_new become FILE.
+replace_block() {
+  local name="$1" file="$2" begin="<!-- generated:$1 -->" end="<!-- /generated:$1 -->"
+  if ! grep -qxF "$begin" "$results_new" || ! grep -qxF "$end" "$results_new"; then
+    echo "reproduce: docs/results.md has no block $begin ... $end" >&2
+    exit 1
+  fi
+  awk -v begin="$begin" -v end="$end" -v file="$file" '
+    $0 == begin { print; while ((getline line < file) > 0) print line; skip = 1; next }
+    $0 == end { skip = 0 }
+    !skip { print }' "$results_new" > "$results_new.tmp"
+  mv "$results_new.tmp" "$results_new"
+}
+
+cp "$results_in" "$results_new"
+replace_block eval "$out/eval/table.md"
+replace_block checks "$out/checks/table.md"
+
+# Outside the markers nothing may change.
+strip() { awk '/^<!-- generated:/ { skip = 1; next } /^<!-- \/generated:/ { skip = 0; next } !skip' "$1"; }
+if ! diff <(strip "$results_in") <(strip "$results_new") > /dev/null; then
+  echo "reproduce: text outside the generated blocks changed (bug in this script)" >&2
+  exit 1
+fi
+
+cp "$results_new" "$docs_out/results.md"
+for png in position_error.png attitude_error.png swing_angles.png; do
+  if [[ -f "$out/eval/$png" ]]; then
+    cp "$out/eval/$png" "$docs_out/img/$png"
+  else
+    echo "reproduce: $out/eval/$png missing (is gnuplot installed?); figures not updated" >&2
+    ((short)) || exit 1
+  fi
+done
+for block in eval checks; do
+  grep -qxF "<!-- generated:$block -->" "$docs_out/results.md" || { echo "reproduce: lost block $block" >&2; exit 1; }
+done
+grep -q '^| anti_swing |' "$docs_out/results.md" || { echo "reproduce: no anti_swing row in the eval table" >&2; exit 1; }
+echo "reproduce: wrote $docs_out/results.md and $docs_out/img/ from $out"
