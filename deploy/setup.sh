@@ -13,6 +13,7 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools
   gnuplot-nox iproute2 util-linux procps
   nlohmann-json3-dev
+  clang-format clang-tidy
 )
 
 missing=()

@@ -21,9 +21,13 @@ if [[ $# -gt 0 && "$1" != -* ]]; then
 fi
 if [[ "${1:-}" == "--" ]]; then shift; fi
 
-./deploy/setup.sh "$preset"
-
 ctest_cmd=(ctest --preset "$preset" "$@")
+if [[ "${ANTISWING_TEST_DRY_RUN:-}" == 1 ]]; then  # tests/CMakeLists.txt: test_sh_arguments
+  echo "${ctest_cmd[*]}"
+  exit 0
+fi
+
+./deploy/setup.sh "$preset"
 if unshare -n -m --propagation private bash -c 'mount -t tmpfs none /dev/shm' 2>/dev/null; then
   echo "test: running the suite in a private network namespace (loopback only) with a private /dev/shm"
   exec unshare -n -m --propagation private \

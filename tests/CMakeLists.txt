@@ -46,3 +46,13 @@ if(ANTISWING_WITH_DDS)
       $<TARGET_FILE_DIR:antiswing>)
   set_tests_properties(config_reference_up_to_date PROPERTIES LABELS functional)
 endif()
+
+# deploy/test.sh: arguments after the preset (or after --, or starting with -) go to CTest.
+add_test(NAME test_sh_arguments
+  COMMAND bash -c "set -e; t='${ANTISWING_SOURCE_DIR}/deploy/test.sh'; export ANTISWING_TEST_DRY_RUN=1 CI=;
+    test \"$($t -- -L unit)\" = 'ctest --preset default -L unit';
+    test \"$($t -L unit -R x)\" = 'ctest --preset default -L unit -R x';
+    test \"$($t cores -- -L unit)\" = 'ctest --preset cores -L unit';
+    test \"$($t cores)\" = 'ctest --preset cores';
+    test \"$(CI=true $t)\" = 'ctest --preset ci'; echo ok")
+set_tests_properties(test_sh_arguments PROPERTIES LABELS unit)

@@ -29,3 +29,10 @@ if(ANTISWING_BUILD_BENCHMARKS)
   target_link_libraries(controller_bench PRIVATE antiswing::eval antiswing::config benchmark::benchmark benchmark::benchmark_main)
   target_compile_definitions(controller_bench PRIVATE ANTISWING_SOURCE_DIR="${ANTISWING_SOURCE_DIR}")
 endif()
+
+# The report pipeline of docs/results.md in its short form (2 seeds, 4 s; docs/ untouched):
+# a change that breaks deploy/reproduce.sh or the eval's outputs fails here.
+add_test(NAME reproduce_short
+  COMMAND ${ANTISWING_SOURCE_DIR}/deploy/reproduce.sh --short --bin $<TARGET_FILE_DIR:antiswing>
+    --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_short)
+set_tests_properties(reproduce_short PROPERTIES LABELS functional TIMEOUT 120)

@@ -91,7 +91,8 @@ class YamlLoader final : public Visitor {
 
   void numbers(std::string_view key, std::vector<double>& value, std::size_t size, const Meta& meta) override {
     if (auto n = take(key)) {
-      if (!n.IsSequence()) fail(key, scalar_text(n), size ? fmt::format("a list of {} numbers", size) : "a list of numbers");
+      if (!n.IsSequence())
+        fail(key, scalar_text(n), size ? fmt::format("a list of {} numbers", size) : "a list of numbers");
       std::vector<double> out;
       for (std::size_t i = 0; i < n.size(); ++i) out.push_back(parse_double(fmt::format("{}[{}]", key, i), n[i]));
       value = std::move(out);
@@ -221,8 +222,8 @@ YAML::Node parse_file(const std::filesystem::path& file) {
   }
   std::ifstream in(file);
   if (!in) {
-    throw ConfigError(fmt::format("{}: key '<file>': value '{}': expected a readable YAML file", file.string(),
-                                  file.string()));
+    throw ConfigError(
+        fmt::format("{}: key '<file>': value '{}': expected a readable YAML file", file.string(), file.string()));
   }
   std::stringstream buf;
   buf << in.rdbuf();
@@ -236,13 +237,14 @@ YAML::Node parse_file(const std::filesystem::path& file) {
   if (!root.IsDefined() || root.IsNull()) {
     // An empty or comment-only file is most likely a truncated or wrong file: `{}` says
     // "every key at its default" explicitly (docs/config.md).
-    throw ConfigError(fmt::format("{}: key '<root>': value '<empty>': expected a map of keys (the file is empty or "
-                                  "only comments; write {{}} for all defaults)",
-                                  file.string()));
+    throw ConfigError(
+        fmt::format("{}: key '<root>': value '<empty>': expected a map of keys (the file is empty or "
+                    "only comments; write {{}} for all defaults)",
+                    file.string()));
   }
   if (!root.IsMap()) {
-    throw ConfigError(fmt::format("{}: key '<root>': value '{}': expected a map of keys", file.string(),
-                                  scalar_text(root)));
+    throw ConfigError(
+        fmt::format("{}: key '<root>': value '{}': expected a map of keys", file.string(), scalar_text(root)));
   }
   check_unique_keys(root, file.string(), "");
   return root;

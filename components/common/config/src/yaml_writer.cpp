@@ -14,7 +14,9 @@ constexpr int kDigits = 10;
 class YamlWriter final : public Visitor {
  public:
   explicit YamlWriter(YAML::Emitter& out) : out_(out) {}
-  void number(std::string_view key, double& v, const Meta&) override { out_ << YAML::Key << std::string(key) << YAML::Value << v; }
+  void number(std::string_view key, double& v, const Meta&) override {
+    out_ << YAML::Key << std::string(key) << YAML::Value << v;
+  }
   void integer(std::string_view key, std::int64_t& v, const Meta&) override {
     out_ << YAML::Key << std::string(key) << YAML::Value << v;
   }
@@ -39,7 +41,8 @@ class YamlWriter final : public Visitor {
     out_ << YAML::EndMap;
   }
   void list(std::string_view key, std::string_view, const std::function<std::size_t()>& size,
-            const std::function<void(std::size_t)>&, const std::function<void(Visitor&, std::size_t)>& element) override {
+            const std::function<void(std::size_t)>&,
+            const std::function<void(Visitor&, std::size_t)>& element) override {
     const std::size_t n = size();
     out_ << YAML::Key << std::string(key) << YAML::Value;
     if (n == 0) {

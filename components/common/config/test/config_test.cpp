@@ -82,8 +82,8 @@ class ConfigTest : public ::testing::Test {
 };
 
 TEST_F(ConfigTest, LoadsValuesAndKeepsDefaults) {
-  const auto s = load_file<Sample>(write(
-      "mass: 2.5\nseed: 42\ninner: {gain: 3}\nevents:\n  - {t: 2.0, kind: wind}\n  - {t: 3.0}\n"));
+  const auto s = load_file<Sample>(
+      write("mass: 2.5\nseed: 42\ninner: {gain: 3}\nevents:\n  - {t: 2.0, kind: wind}\n  - {t: 3.0}\n"));
   EXPECT_DOUBLE_EQ(s.mass, 2.5);
   EXPECT_EQ(s.count, 3);
   EXPECT_EQ(s.seed, 42u);
@@ -200,7 +200,8 @@ TEST_F(ConfigTest, ASetConstraintAcceptsOnlyItsValues) {
 TEST_F(ConfigTest, AnEnumOptionIsConvertedAtLoadAndUnknownNamesRejected) {
   EXPECT_EQ(load_file<Sample>(write("mode: fast\n")).mode, Mode::kFast);
   EXPECT_EQ(load_file<Sample>(write("mass: 2\n")).mode, Mode::kSafe);
-  EXPECT_EQ(error_of("mode: quick\n"), (dir_ / "c.yaml").string() + ": key 'mode': value 'quick': expected one of {fast, safe}");
+  EXPECT_EQ(error_of("mode: quick\n"),
+            (dir_ / "c.yaml").string() + ": key 'mode': value 'quick': expected one of {fast, safe}");
   EXPECT_EQ(name_of(Mode::kFast, kModeNames), "fast");
   Sample s;
   s.mode = Mode::kFast;
@@ -215,8 +216,8 @@ TEST_F(ConfigTest, ADirectoryIsAnError) {
     (void)load_file<Sample>(dir_);
     FAIL() << "no error";
   } catch (const ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()), dir_.string() + ": key '<file>': value '" + dir_.string() +
-                                         "': expected a YAML file, not a directory");
+    EXPECT_EQ(std::string(e.what()),
+              dir_.string() + ": key '<file>': value '" + dir_.string() + "': expected a YAML file, not a directory");
   }
 }
 
@@ -246,9 +247,9 @@ TEST_F(ConfigTest, ABaseFileIsLoadedFirstAndTheFileOverridesItsKeys) {
   std::ofstream(dir_ / "sub" / "mid.yaml") << "base: ../root.yaml\ncount: 6\n";
   std::ofstream(dir_ / "sub" / "leaf.yaml") << "base: mid.yaml  # relative to this file\ninner: {gain: 9}\n";
   const auto s = load_file<Sample>(dir_ / "sub" / "leaf.yaml");
-  EXPECT_DOUBLE_EQ(s.mass, 2.0);        // from root
-  EXPECT_EQ(s.count, 6);                // from mid
-  EXPECT_DOUBLE_EQ(s.inner.gain, 9.0);  // from leaf
+  EXPECT_DOUBLE_EQ(s.mass, 2.0);           // from root
+  EXPECT_EQ(s.count, 6);                   // from mid
+  EXPECT_DOUBLE_EQ(s.inner.gain, 9.0);     // from leaf
   EXPECT_DOUBLE_EQ(s.inner.diag[1], 6.0);  // a section is merged key by key
   ASSERT_EQ(s.events.size(), 1u);
 }

@@ -13,7 +13,8 @@ namespace fs = std::filesystem;
 const fs::path kRoot = ANTISWING_SOURCE_DIR;
 
 antiswing::control::ControllerConfig load(const std::string& name) {
-  return antiswing::config::load_file<antiswing::control::ControllerConfig>(kRoot / "config/controller" / (name + ".yaml"));
+  return antiswing::config::load_file<antiswing::control::ControllerConfig>(kRoot / "config/controller" /
+                                                                            (name + ".yaml"));
 }
 
 void BM_ControlStep(benchmark::State& st, const std::string& name) {

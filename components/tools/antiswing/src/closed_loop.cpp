@@ -50,8 +50,8 @@ void ClosedLoop::step() {
 }
 
 RunResult run_closed_loop(const sim::VehicleParams& vehicle, const sim::Scenario& scenario_in,
-                          const std::string& controller_name, const control::ControllerConfig& cfg,
-                          std::uint64_t seed, const RunOptions& opt) {
+                          const std::string& controller_name, const control::ControllerConfig& cfg, std::uint64_t seed,
+                          const RunOptions& opt) {
   sim::Scenario scenario = scenario_in;
   if (opt.duration > 0.0) scenario.duration = opt.duration;
   const double rate = opt.controller_rate_hz > 0.0 ? opt.controller_rate_hz : cfg.rate_hz;

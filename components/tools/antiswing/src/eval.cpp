@@ -39,8 +39,7 @@ std::vector<ControllerRuns> run_eval(
 }
 
 EvalInfo eval_info(const EvalInputs& in, const EvalOptions& opt) {
-  return {in.scenario.name, opt.run.duration > 0 ? opt.run.duration : in.scenario.duration, opt.seeds,
-          opt.first_seed};
+  return {in.scenario.name, opt.run.duration > 0 ? opt.run.duration : in.scenario.duration, opt.seeds, opt.first_seed};
 }
 
 }  // namespace antiswing::tools

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include "antiswing/config/doc_writer.hpp"
 #include "antiswing/config/yaml_loader.hpp"
@@ -39,11 +39,12 @@ int eval_command(const tools::EvalOptions& opt, const fs::path& out, const std::
   for (const auto& [name, cfg] : in.controllers) fs::create_directories(out / name);
   std::ofstream summary(out / "summary.csv");
   tools::write_summary_header(summary);
-  const auto runs = tools::run_eval(in, opt, [&](const std::string& name, std::uint64_t seed, const tools::RunResult& r) {
-    std::ofstream csv(out / name / fmt::format("seed_{}.csv", seed));
-    tools::write_trace_csv(csv, r);
-    tools::write_summary_row(summary, name, seed, r.metrics);
-  });
+  const auto runs =
+      tools::run_eval(in, opt, [&](const std::string& name, std::uint64_t seed, const tools::RunResult& r) {
+        std::ofstream csv(out / name / fmt::format("seed_{}.csv", seed));
+        tools::write_trace_csv(csv, r);
+        tools::write_summary_row(summary, name, seed, r.metrics);
+      });
   std::vector<tools::ControllerSummary> summaries;
   for (const auto& c : runs) summaries.push_back(tools::summarise(c));
   const tools::EvalInfo info = tools::eval_info(in, opt);
@@ -75,9 +76,10 @@ int tune_command(const fs::path& root, const TuneArgs& a) {
   const sim::Scenario scenario = config::load_file<sim::Scenario>(scenario_path);
   scenario.check();
   if (scenario.evaluation)
-    throw config::ConfigError(fmt::format("{}: key 'evaluation': value 'true': expected false (tune on a tuning "
-                                          "scenario, never on an evaluation scenario)",
-                                          scenario_path.string()));
+    throw config::ConfigError(
+        fmt::format("{}: key 'evaluation': value 'true': expected false (tune on a tuning "
+                    "scenario, never on an evaluation scenario)",
+                    scenario_path.string()));
   const sim::VehicleParams vehicle = tools::load_vehicle(root, scenario);
   const control::ControllerConfig init = config::load_file<control::ControllerConfig>(root / a.from);
   tools::TuneOptions opt;
@@ -102,13 +104,15 @@ int tune_command(const fs::path& root, const TuneArgs& a) {
   auto write = [&](const fs::path& file, control::ControllerConfig c, const std::string& extra) {
     std::ofstream os(root / file);
     os << "# " << a.name << extra << ": gains from the automated search (components/tools/antiswing/src/tune.cpp).\n"
-       << fmt::format("# command: antiswing tune --controller {} --scenario {} --from {} --budget {} --seeds {} "
-                      "--rng-seed {}{} --out {}\n",
-                      a.name, a.scenario, a.from, a.budget, a.seeds, a.rng_seed, rate_flags, a.out)
-       << fmt::format("# tuning seeds {}..{} (never evaluation seeds) at controller rate {}; budget {} evaluations; "
-                      "cost (mean over seeds and rates) initial {:.4f} -> best {:.4f}; {} accepted steps\n",
-                      opt.seeds.front(), opt.seeds.back(), rates_text, res.evaluations, res.initial_cost,
-                      res.best_cost, res.accepted)
+       << fmt::format(
+              "# command: antiswing tune --controller {} --scenario {} --from {} --budget {} --seeds {} "
+              "--rng-seed {}{} --out {}\n",
+              a.name, a.scenario, a.from, a.budget, a.seeds, a.rng_seed, rate_flags, a.out)
+       << fmt::format(
+              "# tuning seeds {}..{} (never evaluation seeds) at controller rate {}; budget {} evaluations; "
+              "cost (mean over seeds and rates) initial {:.4f} -> best {:.4f}; {} accepted steps\n",
+              opt.seeds.front(), opt.seeds.back(), rates_text, res.evaluations, res.initial_cost, res.best_cost,
+              res.accepted)
        << "# " << tools::tuning_cost_formula() << "\n";
     config::write_yaml(os, c);
   };
@@ -162,7 +166,8 @@ int main(int argc, char** argv) {
   eval->add_option("--first-seed", eopt.first_seed, "first seed");
   eval->add_option("--out", out, "output directory");
   eval->add_option("--format", format, "table or json")->check(CLI::IsMember({"table", "json"}));
-  eval->add_option("--rate", eopt.run.controller_rate_hz, "controller rate, Hz (default: the controller config's rate_hz)");
+  eval->add_option("--rate", eopt.run.controller_rate_hz,
+                   "controller rate, Hz (default: the controller config's rate_hz)");
   eval->add_option("--duration", eopt.run.duration, "override the scenario duration, s");
   eval->add_flag("--no-plots", no_plots, "do not call gnuplot");
 
@@ -170,8 +175,9 @@ int main(int argc, char** argv) {
   TuneArgs targs;
   const CLI::Validator tunable(
       [](std::string& name) {
-        return name == "anti_swing_thesis" ? std::string("anti_swing_thesis keeps the thesis gains verbatim and is never tuned")
-                                           : std::string();
+        return name == "anti_swing_thesis"
+                   ? std::string("anti_swing_thesis keeps the thesis gains verbatim and is never tuned")
+                   : std::string();
       },
       "NAME");
   tune->add_option("--controller", targs.name, "controller setting to tune")->required()->check(tunable);

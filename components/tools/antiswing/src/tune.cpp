@@ -59,8 +59,10 @@ std::vector<Knob> knobs_for(const ControllerConfig& init, double span) {
     k.push_back(group("gamma_u", gu, {0, 1}));
     auto k0 = [](ControllerConfig& c) { return &c.anti_swing.kappa_hat0; };
     k.push_back(group("kappa_hat0", k0, {0, 1, 2}));
-    k.push_back(scalar("beta", [](ControllerConfig& c) { return &c.anti_swing.beta; }, true, 1.5, 1000.0));
-    k.push_back(scalar("eps", [](ControllerConfig& c) { return &c.anti_swing.eps; }, true, 1e-3, 100.0));
+    k.push_back(scalar(
+        "beta", [](ControllerConfig& c) { return &c.anti_swing.beta; }, true, 1.5, 1000.0));
+    k.push_back(scalar(
+        "eps", [](ControllerConfig& c) { return &c.anti_swing.eps; }, true, 1e-3, 100.0));
   } else if (init.type == control::ControllerType::kAdaptiveBaseline) {
     auto kp = [](ControllerConfig& c) { return &c.adaptive_baseline.kp; };
     auto kd = [](ControllerConfig& c) { return &c.adaptive_baseline.kd; };
@@ -70,8 +72,10 @@ std::vector<Knob> knobs_for(const ControllerConfig& init, double span) {
     k.push_back(group("kp.z", kp, {2}));
     k.push_back(group("kd.xy", kd, {0, 1}));
     k.push_back(group("kd.z", kd, {2}));
-    k.push_back(scalar("lambda_s", [](ControllerConfig& c) { return &c.adaptive_baseline.lambda_s; }, false, -1.5, 1.5));
-    k.push_back(scalar("k_theta", [](ControllerConfig& c) { return &c.adaptive_baseline.k_theta; }, true));
+    k.push_back(scalar(
+        "lambda_s", [](ControllerConfig& c) { return &c.adaptive_baseline.lambda_s; }, false, -1.5, 1.5));
+    k.push_back(scalar(
+        "k_theta", [](ControllerConfig& c) { return &c.adaptive_baseline.k_theta; }, true));
     k.push_back(group("attitude.kp.roll_pitch", akp, {0, 1}));
     k.push_back(group("attitude.kd.roll_pitch", akd, {0, 1}));
   } else if (init.type == control::ControllerType::kPid) {

@@ -17,11 +17,11 @@
 #include "antiswing/math/rotation.hpp"
 #include "antiswing/simulator/simulation.hpp"
 #include "antiswing/tools/closed_loop.hpp"
-#include "antiswing/tools/state_source.hpp"
-#include "antiswing/tools/tune.hpp"
 #include "antiswing/tools/cost.hpp"
 #include "antiswing/tools/metrics.hpp"
 #include "antiswing/tools/report.hpp"
+#include "antiswing/tools/state_source.hpp"
+#include "antiswing/tools/tune.hpp"
 
 namespace antiswing::tools {
 namespace {
@@ -44,7 +44,8 @@ std::string slurp(const fs::path& p) {
 
 /// Runs the tool with `args` (a shell fragment), stdout and stderr to files; its exit code.
 int run_tool(const std::string& args, const fs::path& out, const fs::path& err) {
-  const std::string cmd = std::string(ANTISWING_TOOL) + " " + args + " > '" + out.string() + "' 2> '" + err.string() + "'";
+  const std::string cmd =
+      std::string(ANTISWING_TOOL) + " " + args + " > '" + out.string() + "' 2> '" + err.string() + "'";
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
@@ -55,8 +56,8 @@ class TempDir : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("antiswing_eval_test_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
-            std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+           ("antiswing_eval_test_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+            "_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -95,7 +96,8 @@ TEST(ClosedLoop, AdaptiveGainsBoundedOver60s) {
   // (2.21) and kappa_hat_i >= 0 in a 60 s closed-loop run with pushes and wind.
   RunOptions ro;
   ro.duration = 60.0;
-  const RunResult r = run_closed_loop(vehicle(), scenario(), "anti_swing", controller("tune_init/anti_swing.yaml"), 5, ro);
+  const RunResult r =
+      run_closed_loop(vehicle(), scenario(), "anti_swing", controller("tune_init/anti_swing.yaml"), 5, ro);
   ASSERT_FALSE(r.metrics.diverged) << r.metrics.divergence_reason;
   ASSERT_GT(r.trace.size(), 5000u);
   for (const auto& row : r.trace) {
@@ -110,7 +112,8 @@ TEST(ClosedLoop, AdaptiveGainsBoundedOver60s) {
 TEST(ClosedLoop, ThesisVerbatimFallsWithoutGravityCompensation) {
   RunOptions ro;
   ro.duration = 5.0;
-  const RunResult r = run_closed_loop(vehicle(), scenario(), "anti_swing_thesis", controller("anti_swing_thesis.yaml"), 0, ro);
+  const RunResult r =
+      run_closed_loop(vehicle(), scenario(), "anti_swing_thesis", controller("anti_swing_thesis.yaml"), 0, ro);
   EXPECT_TRUE(r.metrics.diverged);
   EXPECT_EQ(r.metrics.divergence_reason, "ground (z < 0)");
 }
@@ -167,10 +170,10 @@ TEST_F(TempDir, TuningAntiSwingWritesTheAblationAsABaseFile) {
 
 TEST(Tune, CostIsTheDocumentedWeightedSum) {
   Metrics m;
-  m.rms_pos = {0.03, 0.04, 0.0};     // 0.05 m -> 1
-  m.rms_att_deg = {3.0, 4.0, 0.0};   // 5 deg -> 1
-  m.rms_swing_deg = {0.0, 10.0};     // 10 deg -> 2
-  m.residual_swing_deg = 3.0;        // -> 1.5
+  m.rms_pos = {0.03, 0.04, 0.0};    // 0.05 m -> 1
+  m.rms_att_deg = {3.0, 4.0, 0.0};  // 5 deg -> 1
+  m.rms_swing_deg = {0.0, 10.0};    // 10 deg -> 2
+  m.residual_swing_deg = 3.0;       // -> 1.5
   EXPECT_NEAR(tuning_cost(m, 12.0), 1.0 + 1.0 + 2.0 + 1.5, 1e-12);
   m.diverged = true;
   m.t_diverged = 3.0;
@@ -229,8 +232,8 @@ TEST_F(TempDir, TuneWritesTheRatesItTunedAt) {
   const std::string cmd = std::string(ANTISWING_TOOL) + " --root '" + kRoot.string() +
                           "' tune --controller pid --scenario config/scenarios/tune_push.yaml"
                           " --from config/controller/tune_init/pid.yaml --budget 2 --seeds 1"
-                          " --rate 300 --also-rate 200 --out '" + (dir_ / "pid.yaml").string() + "' > '" +
-                          (dir_ / "out.txt").string() + "' 2>&1";
+                          " --rate 300 --also-rate 200 --out '" +
+                          (dir_ / "pid.yaml").string() + "' > '" + (dir_ / "out.txt").string() + "' 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir_ / "out.txt");
   const auto tuned = config::load_file<control::ControllerConfig>(dir_ / "pid.yaml");
   ASSERT_EQ(controller("tune_init/pid.yaml").rate_hz, 250.0);
@@ -296,9 +299,9 @@ TEST_F(TempDir, EvalWritesTableJsonCsvAndPlots) {
 }
 
 TEST_F(TempDir, PlotsUseTheFirstSeedAndRootIsAcceptedAfterTheSubcommand) {
-  const int rc = run_tool("eval " + root_arg() +
-                              " --duration 2 --seeds 1 --first-seed 7 --controller pid --out '" + dir_.string() + "'",
-                          dir_ / "out.txt", dir_ / "err.txt");
+  const int rc = run_tool(
+      "eval " + root_arg() + " --duration 2 --seeds 1 --first-seed 7 --controller pid --out '" + dir_.string() + "'",
+      dir_ / "out.txt", dir_ / "err.txt");
   ASSERT_EQ(rc, 0) << slurp(dir_ / "err.txt");
   EXPECT_TRUE(fs::exists(dir_ / "pid" / "seed_7.csv"));
   EXPECT_FALSE(fs::exists(dir_ / "pid" / "seed_0.csv"));
@@ -407,8 +410,8 @@ TEST_F(TempDir, BadScenarioFileExitsTwoWithTheStandardLine) {
 }
 
 TEST_F(TempDir, BadCommandLineExitsTwoWithOneLine) {
-  for (const std::string args : {"eval --controller pid --seeds 0", "frobnicate", "eval", "tune --controller anti_swing_thesis",
-                                 "eval --controller pid --format xml"}) {
+  for (const std::string args : {"eval --controller pid --seeds 0", "frobnicate", "eval",
+                                 "tune --controller anti_swing_thesis", "eval --controller pid --format xml"}) {
     EXPECT_EQ(run_tool(args, dir_ / "out.txt", dir_ / "err.txt"), 2) << args;
     const std::string err = slurp(dir_ / "err.txt");
     EXPECT_EQ(err.rfind("antiswing: ", 0), 0u) << args << ": " << err;
@@ -417,8 +420,10 @@ TEST_F(TempDir, BadCommandLineExitsTwoWithOneLine) {
 }
 
 TEST_F(TempDir, TuneOnAnEvaluationScenarioExitsTwo) {
-  const int rc = run_tool(root_arg() + " tune --controller pid --scenario config/scenarios/hover_push_wind.yaml --budget 1"
-                                       " --out '" + (dir_ / "pid.yaml").string() + "'",
+  const int rc = run_tool(root_arg() +
+                              " tune --controller pid --scenario config/scenarios/hover_push_wind.yaml --budget 1"
+                              " --out '" +
+                              (dir_ / "pid.yaml").string() + "'",
                           dir_ / "out.txt", dir_ / "err.txt");
   EXPECT_EQ(rc, 2);
   const std::string err = slurp(dir_ / "err.txt");

@@ -85,9 +85,12 @@ class Visitor {
 
 inline void field(Visitor& v, std::string_view key, double& value, const Meta& meta) { v.number(key, value, meta); }
 
+// clang-format 14 cannot lay out requires-clauses: they are kept as written.
+// clang-format off
 template <class I>
   requires(std::is_integral_v<I> && !std::is_same_v<I, bool>)
 void field(Visitor& v, std::string_view key, I& value, const Meta& meta) {
+  // clang-format on
   auto tmp = static_cast<std::int64_t>(value);
   Meta m = meta;
   if constexpr (std::is_unsigned_v<I>) m.min = std::max(m.min, 0.0);
@@ -116,8 +119,10 @@ inline void field(Visitor& v, std::string_view key, std::vector<double>& value, 
 
 /// A nested struct with its own `visit_config(Visitor&, T&)` (found by ADL).
 template <class T>
+// clang-format off
 void field(Visitor& v, std::string_view key, T& sub, std::string_view description)
   requires requires(Visitor& vv, T& t) { visit_config(vv, t); }
+// clang-format on
 {
   v.section(key, description, [&sub](Visitor& inner) { visit_config(inner, sub); });
 }

@@ -29,11 +29,11 @@ struct RunOptions {
 
 /// One row of the trace (true state, set-point errors).
 struct TraceRow {
-  double t = 0.0;                     ///< s
-  Vector3d e_p = Vector3d::Zero();    ///< position error p - p_sp, m
-  Vector3d att_deg = Vector3d::Zero();  ///< phi, theta, psi - psi_sp, deg
+  double t = 0.0;                         ///< s
+  Vector3d e_p = Vector3d::Zero();        ///< position error p - p_sp, m
+  Vector3d att_deg = Vector3d::Zero();    ///< phi, theta, psi - psi_sp, deg
   Vector2d swing_deg = Vector2d::Zero();  ///< alpha_x, alpha_y, deg
-  double u1 = 0.0;                    ///< commanded thrust, N
+  double u1 = 0.0;                        ///< commanded thrust, N
   double gamma = 0.0, kappa0 = 0.0, rho = 0.0;
 };
 
@@ -60,7 +60,7 @@ class ClosedLoop {
   [[nodiscard]] double time() const { return simulation_.time(); }  ///< s
   [[nodiscard]] const State8& truth() const { return simulation_.truth(); }
   [[nodiscard]] Vector4d rotor_speeds() const { return simulation_.plant().rotor_speeds(); }  ///< rad/s
-  [[nodiscard]] const Vector4d& hover_rotor_speeds() const { return omega_hover_; }  ///< rad/s
+  [[nodiscard]] const Vector4d& hover_rotor_speeds() const { return omega_hover_; }           ///< rad/s
   [[nodiscard]] const Setpoint& setpoint() const { return sp_; }
   [[nodiscard]] double u1() const { return u1_; }  ///< last commanded thrust, N
   [[nodiscard]] control::ControllerStatus controller_status() const { return controller_->status(); }
@@ -84,7 +84,7 @@ class ClosedLoop {
 /// Runs one flight. `controller_name` is the setting's name (for status only).
 /// @throws std::invalid_argument on inconsistent inputs.
 RunResult run_closed_loop(const sim::VehicleParams& vehicle, const sim::Scenario& scenario,
-                          const std::string& controller_name, const control::ControllerConfig& cfg,
-                          std::uint64_t seed, const RunOptions& opt = {});
+                          const std::string& controller_name, const control::ControllerConfig& cfg, std::uint64_t seed,
+                          const RunOptions& opt = {});
 
 }  // namespace antiswing::tools

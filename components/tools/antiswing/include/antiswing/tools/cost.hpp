@@ -14,9 +14,9 @@
 namespace antiswing::tools {
 
 struct TuningCost {
-  static constexpr double kPosScale = 0.05;     ///< m
-  static constexpr double kAttScale = 5.0;      ///< deg
-  static constexpr double kSwingScale = 5.0;    ///< deg
+  static constexpr double kPosScale = 0.05;      ///< m
+  static constexpr double kAttScale = 5.0;       ///< deg
+  static constexpr double kSwingScale = 5.0;     ///< deg
   static constexpr double kResidualScale = 2.0;  ///< deg
   static constexpr double kDivergedCost = 100.0;
   /// Cost of a run whose metrics are not finite, or of gains the controller refuses.

@@ -44,9 +44,9 @@ EvalInputs load_eval_inputs(const EvalOptions& opt);
 
 /// Runs every controller on seeds first_seed .. first_seed + seeds - 1, in that order;
 /// `on_run(controller, seed, result)` sees every run as it finishes.
-std::vector<ControllerRuns> run_eval(const EvalInputs& in, const EvalOptions& opt,
-                                     const std::function<void(const std::string&, std::uint64_t, const RunResult&)>&
-                                         on_run = {});
+std::vector<ControllerRuns> run_eval(
+    const EvalInputs& in, const EvalOptions& opt,
+    const std::function<void(const std::string&, std::uint64_t, const RunResult&)>& on_run = {});
 
 /// The EvalInfo of an eval (scenario name, flown duration, seeds).
 EvalInfo eval_info(const EvalInputs& in, const EvalOptions& opt);

@@ -32,8 +32,8 @@ struct Metrics {
   /// RMS of ||alpha - alpha_ref|| from the end of the first push to the end, deg: how well
   /// the swing is damped after the push (alpha_ref as for settling_time).
   double residual_swing_deg = 0.0;
-  double effort = 0.0;          ///< RMS rotor-speed deviation from hover, rad/s
-  double duration = 0.0;        ///< simulated s
+  double effort = 0.0;    ///< RMS rotor-speed deviation from hover, rad/s
+  double duration = 0.0;  ///< simulated s
   std::uint64_t rejected_states = 0;
   std::uint64_t saturated_steps = 0;
 };
@@ -47,8 +47,8 @@ std::string divergence_reason(const State8& x);
 
 /// The errors of one true state against the set-point.
 struct Errors {
-  Vector3d e_p = Vector3d::Zero();  ///< p_WB - p_sp, m, world
-  Vector3d att = Vector3d::Zero();  ///< phi, theta, wrap(psi - psi_sp), rad
+  Vector3d e_p = Vector3d::Zero();    ///< p_WB - p_sp, m, world
+  Vector3d att = Vector3d::Zero();    ///< phi, theta, wrap(psi - psi_sp), rad
   Vector2d swing = Vector2d::Zero();  ///< alpha_x, alpha_y, rad
 };
 Errors errors(const State8& x, const Setpoint& sp);
@@ -67,15 +67,15 @@ class MetricsAccumulator {
 
  private:
   Metrics m_;
-  Vector4d omega_hover_;          // rad/s
-  double t_push_end_;             // end of the last push, s
-  double t_push_start_;           // start of the first push, s
-  double t_first_end_;            // end of the first push, s
+  Vector4d omega_hover_;                     // rad/s
+  double t_push_end_;                        // end of the last push, s
+  double t_push_start_;                      // start of the first push, s
+  double t_first_end_;                       // end of the first push, s
   std::array<double, 3> s_pos_{}, s_att_{};  // sums of squares, m^2, rad^2
   std::array<double, 2> s_sw_{};             // rad^2
-  double s_eff_ = 0.0;            // (rad/s)^2
-  double s_res_ = 0.0;            // deg^2
-  double last_above_ = -1.0;      // last time the swing deviation exceeded kSettleDeg, s
+  double s_eff_ = 0.0;                       // (rad/s)^2
+  double s_res_ = 0.0;                       // deg^2
+  double last_above_ = -1.0;                 // last time the swing deviation exceeded kSettleDeg, s
   std::uint64_t n_ = 0, n_ref_ = 0, n_res_ = 0;
   Vector2d ref_sum_ = Vector2d::Zero(), swing_ref_ = Vector2d::Zero();  // rad
 };

@@ -30,11 +30,11 @@ struct Knob {
 std::vector<Knob> knobs_for(const control::ControllerConfig& init, double span = 30.0);
 
 struct TuneOptions {
-  int budget = 200;                     ///< cost evaluations (the initial point included)
+  int budget = 200;                                   ///< cost evaluations (the initial point included)
   std::vector<std::uint64_t> seeds = tuning_seeds();  ///< tuning seeds (cost.hpp; never the eval seeds)
-  std::uint64_t rng_seed = 1;           ///< the search's own randomness
-  double sigma0 = 0.15;                 ///< initial step, normalised units
-  RunOptions run;                       ///< run.controller_rate_hz: the first rate (0: the config's)
+  std::uint64_t rng_seed = 1;                         ///< the search's own randomness
+  double sigma0 = 0.15;                               ///< initial step, normalised units
+  RunOptions run;                                     ///< run.controller_rate_hz: the first rate (0: the config's)
   /// Further controller rates, Hz, at which every candidate is also run (each seed at
   /// each rate); empty: the one rate of `run` only.
   std::vector<double> also_rates_hz;
