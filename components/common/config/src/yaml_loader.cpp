@@ -265,7 +265,7 @@ std::vector<std::pair<YAML::Node, std::string>> parse_with_bases(const std::file
       }
     }
     seen.push_back(canonical);
-    const YAML::Node base = root[std::string(kBaseKey)];
+    const YAML::Node base = static_cast<const YAML::Node&>(root)[std::string(kBaseKey)];  // const: no insertion
     std::filesystem::path next;
     if (base) {
       if (!base.IsScalar() || base.Scalar().empty()) {
