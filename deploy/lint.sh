@@ -28,10 +28,13 @@ case "$mode" in
     mapfile -t files < <(sources "$@" | grep '\.cpp$')
     echo "lint: clang-tidy on ${#files[@]} files"
     # -j2 by hand: two clang-tidy processes at a time.
-    printf '%s\n' "${files[@]}" | xargs -P 2 -n 4 clang-tidy -p "$build" --quiet --warnings-as-errors='*' 2>&1 |
-      grep -v '^[0-9]* warnings\? generated\.$' || true
-    status=("${PIPESTATUS[@]}")
-    exit "${status[1]}"
+    log=$(mktemp)
+    rc=0
+    printf '%s\n' "${files[@]}" | xargs -P 2 -n 4 clang-tidy -p "$build" --quiet --warnings-as-errors='*' > "$log" 2>&1 ||
+      rc=$?
+    grep -v '^[0-9]* warnings\? \(and [0-9]* errors\? \)\?generated\.$' "$log" || true
+    rm -f "$log"
+    exit "$rc"
     ;;
   *)
     sed -n '2,8p' "$0"

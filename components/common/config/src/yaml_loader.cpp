@@ -48,7 +48,7 @@ class YamlLoader final : public Visitor {
       if (!n.IsScalar()) fail(key, scalar_text(n), "an integer");
       try {
         std::size_t pos = 0;
-        const std::string s = n.Scalar();
+        const std::string& s = n.Scalar();
         const long long v = std::stoll(s, &pos, 0);
         if (pos != s.size()) throw std::invalid_argument("trailing");
         value = v;
@@ -158,7 +158,7 @@ class YamlLoader final : public Visitor {
 
   double parse_double(std::string_view key, const YAML::Node& n) const {
     if (!n.IsScalar()) fail(key, scalar_text(n), "a number");
-    const std::string s = n.Scalar();
+    const std::string& s = n.Scalar();
     try {
       std::size_t pos = 0;
       const double v = std::stod(s, &pos);

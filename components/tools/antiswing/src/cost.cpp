@@ -31,6 +31,7 @@ std::string tuning_cost_formula() {
 
 std::vector<std::uint64_t> tuning_seeds(int n) {
   std::vector<std::uint64_t> s;
+  s.reserve(static_cast<std::size_t>(std::max(0, n)));
   for (int k = 0; k < n; ++k) s.push_back(kFirstTuningSeed + static_cast<std::uint64_t>(k));
   return s;
 }

@@ -46,6 +46,7 @@ int eval_command(const tools::EvalOptions& opt, const fs::path& out, const std::
         tools::write_summary_row(summary, name, seed, r.metrics);
       });
   std::vector<tools::ControllerSummary> summaries;
+  summaries.reserve(runs.size());
   for (const auto& c : runs) summaries.push_back(tools::summarise(c));
   const tools::EvalInfo info = tools::eval_info(in, opt);
   const std::string table = tools::markdown_table(info, summaries);

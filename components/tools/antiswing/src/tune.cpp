@@ -12,7 +12,7 @@ using control::ControllerConfig;
 
 /// A log knob over entries `idx` of an array member reached by `arr`.
 template <class Arr>
-Knob group(const std::string& name, Arr arr, std::vector<std::size_t> idx) {
+Knob group(const std::string& name, Arr arr, const std::vector<std::size_t>& idx) {
   Knob k;
   k.name = name;
   k.get = [arr, idx](const ControllerConfig& c) { return (*arr(const_cast<ControllerConfig&>(c)))[idx[0]]; };
