@@ -14,6 +14,7 @@ PACKAGES=(
   gnuplot-nox iproute2 util-linux procps
   libzstd-dev liblz4-dev libwebsocketpp-dev libboost-dev nlohmann-json3-dev nodejs
   clang libclang-rt-14-dev
+  clang-format clang-tidy
 )
 
 missing=()

@@ -35,3 +35,9 @@ endif()
 
 antiswing_add_gtest(antiswing_search_envelope_test SOURCES test/search_envelope_test.cpp
   LIBS antiswing::eval antiswing::config LABELS unit)
+# The report pipeline of docs/results.md in its short form (2 seeds, 4 s; docs/ untouched):
+# a change that breaks deploy/reproduce.sh or the eval's outputs fails here.
+add_test(NAME reproduce_short
+  COMMAND ${ANTISWING_SOURCE_DIR}/deploy/reproduce.sh --short --bin $<TARGET_FILE_DIR:antiswing>
+    --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_short)
+set_tests_properties(reproduce_short PROPERTIES LABELS functional TIMEOUT 120)

@@ -85,7 +85,7 @@ sim::Scenario base(bool payload) {
   sc.duration = 60.0;
   sc.payload_attached = payload;
   sim::TimelineEvent wind;
-  wind.kind = "wind";
+  wind.kind = sim::EventKind::kWind;
   wind.wind = {0.0, 2.0, 0.0};
   wind.turbulence_std = 0.3;
   sc.events.push_back(wind);
@@ -121,13 +121,13 @@ TEST_P(HoverSixtySeconds, AfterUnclaspWhileSwingingGainsStayBoundedAndPositionHe
   for (std::uint64_t seed : {1u, 2u}) {
     sim::Scenario sc = base(true);
     sim::TimelineEvent push;
-    push.kind = "push";
+    push.kind = sim::EventKind::kPush;
     push.t = 1.0;
     push.duration = 0.2;
     push.force = {2.0, -1.0, 0.0};  // 0.45 N s: about twice the thesis's push
     sc.events.push_back(push);
     sim::TimelineEvent unclasp;
-    unclasp.kind = "unclasp";
+    unclasp.kind = sim::EventKind::kUnclasp;
     unclasp.t = 1.8 + 0.1 * static_cast<double>(seed);  // mid-swing
     sc.events.push_back(unclasp);
     const HoverResult r = fly(GetParam(), sc, seed);

@@ -118,7 +118,7 @@ TEST(LqrController, HoverIsEquilibriumAndErrorsGiveRestoringCommands) {
 
 TEST(LqrController, RedesignsWhenRunAtAnotherRateAndRejectsNonFinite) {
   ControllerConfig cfg;
-  cfg.type = "lqr";
+  cfg.type = ControllerType::kLqr;
   cfg.rate_hz = 500.0;
   auto c = make_controller("lqr", cfg);
   auto* l = dynamic_cast<LqrController*>(c.get());

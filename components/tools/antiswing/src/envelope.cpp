@@ -85,7 +85,7 @@ struct Draw {
 
 sim::TimelineEvent push_event(Draw& d, const EnvelopeRanges& r, double t) {
   sim::TimelineEvent e;
-  e.kind = "push";
+  e.kind = sim::EventKind::kPush;
   e.t = t;
   e.duration = d.u(r.push_duration);
   const Vector3d f = d.horizontal(d.u(r.push_impulse) / e.duration);
@@ -95,7 +95,7 @@ sim::TimelineEvent push_event(Draw& d, const EnvelopeRanges& r, double t) {
 
 sim::TimelineEvent gust_event(Draw& d, const EnvelopeRanges& r, double t) {
   sim::TimelineEvent e;
-  e.kind = "gust";
+  e.kind = sim::EventKind::kGust;
   e.t = t;
   e.duration = d.u(r.gust_duration);
   const Vector3d w = d.horizontal(d.u(r.gust_peak));
@@ -103,7 +103,7 @@ sim::TimelineEvent gust_event(Draw& d, const EnvelopeRanges& r, double t) {
   return e;
 }
 
-double end_of(const sim::TimelineEvent& e) { return (e.kind == "clasp" || e.kind == "unclasp") ? e.t : e.t + e.duration; }
+double end_of(const sim::TimelineEvent& e) { return (e.kind == sim::EventKind::kClasp || e.kind == sim::EventKind::kUnclasp) ? e.t : e.t + e.duration; }
 
 }  // namespace
 
@@ -161,7 +161,7 @@ EnvelopeCase draw_case(const EnvelopeConfig& env, const sim::VehicleParams& nomi
 
   // Wind from t = 0.
   sim::TimelineEvent wind;
-  wind.kind = "wind";
+  wind.kind = sim::EventKind::kWind;
   const Vector3d w = d.horizontal(d.u(r.wind_speed));
   wind.wind = {w.x(), w.y(), w.z()};
   wind.turbulence_std = d.u(r.turbulence);
@@ -176,7 +176,7 @@ EnvelopeCase draw_case(const EnvelopeConfig& env, const sim::VehicleParams& nomi
   } else if (c.kind == "clasp") {
     s.payload_attached = false;
     sim::TimelineEvent e;
-    e.kind = "clasp";
+    e.kind = sim::EventKind::kClasp;
     e.t = d.u(2.0, 4.0);
     s.events.push_back(e);
     if (d.u(0.0, 1.0) < 0.5) s.events.push_back(push_event(d, r, e.t + d.u(2.0, 4.0)));
@@ -185,7 +185,7 @@ EnvelopeCase draw_case(const EnvelopeConfig& env, const sim::VehicleParams& nomi
     const sim::TimelineEvent push = push_event(d, r, d.u(1.5, 3.0));
     s.events.push_back(push);
     sim::TimelineEvent e;
-    e.kind = "unclasp";
+    e.kind = sim::EventKind::kUnclasp;
     e.t = push.t + push.duration + d.u(0.0, 2.2);  // any phase: the swing period is 1.1-2.2 s
     s.events.push_back(e);
     c.payload_at_end = false;

@@ -10,17 +10,17 @@ namespace antiswing::tools {
 double push_end(const sim::Scenario& scenario) {
   double end = std::numeric_limits<double>::quiet_NaN();
   for (const auto& e : scenario.events)
-    if (e.kind == "push" && !(e.t + e.duration <= end)) end = e.t + e.duration;
+    if (e.kind == sim::EventKind::kPush && !(e.t + e.duration <= end)) end = e.t + e.duration;
   return end;
 }
 
 bool is_disturbance(const sim::TimelineEvent& e) {
-  return e.kind == "push" || e.kind == "body_push" || e.kind == "gust" || e.kind == "clasp" || e.kind == "unclasp";
+  return e.kind == sim::EventKind::kPush || e.kind == sim::EventKind::kBodyPush || e.kind == sim::EventKind::kGust || e.kind == sim::EventKind::kClasp || e.kind == sim::EventKind::kUnclasp;
 }
 
 namespace {
 double event_end(const sim::TimelineEvent& e) {
-  return (e.kind == "clasp" || e.kind == "unclasp") ? e.t : e.t + e.duration;
+  return (e.kind == sim::EventKind::kClasp || e.kind == sim::EventKind::kUnclasp) ? e.t : e.t + e.duration;
 }
 }  // namespace
 

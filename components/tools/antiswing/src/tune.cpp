@@ -14,7 +14,7 @@ using control::ControllerConfig;
 
 /// A log knob over entries `idx` of an array member reached by `arr`.
 template <class Arr>
-Knob group(const std::string& name, Arr arr, std::vector<std::size_t> idx) {
+Knob group(const std::string& name, Arr arr, const std::vector<std::size_t>& idx) {
   Knob k;
   k.name = name;
   k.get = [arr, idx](const ControllerConfig& c) { return (*arr(const_cast<ControllerConfig&>(c)))[idx[0]]; };
@@ -40,7 +40,7 @@ Knob scalar(const std::string& name, Member m, bool log, double lo = 0, double h
 
 std::vector<Knob> knobs_for(const ControllerConfig& init, double span) {
   std::vector<Knob> k;
-  if (init.type == "anti_swing") {
+  if (init.type == control::ControllerType::kAntiSwing) {
     auto ya = [](ControllerConfig& c) { return &c.anti_swing.upsilon_a; };
     auto ga = [](ControllerConfig& c) { return &c.anti_swing.gamma_a; };
     auto la = [](ControllerConfig& c) { return &c.anti_swing.lambda; };
@@ -68,7 +68,7 @@ std::vector<Knob> knobs_for(const ControllerConfig& init, double span) {
     if (init.anti_swing.mass_adapt_gain > 0.0)
       k.push_back(scalar("mass_adapt_gain", [](ControllerConfig& c) { return &c.anti_swing.mass_adapt_gain; }, true,
                          1e-3, 2.0));
-  } else if (init.type == "adaptive_baseline") {
+  } else if (init.type == control::ControllerType::kAdaptiveBaseline) {
     auto kp = [](ControllerConfig& c) { return &c.adaptive_baseline.kp; };
     auto kd = [](ControllerConfig& c) { return &c.adaptive_baseline.kd; };
     auto akp = [](ControllerConfig& c) { return &c.adaptive_baseline.attitude.kp; };
@@ -77,11 +77,13 @@ std::vector<Knob> knobs_for(const ControllerConfig& init, double span) {
     k.push_back(group("kp.z", kp, {2}));
     k.push_back(group("kd.xy", kd, {0, 1}));
     k.push_back(group("kd.z", kd, {2}));
-    k.push_back(scalar("lambda_s", [](ControllerConfig& c) { return &c.adaptive_baseline.lambda_s; }, false, -1.5, 1.5));
-    k.push_back(scalar("k_theta", [](ControllerConfig& c) { return &c.adaptive_baseline.k_theta; }, true));
+    k.push_back(scalar(
+        "lambda_s", [](ControllerConfig& c) { return &c.adaptive_baseline.lambda_s; }, false, -1.5, 1.5));
+    k.push_back(scalar(
+        "k_theta", [](ControllerConfig& c) { return &c.adaptive_baseline.k_theta; }, true));
     k.push_back(group("attitude.kp.roll_pitch", akp, {0, 1}));
     k.push_back(group("attitude.kd.roll_pitch", akd, {0, 1}));
-  } else if (init.type == "pid") {
+  } else if (init.type == control::ControllerType::kPid) {
     auto pp = [](ControllerConfig& c) { return &c.pid.pos_p; };
     auto vp = [](ControllerConfig& c) { return &c.pid.vel_p; };
     auto vi = [](ControllerConfig& c) { return &c.pid.vel_i; };
@@ -95,7 +97,7 @@ std::vector<Knob> knobs_for(const ControllerConfig& init, double span) {
     k.push_back(group("vel_i.z", vi, {2}));
     k.push_back(group("att_p.roll_pitch", ap, {0, 1}));
     k.push_back(group("rate_p.roll_pitch", rp, {0, 1}));
-  } else if (init.type == "lqr") {
+  } else if (init.type == control::ControllerType::kLqr) {
     using M = double control::LqrParams::*;
     const std::vector<std::pair<std::string, M>> weights{
         {"q_pos_xy", &control::LqrParams::q_pos_xy},     {"q_pos_z", &control::LqrParams::q_pos_z},
@@ -112,7 +114,7 @@ std::vector<Knob> knobs_for(const ControllerConfig& init, double span) {
       k.push_back(kn);
     }
   } else {
-    throw std::invalid_argument("no tuning knobs for controller type '" + init.type + "'");
+    throw std::invalid_argument("no tuning knobs for controller type '" + control::to_string(init.type) + "'");
   }
   for (Knob& kn : k) {
     if (!kn.log || kn.hi > kn.lo) continue;  // explicit bounds kept

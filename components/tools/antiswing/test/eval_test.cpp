@@ -23,6 +23,8 @@
 #include "antiswing/tools/cost.hpp"
 #include "antiswing/tools/metrics.hpp"
 #include "antiswing/tools/report.hpp"
+#include "antiswing/tools/state_source.hpp"
+#include "antiswing/tools/tune.hpp"
 
 namespace antiswing::tools {
 namespace {
@@ -45,7 +47,8 @@ std::string slurp(const fs::path& p) {
 
 /// Runs the tool with `args` (a shell fragment), stdout and stderr to files; its exit code.
 int run_tool(const std::string& args, const fs::path& out, const fs::path& err) {
-  const std::string cmd = std::string(ANTISWING_TOOL) + " " + args + " > '" + out.string() + "' 2> '" + err.string() + "'";
+  const std::string cmd =
+      std::string(ANTISWING_TOOL) + " " + args + " > '" + out.string() + "' 2> '" + err.string() + "'";
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
@@ -56,8 +59,8 @@ class TempDir : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("antiswing_eval_test_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
-            std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+           ("antiswing_eval_test_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+            "_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -96,7 +99,8 @@ TEST(ClosedLoop, AdaptiveGainsBoundedOver60s) {
   // (2.21) and kappa_hat_i >= 0 in a 60 s closed-loop run with pushes and wind.
   RunOptions ro;
   ro.duration = 60.0;
-  const RunResult r = run_closed_loop(vehicle(), scenario(), "anti_swing", controller("tune_init/anti_swing.yaml"), 5, ro);
+  const RunResult r =
+      run_closed_loop(vehicle(), scenario(), "anti_swing", controller("tune_init/anti_swing.yaml"), 5, ro);
   ASSERT_FALSE(r.metrics.diverged) << r.metrics.divergence_reason;
   ASSERT_GT(r.trace.size(), 5000u);
   for (const auto& row : r.trace) {
@@ -111,7 +115,8 @@ TEST(ClosedLoop, AdaptiveGainsBoundedOver60s) {
 TEST(ClosedLoop, ThesisVerbatimFallsWithoutGravityCompensation) {
   RunOptions ro;
   ro.duration = 5.0;
-  const RunResult r = run_closed_loop(vehicle(), scenario(), "anti_swing_thesis", controller("anti_swing_thesis.yaml"), 0, ro);
+  const RunResult r =
+      run_closed_loop(vehicle(), scenario(), "anti_swing_thesis", controller("anti_swing_thesis.yaml"), 0, ro);
   EXPECT_TRUE(r.metrics.diverged);
   EXPECT_EQ(r.metrics.divergence_reason, "ground (z < 0)");
 }
@@ -165,16 +170,42 @@ TEST_F(TempDir, YamlWriterRoundTrips) {
   const auto back = config::load_file<control::ControllerConfig>(dir_ / "c.yaml");
   EXPECT_EQ(back.type, c.type);
   EXPECT_DOUBLE_EQ(back.anti_swing.lambda[2], 2.345678901);
-  EXPECT_EQ(back.anti_swing.b_hat_reading, "nominal_inertia");
+  EXPECT_EQ(back.anti_swing.b_hat_reading, control::BHatReading::kNominalInertia);
   EXPECT_EQ(back.anti_swing.swing_sign, -1.0);
+}
+
+TEST(ControllerSettings, NoGammaIsAntiSwingWithOneKeyChanged) {
+  control::ControllerConfig a = controller("anti_swing.yaml");
+  control::ControllerConfig b = controller("anti_swing_no_gamma.yaml");
+  ASSERT_TRUE(a.anti_swing.use_gamma);
+  ASSERT_FALSE(b.anti_swing.use_gamma);
+  b.anti_swing.use_gamma = true;
+  std::ostringstream wa, wb;
+  config::write_yaml(wa, a);
+  config::write_yaml(wb, b);
+  EXPECT_EQ(wa.str(), wb.str());
+}
+
+TEST_F(TempDir, TuningAntiSwingWritesTheAblationAsABaseFile) {
+  const int rc = run_tool(root_arg() + " tune --controller anti_swing --budget 1 --seeds 1 --out '" +
+                              (dir_ / "anti_swing.yaml").string() + "'",
+                          dir_ / "out.txt", dir_ / "err.txt");
+  ASSERT_EQ(rc, 0) << slurp(dir_ / "err.txt");
+  const std::string text = slurp(dir_ / "anti_swing_no_gamma.yaml");
+  EXPECT_NE(text.find("base: anti_swing.yaml\n"), std::string::npos) << text;
+  const auto tuned = config::load_file<control::ControllerConfig>(dir_ / "anti_swing.yaml");
+  const auto ablation = config::load_file<control::ControllerConfig>(dir_ / "anti_swing_no_gamma.yaml");
+  EXPECT_FALSE(ablation.anti_swing.use_gamma);
+  EXPECT_EQ(ablation.anti_swing.lambda, tuned.anti_swing.lambda);
+  EXPECT_EQ(ablation.rate_hz, tuned.rate_hz);
 }
 
 TEST(Tune, CostIsTheDocumentedWeightedSum) {
   Metrics m;
-  m.rms_pos = {0.03, 0.04, 0.0};     // 0.05 m -> 1
-  m.rms_att_deg = {3.0, 4.0, 0.0};   // 5 deg -> 1
-  m.rms_swing_deg = {0.0, 10.0};     // 10 deg -> 2
-  m.residual_swing_deg = 3.0;        // -> 1.5
+  m.rms_pos = {0.03, 0.04, 0.0};    // 0.05 m -> 1
+  m.rms_att_deg = {3.0, 4.0, 0.0};  // 5 deg -> 1
+  m.rms_swing_deg = {0.0, 10.0};    // 10 deg -> 2
+  m.residual_swing_deg = 3.0;       // -> 1.5
   EXPECT_NEAR(tuning_cost(m, 12.0), 1.0 + 1.0 + 2.0 + 1.5, 1e-12);
   m.diverged = true;
   m.t_diverged = 3.0;
@@ -233,8 +264,8 @@ TEST_F(TempDir, TuneWritesTheRatesItTunedAt) {
   const std::string cmd = std::string(ANTISWING_TOOL) + " --root '" + kRoot.string() +
                           "' tune --controller pid --scenario config/scenarios/tune_push.yaml"
                           " --from config/controller/tune_init/pid.yaml --budget 2 --seeds 1"
-                          " --rate 300 --also-rate 200 --out '" + (dir_ / "pid.yaml").string() + "' > '" +
-                          (dir_ / "out.txt").string() + "' 2>&1";
+                          " --rate 300 --also-rate 200 --out '" +
+                          (dir_ / "pid.yaml").string() + "' > '" + (dir_ / "out.txt").string() + "' 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir_ / "out.txt");
   const auto tuned = config::load_file<control::ControllerConfig>(dir_ / "pid.yaml");
   ASSERT_EQ(controller("tune_init/pid.yaml").rate_hz, 250.0);
@@ -300,9 +331,9 @@ TEST_F(TempDir, EvalWritesTableJsonCsvAndPlots) {
 }
 
 TEST_F(TempDir, PlotsUseTheFirstSeedAndRootIsAcceptedAfterTheSubcommand) {
-  const int rc = run_tool("eval " + root_arg() +
-                              " --duration 2 --seeds 1 --first-seed 7 --controller pid --out '" + dir_.string() + "'",
-                          dir_ / "out.txt", dir_ / "err.txt");
+  const int rc = run_tool(
+      "eval " + root_arg() + " --duration 2 --seeds 1 --first-seed 7 --controller pid --out '" + dir_.string() + "'",
+      dir_ / "out.txt", dir_ / "err.txt");
   ASSERT_EQ(rc, 0) << slurp(dir_ / "err.txt");
   EXPECT_TRUE(fs::exists(dir_ / "pid" / "seed_7.csv"));
   EXPECT_FALSE(fs::exists(dir_ / "pid" / "seed_0.csv"));
@@ -361,7 +392,7 @@ TEST(Metrics, AccumulatorRmsSettlingAndResidual) {
   // (the reference), 5 deg from 1 s until 2 s, then 0 again.
   sim::Scenario s;
   s.events.resize(1);
-  s.events[0].kind = "push";
+  s.events[0].kind = sim::EventKind::kPush;
   s.events[0].t = 1.0;
   s.events[0].duration = 0.5;
   const Vector4d hover(100, 100, 100, 100);
@@ -411,8 +442,8 @@ TEST_F(TempDir, BadScenarioFileExitsTwoWithTheStandardLine) {
 }
 
 TEST_F(TempDir, BadCommandLineExitsTwoWithOneLine) {
-  for (const std::string args : {"eval --controller pid --seeds 0", "frobnicate", "eval", "tune --controller anti_swing_thesis",
-                                 "eval --controller pid --format xml"}) {
+  for (const std::string args : {"eval --controller pid --seeds 0", "frobnicate", "eval",
+                                 "tune --controller anti_swing_thesis", "eval --controller pid --format xml"}) {
     EXPECT_EQ(run_tool(args, dir_ / "out.txt", dir_ / "err.txt"), 2) << args;
     const std::string err = slurp(dir_ / "err.txt");
     EXPECT_EQ(err.rfind("antiswing: ", 0), 0u) << args << ": " << err;
@@ -421,8 +452,10 @@ TEST_F(TempDir, BadCommandLineExitsTwoWithOneLine) {
 }
 
 TEST_F(TempDir, TuneOnAnEvaluationScenarioExitsTwo) {
-  const int rc = run_tool(root_arg() + " tune --controller pid --scenario config/scenarios/hover_push_wind.yaml --budget 1"
-                                       " --out '" + (dir_ / "pid.yaml").string() + "'",
+  const int rc = run_tool(root_arg() +
+                              " tune --controller pid --scenario config/scenarios/hover_push_wind.yaml --budget 1"
+                              " --out '" +
+                              (dir_ / "pid.yaml").string() + "'",
                           dir_ / "out.txt", dir_ / "err.txt");
   EXPECT_EQ(rc, 2);
   const std::string err = slurp(dir_ / "err.txt");

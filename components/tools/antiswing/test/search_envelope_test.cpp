@@ -113,7 +113,7 @@ TEST(Envelope, DrawsStayInTheRangesAndTuningAndEvalShareNoSeed) {
       EXPECT_DOUBLE_EQ(c.scenario.duration, 60.0);
     }
     for (const auto& e : c.scenario.events)
-      if (e.kind == "push") {
+      if (e.kind == sim::EventKind::kPush) {
         const double impulse = std::hypot(e.force[0], e.force[1]) * e.duration;
         EXPECT_LE(impulse, 0.5 + 1e-9);
       }
@@ -129,7 +129,7 @@ TEST(Envelope, SettlingIsMeasuredFromAGustAndAClaspToo) {
   // The settling metric covers any last disturbance, not only pushes.
   sim::Scenario s;
   sim::TimelineEvent g;
-  g.kind = "gust";
+  g.kind = sim::EventKind::kGust;
   g.t = 2.0;
   g.duration = 1.5;
   s.events.push_back(g);
@@ -141,7 +141,7 @@ TEST(Envelope, SettlingIsMeasuredFromAGustAndAClaspToo) {
   EXPECT_DOUBLE_EQ(last_disturbance_end(s), 5.0);
   EXPECT_DOUBLE_EQ(first_disturbance_start(s), 2.0);
   sim::TimelineEvent w;
-  w.kind = "wind";
+  w.kind = sim::EventKind::kWind;
   w.t = 0.0;
   s.events.push_back(w);
   EXPECT_DOUBLE_EQ(first_disturbance_start(s), 2.0);  // the steady wind is not a disturbance

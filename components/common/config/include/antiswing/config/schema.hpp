@@ -15,6 +15,7 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace antiswing::config {
@@ -23,6 +24,24 @@ namespace antiswing::config {
 class ConfigError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+/// A rule across keys broken (e.g. omega_min < omega_max), thrown by a struct's
+/// `check_config(const T&)` (found by ADL). load_file and validate run that check after
+/// every key is loaded and in range, and turn this into a ConfigError naming the file.
+class RuleViolation : public std::invalid_argument {
+ public:
+  RuleViolation(std::string key, std::string value, std::string expected)
+      : std::invalid_argument(key + ": value '" + value + "': expected " + expected),
+        key_(std::move(key)),
+        value_(std::move(value)),
+        expected_(std::move(expected)) {}
+  [[nodiscard]] const std::string& key() const { return key_; }
+  [[nodiscard]] const std::string& value() const { return value_; }
+  [[nodiscard]] const std::string& expected() const { return expected_; }
+
+ private:
+  std::string key_, value_, expected_;
 };
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -69,9 +88,12 @@ class Visitor {
 
 inline void field(Visitor& v, std::string_view key, double& value, const Meta& meta) { v.number(key, value, meta); }
 
+// clang-format 14 cannot lay out requires-clauses: they are kept as written.
+// clang-format off
 template <class I>
   requires(std::is_integral_v<I> && !std::is_same_v<I, bool>)
 void field(Visitor& v, std::string_view key, I& value, const Meta& meta) {
+  // clang-format on
   auto tmp = static_cast<std::int64_t>(value);
   Meta m = meta;
   if constexpr (std::is_unsigned_v<I>) m.min = std::max(m.min, 0.0);
@@ -104,8 +126,10 @@ inline void field(Visitor& v, std::string_view key, std::vector<std::string>& va
 
 /// A nested struct with its own `visit_config(Visitor&, T&)` (found by ADL).
 template <class T>
+// clang-format off
 void field(Visitor& v, std::string_view key, T& sub, std::string_view description)
   requires requires(Visitor& vv, T& t) { visit_config(vv, t); }
+// clang-format on
 {
   v.section(key, description, [&sub](Visitor& inner) { visit_config(inner, sub); });
 }
