@@ -103,7 +103,9 @@ sim::TimelineEvent gust_event(Draw& d, const EnvelopeRanges& r, double t) {
   return e;
 }
 
-double end_of(const sim::TimelineEvent& e) { return (e.kind == sim::EventKind::kClasp || e.kind == sim::EventKind::kUnclasp) ? e.t : e.t + e.duration; }
+double end_of(const sim::TimelineEvent& e) {
+  return (e.kind == sim::EventKind::kClasp || e.kind == sim::EventKind::kUnclasp) ? e.t : e.t + e.duration;
+}
 
 }  // namespace
 
@@ -116,8 +118,11 @@ EnvelopeCase draw_case(const EnvelopeConfig& env, const sim::VehicleParams& nomi
 
   // Class.
   const EnvelopeClasses& k = env.classes;
-  const std::vector<std::pair<std::string, double>> kinds{
-      {"hover_empty", k.hover_empty}, {"clasp", k.clasp}, {"unclasp", k.unclasp}, {"pushes", k.pushes}, {"gust", k.gust}};
+  const std::vector<std::pair<std::string, double>> kinds{{"hover_empty", k.hover_empty},
+                                                          {"clasp", k.clasp},
+                                                          {"unclasp", k.unclasp},
+                                                          {"pushes", k.pushes},
+                                                          {"gust", k.gust}};
   double total = 0.0;
   for (const auto& [n, w] : kinds) total += w;
   double pick = d.u(0.0, total);
@@ -141,9 +146,9 @@ EnvelopeCase draw_case(const EnvelopeConfig& env, const sim::VehicleParams& nomi
   c.vehicle = p;
 
   // Rate and delays.
-  c.rate_hz = r.rates_hz.empty() ? 250.0
-                                 : r.rates_hz[static_cast<std::size_t>(d.u(0.0, 1.0) * r.rates_hz.size()) %
-                                              r.rates_hz.size()];
+  c.rate_hz = r.rates_hz.empty()
+                  ? 250.0
+                  : r.rates_hz[static_cast<std::size_t>(d.u(0.0, 1.0) * r.rates_hz.size()) % r.rates_hz.size()];
   sim::Scenario& s = c.scenario;
   s.name = fmt::format("{}#{}", env.name, index);
   s.evaluation = env.evaluation;
@@ -323,7 +328,8 @@ std::string envelope_report(const EnvelopeConfig& env, const std::vector<Envelop
   for (const auto& [k, n] : per_kind) o << fmt::format(" {} {}", k, n);
   o << "\n\n";
   o << "| controller | diverged | tilt max (deg) [seed] | tilt p95 / p99 | altitude loss max (m) [seed] | alt p95 | "
-       "swing peak max (deg) [seed] | swing p95 | settled <2 deg in 3 s | settling p95 (s) | worst settling (s) [seed] | "
+       "swing peak max (deg) [seed] | swing p95 | settled <2 deg in 3 s | settling p95 (s) | worst settling (s) [seed] "
+       "| "
        "effort (rad/s) | max kappa_hat |\n";
   o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [name, ms] : results) {
@@ -355,7 +361,8 @@ std::string envelope_report(const EnvelopeConfig& env, const std::vector<Envelop
     std::string dtext = fmt::format("{}/{}", div.size(), ms.size());
     if (!div.empty()) {
       dtext += " [";
-      for (std::size_t i = 0; i < std::min<std::size_t>(div.size(), 6); ++i) dtext += (i ? " " : "") + std::to_string(div[i]);
+      for (std::size_t i = 0; i < std::min<std::size_t>(div.size(), 6); ++i)
+        dtext += (i ? " " : "") + std::to_string(div[i]);
       dtext += div.size() > 6 ? " ...]" : "]";
     }
     auto f = [](const std::pair<double, int>& q, const char* fmtx) {
@@ -363,13 +370,14 @@ std::string envelope_report(const EnvelopeConfig& env, const std::vector<Envelop
     };
     auto sf = [](double s) { return s > 1e8 ? std::string("not settled") : fmt::format("{:.2f}", s); };
     const auto sw = quantile(settle, 1.0), s95 = quantile(settle, 0.95);
-    o << fmt::format("| {} | {} | {} | {:.1f} / {:.1f} | {} | {:.3f} | {} | {:.1f} | {}/{} ({:.1f} %) | {} | {} | {:.1f} | {:.3g} |\n",
-                     name, dtext, f(quantile(tilt, 1.0), "{:.1f} [{}]"), quantile(tilt, 0.95).first,
-                     quantile(tilt, 0.99).first, f(quantile(alt, 1.0), "{:.3f} [{}]"), quantile(alt, 0.95).first,
-                     f(quantile(peak, 1.0), "{:.1f} [{}]"), quantile(peak, 0.95).first, within, with_swing,
-                     with_swing ? 100.0 * within / with_swing : 0.0, s95.second < 0 ? "-" : sf(s95.first),
-                     sw.second < 0 ? std::string("-") : sf(sw.first) + fmt::format(" [{}]", sw.second),
-                     nf ? eff / nf : 0.0, kmax);
+    o << fmt::format(
+        "| {} | {} | {} | {:.1f} / {:.1f} | {} | {:.3f} | {} | {:.1f} | {}/{} ({:.1f} %) | {} | {} | {:.1f} | {:.3g} "
+        "|\n",
+        name, dtext, f(quantile(tilt, 1.0), "{:.1f} [{}]"), quantile(tilt, 0.95).first, quantile(tilt, 0.99).first,
+        f(quantile(alt, 1.0), "{:.3f} [{}]"), quantile(alt, 0.95).first, f(quantile(peak, 1.0), "{:.1f} [{}]"),
+        quantile(peak, 0.95).first, within, with_swing, with_swing ? 100.0 * within / with_swing : 0.0,
+        s95.second < 0 ? "-" : sf(s95.first),
+        sw.second < 0 ? std::string("-") : sf(sw.first) + fmt::format(" [{}]", sw.second), nf ? eff / nf : 0.0, kmax);
   }
   // Table 3.1 layout: mean RMS over the cases that did not diverge.
   o << "\nRMS over the run, mean over the cases that did not diverge (thesis Table 3.1 layout):\n\n";
@@ -431,17 +439,16 @@ std::string envelope_csv(const std::vector<EnvelopeCase>& cases,
     for (std::size_t i = 0; i < ms.size(); ++i) {
       const auto& c = cases[i];
       const auto& m = ms[i];
-      o << fmt::format("{},{},{},{},{:.3f},{},{:.3f},{:.3f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{},{},{:.2f},{:.4f},{:.2f},{},"
-                       "{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.2f},{:.4g},{:.3f}\n",
-                       name, c.seed, c.kind, c.rate_hz, c.vehicle.mass_payload, c.scenario.payload_attached,
-                       c.vehicle.cable_length, c.vehicle.mass_vehicle, c.vehicle.rotor_time_constant,
-                       c.scenario.sensors.imu.latency, c.scenario.sensors.swing.latency,
-                       c.scenario.sensors.mocap.latency, c.scenario.command_latency, m.diverged,
-                       std::isfinite(m.t_diverged) ? fmt::format("{:.3f}", m.t_diverged) : "", m.reason,
-                       m.max_tilt_deg, m.altitude_loss, m.peak_swing_deg,
-                       std::isfinite(m.settling) ? fmt::format("{:.3f}", m.settling) : "", m.rms_pos[0], m.rms_pos[1],
-                       m.rms_pos[2], m.rms_att_deg[0], m.rms_att_deg[1], m.rms_att_deg[2], m.rms_swing_deg[0],
-                       m.rms_swing_deg[1], m.effort, m.max_kappa, case_cost(m, c));
+      o << fmt::format(
+          "{},{},{},{},{:.3f},{},{:.3f},{:.3f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{},{},{:.2f},{:.4f},{:.2f},{},"
+          "{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.2f},{:.4g},{:.3f}\n",
+          name, c.seed, c.kind, c.rate_hz, c.vehicle.mass_payload, c.scenario.payload_attached, c.vehicle.cable_length,
+          c.vehicle.mass_vehicle, c.vehicle.rotor_time_constant, c.scenario.sensors.imu.latency,
+          c.scenario.sensors.swing.latency, c.scenario.sensors.mocap.latency, c.scenario.command_latency, m.diverged,
+          std::isfinite(m.t_diverged) ? fmt::format("{:.3f}", m.t_diverged) : "", m.reason, m.max_tilt_deg,
+          m.altitude_loss, m.peak_swing_deg, std::isfinite(m.settling) ? fmt::format("{:.3f}", m.settling) : "",
+          m.rms_pos[0], m.rms_pos[1], m.rms_pos[2], m.rms_att_deg[0], m.rms_att_deg[1], m.rms_att_deg[2],
+          m.rms_swing_deg[0], m.rms_swing_deg[1], m.effort, m.max_kappa, case_cost(m, c));
     }
   return o.str();
 }

@@ -126,9 +126,10 @@ struct TuneArgs {
 int tune_envelope_command(const fs::path& root, const TuneArgs& a) {
   const auto [env, cs] = load_envelope(root, a.envelope, a.cases);
   if (env.evaluation)
-    throw config::ConfigError(fmt::format("{}: key 'evaluation': value 'true': expected false (tune on a tuning "
-                                          "envelope, never on an evaluation envelope)",
-                                          (root / a.envelope).string()));
+    throw config::ConfigError(
+        fmt::format("{}: key 'evaluation': value 'true': expected false (tune on a tuning "
+                    "envelope, never on an evaluation envelope)",
+                    (root / a.envelope).string()));
   const control::ControllerConfig init = config::load_file<control::ControllerConfig>(root / a.from);
   auto cost = [&cs = cs, &a](const control::ControllerConfig& cfg) {
     double s = 0.0;
@@ -139,23 +140,26 @@ int tune_envelope_command(const fs::path& root, const TuneArgs& a) {
   co.budget = a.budget;
   co.rng_seed = a.rng_seed;
   int restarts = 0;
-  const auto res = tools::tune_cmaes(a.name, init, cost, co, [](int e, double c, double sigma) {
-    spdlog::info("eval {:4d}  best cost {:.4f}  sigma {:.3f}", e, c, sigma);
-  }, &restarts);
+  const auto res = tools::tune_cmaes(
+      a.name, init, cost, co,
+      [](int e, double c, double sigma) { spdlog::info("eval {:4d}  best cost {:.4f}  sigma {:.3f}", e, c, sigma); },
+      &restarts);
   control::ControllerConfig best = res.best;
   config::validate(best, "tuned " + a.name);
   auto write = [&](const fs::path& file, control::ControllerConfig c, const std::string& extra) {
     std::ofstream os(root / file);
     os << "# " << a.name << extra << ": gains from the envelope search (CMA-ES with IPOP restarts, "
        << "components/tools/antiswing/src/cmaes.cpp, tune.cpp).\n"
-       << fmt::format("# command: antiswing tune --controller {} --envelope {} --search cmaes --cases {} --from {} "
-                      "--budget {} --rng-seed {} --out {}\n",
-                      a.name, a.envelope, a.cases, a.from, a.budget, a.rng_seed, a.out)
-       << fmt::format("# tuning envelope '{}' (evaluation: false), cases with seeds {}..{} (disjoint from the "
-                      "evaluation envelope); controllers at the drawn rates; budget {} evaluations, {} generations, "
-                      "{} restarts; mean case cost initial {:.4f} -> best {:.4f}\n",
-                      env.name, cs.front().seed, cs.back().seed, res.evaluations, res.accepted, restarts,
-                      res.initial_cost, res.best_cost)
+       << fmt::format(
+              "# command: antiswing tune --controller {} --envelope {} --search cmaes --cases {} --from {} "
+              "--budget {} --rng-seed {} --out {}\n",
+              a.name, a.envelope, a.cases, a.from, a.budget, a.rng_seed, a.out)
+       << fmt::format(
+              "# tuning envelope '{}' (evaluation: false), cases with seeds {}..{} (disjoint from the "
+              "evaluation envelope); controllers at the drawn rates; budget {} evaluations, {} generations, "
+              "{} restarts; mean case cost initial {:.4f} -> best {:.4f}\n",
+              env.name, cs.front().seed, cs.back().seed, res.evaluations, res.accepted, restarts, res.initial_cost,
+              res.best_cost)
        << "# case cost (envelope.hpp case_cost): ||rms pos||/0.05 m + ||rms att||/5 deg + ||rms swing||/5 deg + "
           "min(settling, 8 s)/2 s + max tilt/30 deg + altitude loss/0.1 m; diverged 200..300\n";
     config::write_yaml(os, c);
@@ -305,7 +309,8 @@ int main(int argc, char** argv) {
   std::string envelope;
   int env_cases = 0;
   eval->add_option("--envelope", envelope, "envelope YAML: Monte Carlo over the envelope instead of one scenario");
-  eval->add_option("--cases", env_cases, "with --envelope: only the first N cases (0: all)")->check(CLI::Range(0, 1000000));
+  eval->add_option("--cases", env_cases, "with --envelope: only the first N cases (0: all)")
+      ->check(CLI::Range(0, 1000000));
   eval->add_option("--config-dir", config_dir, "directory of the controller YAML files");
   eval->add_option("--seeds", eopt.seeds, "number of seeds")->check(CLI::Range(1, 10000));
   eval->add_option("--first-seed", eopt.first_seed, "first seed");

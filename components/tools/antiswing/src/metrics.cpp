@@ -15,7 +15,8 @@ double push_end(const sim::Scenario& scenario) {
 }
 
 bool is_disturbance(const sim::TimelineEvent& e) {
-  return e.kind == sim::EventKind::kPush || e.kind == sim::EventKind::kBodyPush || e.kind == sim::EventKind::kGust || e.kind == sim::EventKind::kClasp || e.kind == sim::EventKind::kUnclasp;
+  return e.kind == sim::EventKind::kPush || e.kind == sim::EventKind::kBodyPush || e.kind == sim::EventKind::kGust ||
+         e.kind == sim::EventKind::kClasp || e.kind == sim::EventKind::kUnclasp;
 }
 
 namespace {

@@ -61,13 +61,16 @@ std::vector<Knob> knobs_for(const ControllerConfig& init, double span) {
     k.push_back(group("gamma_u", gu, {0, 1}));
     auto k0 = [](ControllerConfig& c) { return &c.anti_swing.kappa_hat0; };
     k.push_back(group("kappa_hat0", k0, {0, 1, 2}));
-    k.push_back(scalar("beta", [](ControllerConfig& c) { return &c.anti_swing.beta; }, true, 1.5, 1000.0));
-    k.push_back(scalar("eps", [](ControllerConfig& c) { return &c.anti_swing.eps; }, true, 1e-3, 100.0));
+    k.push_back(scalar(
+        "beta", [](ControllerConfig& c) { return &c.anti_swing.beta; }, true, 1.5, 1000.0));
+    k.push_back(scalar(
+        "eps", [](ControllerConfig& c) { return &c.anti_swing.eps; }, true, 1e-3, 100.0));
     if (init.anti_swing.sigma > 0.0)
-      k.push_back(scalar("sigma", [](ControllerConfig& c) { return &c.anti_swing.sigma; }, true, 0.01, 20.0));
+      k.push_back(scalar(
+          "sigma", [](ControllerConfig& c) { return &c.anti_swing.sigma; }, true, 0.01, 20.0));
     if (init.anti_swing.mass_adapt_gain > 0.0)
-      k.push_back(scalar("mass_adapt_gain", [](ControllerConfig& c) { return &c.anti_swing.mass_adapt_gain; }, true,
-                         1e-3, 2.0));
+      k.push_back(scalar(
+          "mass_adapt_gain", [](ControllerConfig& c) { return &c.anti_swing.mass_adapt_gain; }, true, 1e-3, 2.0));
   } else if (init.type == control::ControllerType::kAdaptiveBaseline) {
     auto kp = [](ControllerConfig& c) { return &c.adaptive_baseline.kp; };
     auto kd = [](ControllerConfig& c) { return &c.adaptive_baseline.kd; };
@@ -100,12 +103,12 @@ std::vector<Knob> knobs_for(const ControllerConfig& init, double span) {
   } else if (init.type == control::ControllerType::kLqr) {
     using M = double control::LqrParams::*;
     const std::vector<std::pair<std::string, M>> weights{
-        {"q_pos_xy", &control::LqrParams::q_pos_xy},     {"q_pos_z", &control::LqrParams::q_pos_z},
-        {"q_att_rp", &control::LqrParams::q_att_rp},     {"q_swing", &control::LqrParams::q_swing},
-        {"q_vel_xy", &control::LqrParams::q_vel_xy},     {"q_vel_z", &control::LqrParams::q_vel_z},
-        {"q_rate_rp", &control::LqrParams::q_rate_rp},   {"q_swing_rate", &control::LqrParams::q_swing_rate},
-        {"q_int_xy", &control::LqrParams::q_int_xy},     {"q_int_z", &control::LqrParams::q_int_z},
-        {"r_thrust", &control::LqrParams::r_thrust},     {"r_torque_rp", &control::LqrParams::r_torque_rp}};
+        {"q_pos_xy", &control::LqrParams::q_pos_xy},   {"q_pos_z", &control::LqrParams::q_pos_z},
+        {"q_att_rp", &control::LqrParams::q_att_rp},   {"q_swing", &control::LqrParams::q_swing},
+        {"q_vel_xy", &control::LqrParams::q_vel_xy},   {"q_vel_z", &control::LqrParams::q_vel_z},
+        {"q_rate_rp", &control::LqrParams::q_rate_rp}, {"q_swing_rate", &control::LqrParams::q_swing_rate},
+        {"q_int_xy", &control::LqrParams::q_int_xy},   {"q_int_z", &control::LqrParams::q_int_z},
+        {"r_thrust", &control::LqrParams::r_thrust},   {"r_torque_rp", &control::LqrParams::r_torque_rp}};
     for (const auto& [n, mp] : weights) {
       Knob kn;
       kn.name = n;

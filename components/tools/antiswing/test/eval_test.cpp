@@ -17,10 +17,8 @@
 #include "antiswing/math/rotation.hpp"
 #include "antiswing/simulator/simulation.hpp"
 #include "antiswing/tools/closed_loop.hpp"
-#include "antiswing/tools/estimated_state_source.hpp"
-#include "antiswing/tools/state_source.hpp"
-#include "antiswing/tools/tune.hpp"
 #include "antiswing/tools/cost.hpp"
+#include "antiswing/tools/estimated_state_source.hpp"
 #include "antiswing/tools/metrics.hpp"
 #include "antiswing/tools/report.hpp"
 #include "antiswing/tools/state_source.hpp"
@@ -141,7 +139,8 @@ TEST(ClosedLoop, FliesOnTheEstimatedStateCloseToTheTruthFedRun) {
   ro.state = StateKind::kEstimated;
   const auto est = run_closed_loop(vehicle(), scenario(), "pid", cfg, 3, ro).metrics;
   ASSERT_FALSE(est.diverged) << est.divergence_reason;
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(est.rms_pos[static_cast<std::size_t>(i)], truth.rms_pos[static_cast<std::size_t>(i)], 0.005);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(est.rms_pos[static_cast<std::size_t>(i)], truth.rms_pos[static_cast<std::size_t>(i)], 0.005);
   for (int i = 0; i < 2; ++i)
     EXPECT_NEAR(est.rms_swing_deg[static_cast<std::size_t>(i)], truth.rms_swing_deg[static_cast<std::size_t>(i)], 0.5);
   EXPECT_NE(est.rms_pos, truth.rms_pos);  // a different state source really was used

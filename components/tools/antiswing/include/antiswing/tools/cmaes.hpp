@@ -33,7 +33,6 @@ struct CmaesResult {
 /// Minimises f from x0 (in the box). `progress(evaluations, best_f, sigma)` after each
 /// generation, if set.
 CmaesResult cmaes_minimize(const std::function<double(const std::vector<double>&)>& f, const std::vector<double>& x0,
-                           const CmaesOptions& opt,
-                           const std::function<void(int, double, double)>& progress = {});
+                           const CmaesOptions& opt, const std::function<void(int, double, double)>& progress = {});
 
 }  // namespace antiswing::tools

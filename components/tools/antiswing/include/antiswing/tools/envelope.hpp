@@ -23,36 +23,36 @@ namespace antiswing::tools {
 
 /// Ranges of the draws ([lo, hi], uniform unless stated).
 struct EnvelopeRanges {
-  std::array<double, 2> payload_mass{0.05, 0.5};          ///< kg (classes without payload: none)
-  std::array<double, 2> cable_length{0.3, 1.2};           ///< m
-  std::array<double, 2> vehicle_mass_scale{0.8, 1.2};     ///< x nominal M_q
-  std::array<double, 2> inertia_scale{0.8, 1.2};          ///< x nominal J, per axis
+  std::array<double, 2> payload_mass{0.05, 0.5};           ///< kg (classes without payload: none)
+  std::array<double, 2> cable_length{0.3, 1.2};            ///< m
+  std::array<double, 2> vehicle_mass_scale{0.8, 1.2};      ///< x nominal M_q
+  std::array<double, 2> inertia_scale{0.8, 1.2};           ///< x nominal J, per axis
   std::array<double, 2> rotor_time_constant{0.015, 0.05};  ///< s
-  std::array<double, 2> imu_latency{0.001, 0.015};        ///< s
-  std::array<double, 2> swing_latency{0.002, 0.015};      ///< s
-  std::array<double, 2> mocap_latency{0.005, 0.03};       ///< s
-  std::array<double, 2> command_latency{0.0, 0.01};       ///< s, before the extra control periods
-  std::array<double, 2> extra_periods{1.0, 2.0};          ///< whole control periods added to the command path (integer draw)
-  std::array<double, 2> mocap_dropout{0.0, 0.05};         ///< per-frame dropout probability
-  std::array<double, 2> mocap_burst_probability{0.0, 0.01};  ///< per frame: a burst starts
-  int mocap_burst_frames = 30;                             ///< longest burst, frames
-  std::array<double, 2> wind_speed{0.0, 5.0};             ///< m/s, horizontal, any direction
-  std::array<double, 2> turbulence{0.0, 0.5};             ///< m/s std per axis
-  std::array<double, 2> push_impulse{0.05, 0.5};          ///< N s (thesis: 0.25)
-  std::array<double, 2> push_duration{0.1, 0.3};          ///< s
-  std::array<double, 2> gust_peak{1.0, 5.0};              ///< m/s
-  std::array<double, 2> gust_duration{0.5, 2.0};          ///< s
+  std::array<double, 2> imu_latency{0.001, 0.015};         ///< s
+  std::array<double, 2> swing_latency{0.002, 0.015};       ///< s
+  std::array<double, 2> mocap_latency{0.005, 0.03};        ///< s
+  std::array<double, 2> command_latency{0.0, 0.01};        ///< s, before the extra control periods
+  std::array<double, 2> extra_periods{1.0, 2.0};   ///< whole control periods added to the command path (integer draw)
+  std::array<double, 2> mocap_dropout{0.0, 0.05};  ///< per-frame dropout probability
+  std::array<double, 2> mocap_burst_probability{0.0, 0.01};          ///< per frame: a burst starts
+  int mocap_burst_frames = 30;                                       ///< longest burst, frames
+  std::array<double, 2> wind_speed{0.0, 5.0};                        ///< m/s, horizontal, any direction
+  std::array<double, 2> turbulence{0.0, 0.5};                        ///< m/s std per axis
+  std::array<double, 2> push_impulse{0.05, 0.5};                     ///< N s (thesis: 0.25)
+  std::array<double, 2> push_duration{0.1, 0.3};                     ///< s
+  std::array<double, 2> gust_peak{1.0, 5.0};                         ///< m/s
+  std::array<double, 2> gust_duration{0.5, 2.0};                     ///< s
   std::vector<double> rates_hz{120.0, 200.0, 250.0, 500.0, 1000.0};  ///< control rates, drawn uniformly
 };
 void visit_config(config::Visitor& v, EnvelopeRanges& c);
 
 /// Relative frequencies of the disturbance sequences.
 struct EnvelopeClasses {
-  double hover_empty = 1.0;  ///< no payload, wind, one gust (duration hover_empty_duration)
-  double clasp = 1.0;        ///< no payload, clasp, maybe a push later
-  double unclasp = 1.0;      ///< payload, a push, unclasp at a random swing phase
-  double pushes = 2.0;       ///< payload, one to three pushes from any direction
-  double gust = 1.0;         ///< payload, a gust, maybe a push
+  double hover_empty = 1.0;            ///< no payload, wind, one gust (duration hover_empty_duration)
+  double clasp = 1.0;                  ///< no payload, clasp, maybe a push later
+  double unclasp = 1.0;                ///< payload, a push, unclasp at a random swing phase
+  double pushes = 2.0;                 ///< payload, one to three pushes from any direction
+  double gust = 1.0;                   ///< payload, a gust, maybe a push
   double hover_empty_duration = 60.0;  ///< s
   double settle_window = 8.0;          ///< s flown after the last disturbance (other classes)
 };
@@ -61,7 +61,7 @@ void visit_config(config::Visitor& v, EnvelopeClasses& c);
 struct EnvelopeConfig {
   std::string name = "envelope";
   std::string description;
-  bool evaluation = true;    ///< false: a tuning envelope (never report results on it)
+  bool evaluation = true;                            ///< false: a tuning envelope (never report results on it)
   std::string vehicle = "config/vehicle/q450.yaml";  ///< nominal vehicle, relative to the root
   std::uint64_t first_seed = 0;
   int cases = 100;
@@ -75,13 +75,13 @@ void visit_config(config::Visitor& v, EnvelopeConfig& c);
 struct EnvelopeCase {
   int index = 0;
   std::uint64_t seed = 0;
-  std::string kind;              ///< the class
+  std::string kind;  ///< the class
   sim::VehicleParams vehicle;
   sim::Scenario scenario;
   double rate_hz = 250.0;
-  double t_last_end = 0.0;       ///< end of the last disturbance, s
+  double t_last_end = 0.0;  ///< end of the last disturbance, s
   bool payload_at_end = true;
-  std::string summary;           ///< one line: the draws that matter
+  std::string summary;  ///< one line: the draws that matter
 };
 
 /// Draws case `index` (0-based) of `env` around the nominal vehicle.
@@ -92,19 +92,19 @@ struct CaseMetrics {
   bool diverged = false;
   double t_diverged = std::numeric_limits<double>::quiet_NaN();  ///< s
   std::string reason;
-  double max_tilt_deg = 0.0;       ///< max acos(cos phi cos theta), deg
-  double altitude_loss = 0.0;      ///< max(z_sp - z), m
-  double peak_swing_deg = 0.0;     ///< max ||alpha|| from the last disturbance's start, deg
-  bool has_swing = true;           ///< payload attached at the end (settling defined)
+  double max_tilt_deg = 0.0;    ///< max acos(cos phi cos theta), deg
+  double altitude_loss = 0.0;   ///< max(z_sp - z), m
+  double peak_swing_deg = 0.0;  ///< max ||alpha|| from the last disturbance's start, deg
+  bool has_swing = true;        ///< payload attached at the end (settling defined)
   /// Time after the last disturbance ends until ||alpha - alpha_ref|| stays below 2 deg
   /// (alpha_ref: mean over the last 1 s), s; NaN if it never stays below.
   double settling = std::numeric_limits<double>::quiet_NaN();
   std::array<double, 3> rms_pos{};        ///< m
   std::array<double, 3> rms_att_deg{};    ///< deg
   std::array<double, 2> rms_swing_deg{};  ///< deg
-  double effort = 0.0;             ///< RMS rotor-speed deviation from hover, rad/s
-  double max_kappa = 0.0;          ///< max kappa_hat_i over the run (anti-swing laws)
-  double max_pos_err = 0.0;        ///< m
+  double effort = 0.0;                    ///< RMS rotor-speed deviation from hover, rad/s
+  double max_kappa = 0.0;                 ///< max kappa_hat_i over the run (anti-swing laws)
+  double max_pos_err = 0.0;               ///< m
 };
 
 /// Flies one case with one controller setting.

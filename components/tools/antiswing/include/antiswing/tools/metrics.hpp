@@ -78,10 +78,10 @@ class MetricsAccumulator {
 
  private:
   Metrics m_;
-  Vector4d omega_hover_;          // rad/s
-  double t_push_end_;             // end of the last disturbance (last_disturbance_end), s
-  double t_push_start_;           // start of the first disturbance, s
-  double t_first_end_;            // end of the first push, s
+  Vector4d omega_hover_;                     // rad/s
+  double t_push_end_;                        // end of the last disturbance (last_disturbance_end), s
+  double t_push_start_;                      // start of the first disturbance, s
+  double t_first_end_;                       // end of the first push, s
   std::array<double, 3> s_pos_{}, s_att_{};  // sums of squares, m^2, rad^2
   std::array<double, 2> s_sw_{};             // rad^2
   double s_eff_ = 0.0;                       // (rad/s)^2
