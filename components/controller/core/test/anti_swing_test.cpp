@@ -327,7 +327,7 @@ TEST(RobustAdaptive, SigmaModificationBoundsKappaWithZeroSwing) {
 TEST(RobustAdaptive, GravityTermAdaptsFromTheNominalMassWithinItsProjection) {
   // Below the set-point (r_z < 0) m_hat rises from the nominal 1.7 kg: m_hat' = -k_m g r_z.
   AntiSwingParams p;
-  p.b_hat_reading = "nominal_inertia";
+  p.b_hat_reading = BHatReading::kNominalInertia;
   p.gravity_ff_mass = 1.7;
   p.mass_adapt_gain = 0.5;
   p.mass_min = 1.0;

@@ -135,7 +135,7 @@ TEST(Envelope, SettlingIsMeasuredFromAGustAndAClaspToo) {
   s.events.push_back(g);
   EXPECT_DOUBLE_EQ(last_disturbance_end(s), 3.5);
   sim::TimelineEvent c;
-  c.kind = "clasp";
+  c.kind = sim::EventKind::kClasp;
   c.t = 5.0;
   s.events.push_back(c);
   EXPECT_DOUBLE_EQ(last_disturbance_end(s), 5.0);
