@@ -44,12 +44,18 @@ TEST_F(SwingSimFifo, SimulatorPotFramesThroughTheFifoGiveTheTrueWorldSwing) {
   ASSERT_TRUE(truth_sub.wait_for_sample(20s)) << sim.stderr_text();
   const double ax = truth_sub.latest().q()[6], ay = truth_sub.latest().q()[7];
   EXPECT_NEAR(ax, 12.0 * kDeg, 1e-9) << "held at the initial state";
+  constexpr int kWarmup = 40;  // 0.2 s of pot frames at 200 Hz
+  int warmup = 0;
   int valid = 0;
   const auto end = std::chrono::steady_clock::now() + 20s;
   while (valid < 50 && std::chrono::steady_clock::now() < end) {
     if (!swing_sub.wait_for_sample(100ms)) continue;
     const auto& s = swing_sub.latest();
     if (!s.valid()) continue;
+    // The first samples after the sensor starts carry the angle/rate filter's start-up
+    // transient (its rate state starts at 0 and the first frames may arrive in a burst when the
+    // machine is loaded); the check is on the settled output.
+    if (++warmup <= kWarmup) continue;
     ++valid;
     // The pot's quantum is 0.088 deg, its noise 0.1 deg, the mocap attitude noise 0.1 deg.
     EXPECT_NEAR(s.alpha_x(), ax, 0.6 * kDeg);

@@ -35,13 +35,16 @@ class CdrBuilder {
   std::vector<std::uint8_t> b_;
 };
 
-/// vehicle_state.idl's VehicleState with q = q0 + i*0.1 (i = field index) and flags true.
+/// vehicle_state.idl's VehicleState: q, qd = q / 2, the three flags true, q_std[i] = 0.01 (i + 1),
+/// qd_std[i] = 0.02 (i + 1).
 inline std::vector<std::uint8_t> vehicle_state_cdr(std::uint64_t ts, const double q[8]) {
   CdrBuilder b;
   b.u64(ts).u64(ts + 1000);
   for (int i = 0; i < 8; ++i) b.f64(q[i]);
   for (int i = 0; i < 8; ++i) b.f64(0.5 * q[i]);
   b.u8(1).u8(1).u8(1);
+  for (int i = 0; i < 8; ++i) b.f64(0.01 * (i + 1));   // q_std
+  for (int i = 0; i < 8; ++i) b.f64(0.02 * (i + 1));   // qd_std
   return b.bytes();
 }
 

@@ -32,7 +32,7 @@ TEST(FlightPlot, ErrorsAgainstTheSetpointInForceAndSafetySteps) {
   };
   auto safety = [](std::uint8_t st) {
     test::CdrBuilder b;
-    b.u64(0).u64(0).u8(st).u32(0).chars(st ? "tilt" : "", 96);
+    b.u64(0).u64(0).u8(st).u8(0).u32(0).u32(0).u8(255).f64(0.0).f64(0.0).u32(0).u64(0).chars(st ? "tilt" : "", 96);
     return b.bytes();
   };
   w.write_message(sp, 0, 10, 0, setpoint(1.0));

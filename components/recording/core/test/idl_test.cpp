@@ -90,6 +90,8 @@ TEST(Cdr, DecodesVehicleStateAsWritten) {
     EXPECT_DOUBLE_EQ(s.number("qd[" + std::to_string(i) + "]"), 0.5 * q[i]);
   }
   EXPECT_EQ(s.number("valid"), 1.0);
+  EXPECT_DOUBLE_EQ(s.number("q_std[7]"), 0.08);  // after the flags: 5 padding bytes, then 8-aligned
+  EXPECT_DOUBLE_EQ(s.number("qd_std[0]"), 0.02);
   // Short and over-long buffers are errors.
   EXPECT_THROW(decode_cdr(schema, "VehicleState", std::span(bytes).first(bytes.size() - 1)), CdrError);
   auto longer = bytes;
@@ -100,10 +102,18 @@ TEST(Cdr, DecodesVehicleStateAsWritten) {
 TEST(Cdr, SafetyStatusWithTextAndAlignment) {
   const auto schema = IdlSchema::parse(*project_idl("safety_status.idl"));
   test::CdrBuilder b;
-  b.u64(5).u64(6).u8(2).u32(0x11).chars("tilt 40 deg", 96);  // u32 after u8: 3 padding bytes
+  // state, previous_state, then u32 after two octets: 2 padding bytes; worst_rule then f64: 7.
+  b.u64(5).u64(6).u8(2).u8(1).u32(0x11).u32(0x10).u8(3).f64(0.7).f64(0.5).u32(4).u64(9).chars("tilt 40 deg", 96);
   const auto s = decode_cdr(schema, "antiswing::msg::SafetyStatus", b.bytes());
   EXPECT_EQ(s.number("state"), 2.0);
+  EXPECT_EQ(s.number("previous_state"), 1.0);
   EXPECT_EQ(s.number("violated_rules"), 17.0);
+  EXPECT_EQ(s.number("cause_rules"), 16.0);
+  EXPECT_EQ(s.number("worst_rule"), 3.0);
+  EXPECT_DOUBLE_EQ(s.number("worst_value"), 0.7);
+  EXPECT_DOUBLE_EQ(s.number("worst_limit"), 0.5);
+  EXPECT_EQ(s.number("transitions"), 4.0);
+  EXPECT_EQ(s.number("non_finite_samples"), 9.0);
   EXPECT_EQ(s.get("reason")->text, "tilt 40 deg");
 }
 

@@ -21,6 +21,7 @@ const dds_topic_descriptor_t* cyclone_descriptor_for(const bus::TopicInfo& topic
       {&ct::kComponentStatus.info, ct::kComponentStatus.descriptor}, {&ct::kSimCommand.info, ct::kSimCommand.descriptor},
       {&ct::kSimGroundTruth.info, ct::kSimGroundTruth.descriptor}, {&ct::kAllocation.info, ct::kAllocation.descriptor},
       {&ct::kArming.info, ct::kArming.descriptor}, {&ct::kMixerStatus.info, ct::kMixerStatus.descriptor},
+      {&ct::kMocapStatus.info, ct::kMocapStatus.descriptor},
   };
   // clang-format on
   for (const auto& [info, desc] : table) {

@@ -24,6 +24,8 @@ std::vector<std::uint8_t> state_cdr(std::uint64_t ts) {
   b.push_back(1);
   b.push_back(1);
   b.push_back(1);
+  while ((b.size() - 4) % 8 != 0) b.push_back(0);  // q_std, qd_std: 8-aligned after the flags
+  for (int i = 0; i < 16; ++i) u64(0);
   return b;
 }
 

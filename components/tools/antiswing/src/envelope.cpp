@@ -390,10 +390,10 @@ std::string envelope_report(const EnvelopeConfig& env, const std::vector<Envelop
       if (m.diverged) continue;
       ++nf;
       for (int i = 0; i < 3; ++i) s[static_cast<std::size_t>(i)] += m.rms_pos[static_cast<std::size_t>(i)];
-      for (int i = 0; i < 3; ++i) s[static_cast<std::size_t>(3 + i)] += m.rms_att_deg[static_cast<std::size_t>(i)];
+      for (std::size_t i = 0; i < 3; ++i) s[3 + i] += m.rms_att_deg[i];
       if (m.has_swing) {
         ++ns;
-        for (int i = 0; i < 2; ++i) s[static_cast<std::size_t>(6 + i)] += m.rms_swing_deg[static_cast<std::size_t>(i)];
+        for (std::size_t i = 0; i < 2; ++i) s[6 + i] += m.rms_swing_deg[i];
       }
     }
     const double a = std::max(1, nf), b = std::max(1, ns);

@@ -124,14 +124,16 @@ struct TuneArgs {
 
 /// Tuning over a fixed sample of the tuning envelope with CMA-ES (same budget for every setting).
 int tune_envelope_command(const fs::path& root, const TuneArgs& a) {
-  const auto [env, cs] = load_envelope(root, a.envelope, a.cases);
+  const auto loaded = load_envelope(root, a.envelope, a.cases);
+  const auto& env = loaded.first;  // named references, not a structured binding: lambdas capture them
+  const auto& cs = loaded.second;
   if (env.evaluation)
     throw config::ConfigError(
         fmt::format("{}: key 'evaluation': value 'true': expected false (tune on a tuning "
                     "envelope, never on an evaluation envelope)",
                     (root / a.envelope).string()));
   const control::ControllerConfig init = config::load_file<control::ControllerConfig>(root / a.from);
-  auto cost = [&cs = cs, &a](const control::ControllerConfig& cfg) {
+  auto cost = [&cs, &a](const control::ControllerConfig& cfg) {
     double s = 0.0;
     for (const auto& c : cs) s += tools::case_cost(tools::run_case(c, a.name, cfg), c);
     return s / static_cast<double>(cs.size());

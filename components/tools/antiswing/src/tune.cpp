@@ -109,7 +109,8 @@ std::vector<Knob> knobs_for(const ControllerConfig& init, double span) {
         {"q_rate_rp", &control::LqrParams::q_rate_rp}, {"q_swing_rate", &control::LqrParams::q_swing_rate},
         {"q_int_xy", &control::LqrParams::q_int_xy},   {"q_int_z", &control::LqrParams::q_int_z},
         {"r_thrust", &control::LqrParams::r_thrust},   {"r_torque_rp", &control::LqrParams::r_torque_rp}};
-    for (const auto& [n, mp] : weights) {
+    for (const auto& [n, member] : weights) {
+      const M mp = member;  // a structured binding cannot be captured before C++20 in clang 14
       Knob kn;
       kn.name = n;
       kn.get = [mp](const ControllerConfig& c) { return c.lqr.*mp; };
