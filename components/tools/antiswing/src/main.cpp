@@ -82,6 +82,7 @@ std::pair<tools::EnvelopeConfig, std::vector<tools::EnvelopeCase>> load_envelope
   const auto nominal = config::load_file<sim::VehicleParams>(root / env.vehicle);
   std::vector<tools::EnvelopeCase> cs;
   const int n = cases > 0 ? std::min(cases, env.cases) : env.cases;
+  cs.reserve(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) cs.push_back(tools::draw_case(env, nominal, k));
   return {env, cs};
 }
