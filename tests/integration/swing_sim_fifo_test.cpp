@@ -60,7 +60,9 @@ TEST_F(SwingSimFifo, SimulatorPotFramesThroughTheFifoGiveTheTrueWorldSwing) {
     // The pot's quantum is 0.088 deg, its noise 0.1 deg, the mocap attitude noise 0.1 deg.
     EXPECT_NEAR(s.alpha_x(), ax, 0.6 * kDeg);
     EXPECT_NEAR(s.alpha_y(), ay, 0.6 * kDeg);
-    EXPECT_LT(std::abs(s.alpha_x_rate()), 10.0 * kDeg);
+    // The payload is held still: the rate estimate is noise only. Its RMS is ~3 deg/s on this
+    // pot (docs/swing_sensor.md); 20 deg/s is ~6 sigma, so 50 samples stay inside it.
+    EXPECT_LT(std::abs(s.alpha_x_rate()), 20.0 * kDeg);
     // Stamped with the simulator's sample time (CLOCK_MONOTONIC, through the input_event), not late.
     EXPECT_LE(s.timestamp_sample(), s.timestamp());
     EXPECT_LT(s.timestamp() - s.timestamp_sample(), 50'000'000u);

@@ -120,7 +120,15 @@ export function checkSetpoint(s) {
 
 export function decodeSafety(bytes) {
   const r = new CdrReader(bytes);
-  const s = { timestamp_sample: r.uint64(), timestamp: r.uint64(), state: r.uint8(), violated_rules: r.uint32() };
+  // idl/safety_status.idl, field by field (CdrReader aligns each primitive to its size).
+  const s = { timestamp_sample: r.uint64(), timestamp: r.uint64(), state: r.uint8(), previous_state: r.uint8() };
+  s.violated_rules = r.uint32();
+  s.cause_rules = r.uint32();
+  s.worst_rule = r.uint8();
+  s.worst_value = r.float64();
+  s.worst_limit = r.float64();
+  s.transitions = r.uint32();
+  s.non_finite_samples = r.uint64();
   const chars = r.uint8Array(96);
   const end = chars.indexOf(0);
   s.reason = new TextDecoder().decode(chars.subarray(0, end < 0 ? 96 : end));
