@@ -5,6 +5,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -229,6 +230,28 @@ void check_unique_keys(const YAML::Node& node, const std::string& file, const st
 }
 
 }  // namespace
+
+std::string resolve_relative_file(const std::string& key, const std::string& file, const std::string& node_config_file,
+                                  const std::string& repo_root) {
+  namespace fs = std::filesystem;
+  const std::string origin = node_config_file.empty() ? std::string("<defaults>") : node_config_file;
+  const fs::path p(file);
+  std::vector<fs::path> candidates;
+  if (p.is_absolute()) {
+    candidates.push_back(p);
+  } else {
+    if (!node_config_file.empty()) candidates.push_back(fs::path(node_config_file).parent_path() / p);
+    if (!repo_root.empty()) candidates.push_back(fs::path(repo_root) / p);
+  }
+  std::error_code ec;
+  for (const auto& c : candidates) {
+    if (fs::is_regular_file(c, ec)) return fs::weakly_canonical(c, ec).string();
+  }
+  std::string tried;
+  for (const auto& c : candidates) tried += (tried.empty() ? "" : ", ") + c.string();
+  throw ConfigError(origin + ": key '" + key + "': value '" + file + "': expected an existing file (tried " +
+                    (tried.empty() ? "nothing" : tried) + ")");
+}
 
 YAML::Node parse_file(const std::filesystem::path& file) {
   std::error_code ec;

@@ -119,24 +119,8 @@ control::ControllerType law_of(const std::string& controller) {
 }
 
 std::string resolve_controller_file(const std::string& file, const std::string& node_config_file,
-                                    const std::string& repo_root) {
-  const std::string origin = node_config_file.empty() ? std::string("<defaults>") : node_config_file;
-  const fs::path p(file);
-  std::vector<fs::path> candidates;
-  if (p.is_absolute()) {
-    candidates.push_back(p);
-  } else {
-    if (!node_config_file.empty()) candidates.push_back(fs::path(node_config_file).parent_path() / p);
-    if (!repo_root.empty()) candidates.push_back(fs::path(repo_root) / p);
-  }
-  std::error_code ec;
-  for (const auto& c : candidates) {
-    if (fs::is_regular_file(c, ec)) return fs::weakly_canonical(c, ec).string();
-  }
-  std::string tried;
-  for (const auto& c : candidates) tried += (tried.empty() ? "" : ", ") + c.string();
-  throw config::ConfigError(origin + ": key 'controller_file': value '" + file +
-                            "': expected an existing file (tried " + (tried.empty() ? "nothing" : tried) + ")");
+                                 const std::string& repo_root) {
+  return config::resolve_relative_file("controller_file", file, node_config_file, repo_root);
 }
 
 control::ControllerConfig load_gains(const ControllerNodeConfig& cfg, const std::string& resolved_file) {

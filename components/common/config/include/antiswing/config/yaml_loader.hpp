@@ -16,6 +16,13 @@ namespace antiswing::config {
 /// Throws ConfigError on a wrong type, an out-of-range value or an unknown key.
 void load_node(const YAML::Node& root, const std::string& file, const std::function<void(Visitor&)>& body);
 
+/// Where a file named by key `key` of a config file is: absolute as is; relative:
+/// <dir of node_config_file>/file if it exists, else <repo_root>/file. Throws ConfigError
+/// (naming `key` and the candidates tried) if neither exists. `node_config_file` may be empty
+/// (defaults in use).
+std::string resolve_relative_file(const std::string& key, const std::string& file, const std::string& node_config_file,
+                                  const std::string& repo_root);
+
 /// Parses `file` as YAML. Throws ConfigError for a missing or unreadable file, a directory,
 /// a syntax error, an empty or comment-only file (`{}` is the explicit "all defaults"), a
 /// root that is not a map, or a key repeated in one map.
