@@ -101,7 +101,10 @@ class Filler {
   void operator()(const char* /*name*/, V& v) {
     if constexpr (std::is_array_v<V>) {
       array(&v[0], std::extent_v<V>);
-    } else if constexpr (requires { v.data(); v.size(); }) {
+    } else if constexpr (requires {
+                           v.data();
+                           v.size();
+                         }) {
       array(v.data(), v.size());
     } else {
       scalar(v);

@@ -17,13 +17,15 @@ void run_pair(const std::string& writer_bin, const std::string& reader_bin, int 
   ChildProcess writer({writer_bin, "write", d});
   const auto rc = reader.wait_for_exit(40s);
   ASSERT_TRUE(rc.has_value()) << "reader timed out\n" << reader.stdout_text() << reader.stderr_text();
-  EXPECT_EQ(*rc, 0) << "reader:\n" << reader.stdout_text() << reader.stderr_text() << "writer:\n"
+  EXPECT_EQ(*rc, 0) << "reader:\n"
+                    << reader.stdout_text() << reader.stderr_text() << "writer:\n"
                     << writer.stdout_text() << writer.stderr_text();
   // Every type reported OK, none BAD or MISSING.
   const std::string& out = reader.stdout_text();
-  for (const char* type : {"MocapPose", "ImuSample", "SwingRaw", "SwingState", "VehicleState", "Setpoint",
-                           "ControlWrench", "ControllerStatus", "MotorCommand", "SafetyStatus", "ComponentStatus",
-                           "SimCommand", "SimGroundTruth", "AllocationStatus", "ArmingCommand", "MixerStatus", "MocapStatus"}) {
+  for (const char* type :
+       {"MocapPose", "ImuSample", "SwingRaw", "SwingState", "VehicleState", "Setpoint", "ControlWrench",
+        "ControllerStatus", "MotorCommand", "SafetyStatus", "ComponentStatus", "SimCommand", "SimGroundTruth",
+        "AllocationStatus", "ArmingCommand", "MixerStatus", "MocapStatus"}) {
     EXPECT_NE(out.find(std::string("OK ") + type + "\n"), std::string::npos) << type << "\n" << out;
   }
   EXPECT_EQ(out.find("BAD"), std::string::npos) << out;
@@ -31,13 +33,9 @@ void run_pair(const std::string& writer_bin, const std::string& reader_bin, int 
   EXPECT_EQ(writer.wait_for_exit(10s), 0) << writer.stdout_text() << writer.stderr_text();
 }
 
-TEST(Interop, EveryTypeFromFastDdsToCycloneKeepsEveryField) {
-  run_pair(INTEROP_FASTDDS_BIN, INTEROP_CYCLONE_BIN, 50);
-}
+TEST(Interop, EveryTypeFromFastDdsToCycloneKeepsEveryField) { run_pair(INTEROP_FASTDDS_BIN, INTEROP_CYCLONE_BIN, 50); }
 
-TEST(Interop, EveryTypeFromCycloneToFastDdsKeepsEveryField) {
-  run_pair(INTEROP_CYCLONE_BIN, INTEROP_FASTDDS_BIN, 51);
-}
+TEST(Interop, EveryTypeFromCycloneToFastDdsKeepsEveryField) { run_pair(INTEROP_CYCLONE_BIN, INTEROP_FASTDDS_BIN, 51); }
 
 TEST(Interop, ACorruptedFieldIsDetected) {
   // The checker must be able to fail: a reader expecting other values (same process kind on

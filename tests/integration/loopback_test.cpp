@@ -141,7 +141,7 @@ TEST(Loopback, CycloneUsesTheLoopbackConfigByDefaultAndOpensNoMulticastDiscovery
   auto pub = dp.publisher(antiswing::bus::cyclone_topics::kMotors);
   auto sub = dp.subscriber(antiswing::bus::cyclone_topics::kMotors);
   ASSERT_TRUE(pub.wait_for_readers(1, 10s));
-  const unsigned spdp_multicast_port = 7400 + 250 * kDomain;     // DDSI-RTPS PB + DG * d + d0
+  const unsigned spdp_multicast_port = 7400 + 250 * kDomain;      // DDSI-RTPS PB + DG * d + d0
   const unsigned user_multicast_port = 7400 + 250 * kDomain + 1;  // ... + d2
   const auto sockets = own_udp_sockets();
   ASSERT_FALSE(sockets.empty());

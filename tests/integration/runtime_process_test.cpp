@@ -3,10 +3,10 @@
 // SIGTERM -> clean exit 0; the component/status heartbeat arrives over DDS.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 
 #include "antiswing/bus/fastdds_bus.hpp"
 #include "child_process.hpp"

@@ -33,7 +33,8 @@ constexpr int kTrials = 10;  // per kind
 
 std::uint64_t now_ns() {
   return static_cast<std::uint64_t>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count());
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+          .count());
 }
 
 class SafetyMixer : public antiswing::testing::ProcessFixture {};
@@ -59,14 +60,14 @@ TEST_F(SafetyMixer, FastDdsMixerObeysTheCycloneMonitor) {
   auto mixer_sub = bus.subscriber(topics::kMixerStatus);
   auto motors_sub = bus.subscriber(topics::kMotors);
 
-  const std::string monitor_cfg = write_file(
-      "monitor.yaml",
-      "min_dwell_s: 0.2\nstartup_grace_s: 0.0\nlatch_kill: false\n"
-      "stale_data:\n  mocap_pose_s: 0\n  swing_s: 0\n  vehicle_state_s: 0\n  control_wrench_s: 0\n"
-      "liveness:\n  components: []\n  use_dds_liveliness: false\n"
-      "tilt:\n  trigger_time_s: 0.0\n  clear_time_s: 0.1\n"
-      "swing_angle:\n  trigger_time_s: 0.0\n  clear_time_s: 0.1\n"
-      "position_error:\n  enabled: false\nsaturation:\n  enabled: false\n");
+  const std::string monitor_cfg =
+      write_file("monitor.yaml",
+                 "min_dwell_s: 0.2\nstartup_grace_s: 0.0\nlatch_kill: false\n"
+                 "stale_data:\n  mocap_pose_s: 0\n  swing_s: 0\n  vehicle_state_s: 0\n  control_wrench_s: 0\n"
+                 "liveness:\n  components: []\n  use_dds_liveliness: false\n"
+                 "tilt:\n  trigger_time_s: 0.0\n  clear_time_s: 0.1\n"
+                 "swing_angle:\n  trigger_time_s: 0.0\n  clear_time_s: 0.1\n"
+                 "position_error:\n  enabled: false\nsaturation:\n  enabled: false\n");
   const std::string mixer_cfg = write_file(
       "mixer.yaml", "command_timeout_s: 0.5\nmonitor_timeout_s: 0.5\nfailsafe_hold_s: 30\nstatus_period_s: 0.1\n");
   const std::string d = std::to_string(kDomain);

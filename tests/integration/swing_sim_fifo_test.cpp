@@ -33,9 +33,10 @@ TEST_F(SwingSimFifo, SimulatorPotFramesThroughTheFifoGiveTheTrueWorldSwing) {
                                           "  alpha_deg: [12.0, -7.0]\n");
   const std::string sim_cfg = write_file("sim.yaml", "scenario: " + scenario + "\nbase_dir: " + ANTISWING_SOURCE_DIR +
                                                          "\npublish_mocap_pose: true\nnatnet:\n  enabled: false\n"
-                                                         "swing_fifo:\n  path: " + fifo + "\n");
-  const std::string swing_cfg = write_file("swing.yaml", "source: evdev\ndevice_path: " + fifo +
-                                                             "\nattitude_source: mocap_pose\nreconnect_min_s: 0.02\n");
+                                                         "swing_fifo:\n  path: " +
+                                                         fifo + "\n");
+  const std::string swing_cfg = write_file(
+      "swing.yaml", "source: evdev\ndevice_path: " + fifo + "\nattitude_source: mocap_pose\nreconnect_min_s: 0.02\n");
   ChildProcess sim({SIMULATOR_BIN, "--config", sim_cfg, "--domain", std::to_string(kDomain), "--log-level", "warn"});
   ASSERT_TRUE(sim.wait_for_stdout("ready", 20s)) << sim.stderr_text();
   ChildProcess sensor({SWING_SENSOR_BIN, "--config", swing_cfg, "--domain", std::to_string(kDomain)});

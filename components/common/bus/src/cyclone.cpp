@@ -87,7 +87,8 @@ dds_entity_t CycloneParticipant::topic_for(const TopicInfo& info, const dds_topi
                            std::string(info.name));
   }
   const dds_entity_t t = dds_create_topic(participant_, desc, std::string(info.name).c_str(), nullptr, nullptr);
-  if (t < 0) throw std::runtime_error("Cyclone DDS: cannot create topic " + std::string(info.name) + ": " + dds_strretcode(t));
+  if (t < 0)
+    throw std::runtime_error("Cyclone DDS: cannot create topic " + std::string(info.name) + ": " + dds_strretcode(t));
   topics_.emplace(std::string(info.name), t);
   return t;
 }
@@ -97,7 +98,9 @@ std::unique_ptr<detail::WriterImpl> CycloneParticipant::create_writer(const Topi
   dds_qos_t* q = make_cyclone_qos(info.qos);
   const dds_entity_t w = dds_create_writer(participant_, topic_for(info, desc), q, nullptr);
   dds_delete_qos(q);
-  if (w < 0) throw std::runtime_error("Cyclone DDS: cannot create writer on " + std::string(info.name) + ": " + dds_strretcode(w));
+  if (w < 0)
+    throw std::runtime_error("Cyclone DDS: cannot create writer on " + std::string(info.name) + ": " +
+                             dds_strretcode(w));
   return std::make_unique<CycloneWriterImpl>(w);
 }
 
@@ -106,7 +109,9 @@ std::unique_ptr<detail::ReaderImpl> CycloneParticipant::create_reader(const Topi
   dds_qos_t* q = make_cyclone_qos(info.qos);
   const dds_entity_t r = dds_create_reader(participant_, topic_for(info, desc), q, nullptr);
   dds_delete_qos(q);
-  if (r < 0) throw std::runtime_error("Cyclone DDS: cannot create reader on " + std::string(info.name) + ": " + dds_strretcode(r));
+  if (r < 0)
+    throw std::runtime_error("Cyclone DDS: cannot create reader on " + std::string(info.name) + ": " +
+                             dds_strretcode(r));
   return std::make_unique<CycloneReaderImpl>(r);
 }
 

@@ -13,8 +13,8 @@ struct FakeBus::Channel {
   TopicInfo info;
   std::type_index type;
   void (*copy)(void*, const void*);
-  std::vector<std::shared_ptr<const void>> history;   // every sample, for the test
-  std::deque<std::shared_ptr<const void>> retained;   // last `depth` samples (transient-local)
+  std::vector<std::shared_ptr<const void>> history;  // every sample, for the test
+  std::deque<std::shared_ptr<const void>> retained;  // last `depth` samples (transient-local)
   std::vector<FakeReader*> readers;
   int writers = 0;
 };

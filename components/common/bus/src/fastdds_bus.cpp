@@ -31,7 +31,8 @@ namespace {
 
 eprosima::fastrtps::Duration_t duration_of(std::int64_t ns) {
   if (ns <= 0) return eprosima::fastrtps::c_TimeInfinite;
-  return eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ns / 1'000'000'000), static_cast<std::uint32_t>(ns % 1'000'000'000));
+  return eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ns / 1'000'000'000),
+                                        static_cast<std::uint32_t>(ns % 1'000'000'000));
 }
 
 template <class Qos>
@@ -49,7 +50,8 @@ void apply(const QosSpec& q, Qos& qos) {
 }
 
 void check(eprosima::fastrtps::types::ReturnCode_t rc, const char* what) {
-  if (rc != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) throw std::runtime_error(std::string("Fast DDS: ") + what + " failed");
+  if (rc != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error(std::string("Fast DDS: ") + what + " failed");
 }
 
 class FastWriter final : public detail::WriterImpl {
@@ -61,8 +63,8 @@ class FastWriter final : public detail::WriterImpl {
   void write(const void* sample) override { w_->write(const_cast<void*>(sample)); }
   bool wait_for_acks(std::chrono::nanoseconds timeout) override {
     const std::int64_t ns = timeout.count();
-    return w_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ns / 1'000'000'000),
-                                                                       static_cast<std::uint32_t>(ns % 1'000'000'000))) ==
+    return w_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+               static_cast<std::int32_t>(ns / 1'000'000'000), static_cast<std::uint32_t>(ns % 1'000'000'000))) ==
            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
   }
   int matched_readers() const override {
@@ -117,7 +119,8 @@ FastDdsBus::FastDdsBus(int domain, std::string_view participant_name) : domain_(
   }
   pqos.name(std::string(participant_name));
   participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain), pqos);
-  if (participant_ == nullptr) throw std::runtime_error("Fast DDS: cannot create participant on domain " + std::to_string(domain));
+  if (participant_ == nullptr)
+    throw std::runtime_error("Fast DDS: cannot create participant on domain " + std::to_string(domain));
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   if (publisher_ == nullptr || subscriber_ == nullptr) {
@@ -135,7 +138,8 @@ dds::Topic* FastDdsBus::topic_for(const detail::ErasedTopic& topic) {
   const auto it = topics_.find(topic.info->name);
   if (it != topics_.end()) return it->second;
   dds::TypeSupport ts(topic.make_fastdds_type());
-  if (ts.get_type_name() != topic.info->type_name) throw std::logic_error("Fast DDS: type name mismatch for " + ts.get_type_name());
+  if (ts.get_type_name() != topic.info->type_name)
+    throw std::logic_error("Fast DDS: type name mismatch for " + ts.get_type_name());
   check(participant_->register_type(ts), "register_type");
   dds::Topic* t = participant_->create_topic(std::string(topic.info->name), ts.get_type_name(), dds::TOPIC_QOS_DEFAULT);
   if (t == nullptr) throw std::runtime_error("Fast DDS: cannot create topic " + std::string(topic.info->name));

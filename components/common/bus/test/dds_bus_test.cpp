@@ -26,7 +26,8 @@ TEST(DdsProfiles, DefaultToTheRepositoryLoopbackFilesWhenUnset) {
   EXPECT_TRUE(p.fastdds_defaulted);
   EXPECT_TRUE(p.cyclone_defaulted);
   const std::string dir = std::string(ANTISWING_SOURCE_DIR) + "/config/dds/";
-  EXPECT_EQ(std::filesystem::canonical(p.fastdds_profiles_file), std::filesystem::canonical(dir + "fastdds_loopback.xml"));
+  EXPECT_EQ(std::filesystem::canonical(p.fastdds_profiles_file),
+            std::filesystem::canonical(dir + "fastdds_loopback.xml"));
   EXPECT_EQ(p.cyclonedds_uri, "file://" + std::filesystem::canonical(dir + "cyclonedds_loopback.xml").string());
 }
 

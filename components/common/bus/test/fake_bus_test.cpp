@@ -66,7 +66,7 @@ TEST(FakeBus, DeeperTopicsQueueInOrderAndCallTheCallbackPerSample) {
 
 TEST(FakeBus, TransientLocalTopicsReachLateSubscribersVolatileOnesDoNot) {
   FakeBus bus;
-  auto setpoint_pub = bus.publisher(topics::kSetpoint);  // status preset
+  auto setpoint_pub = bus.publisher(topics::kSetpoint);     // status preset
   auto wrench_pub = bus.publisher(topics::kControlWrench);  // command preset (volatile)
   msg::Setpoint sp;
   sp.p_WB({0.0, 0.0, 1.0});
@@ -111,7 +111,8 @@ TEST(FakeBus, SubscriberDestroyedBeforePublisherIsUnregistered) {
 
 TEST(Topics, NamesAreUniqueAndTypeNamesMatchTheGeneratedTypeSupport) {
   for (std::size_t i = 0; i < topic_info::kAll.size(); ++i) {
-    for (std::size_t j = i + 1; j < topic_info::kAll.size(); ++j) EXPECT_NE(topic_info::kAll[i].name, topic_info::kAll[j].name);
+    for (std::size_t j = i + 1; j < topic_info::kAll.size(); ++j)
+      EXPECT_NE(topic_info::kAll[i].name, topic_info::kAll[j].name);
     EXPECT_EQ(find_topic(topic_info::kAll[i].name), &topic_info::kAll[i]);
   }
   EXPECT_EQ(find_topic("no/such/topic"), nullptr);

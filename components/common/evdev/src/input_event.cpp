@@ -48,9 +48,7 @@ std::vector<std::uint8_t> encode_events(std::span<const InputEvent> events) {
 namespace {
 /// A record that can come from the kernel: microseconds below 1e6, a type up to EV_MAX.
 /// Garbage or a stream that lost its alignment fails this for almost every offset.
-bool plausible(const struct input_event& ev) {
-  return ev.input_event_usec < 1'000'000 && ev.type <= EV_MAX;
-}
+bool plausible(const struct input_event& ev) { return ev.input_event_usec < 1'000'000 && ev.type <= EV_MAX; }
 }  // namespace
 
 std::size_t EventAssembler::feed(std::span<const std::uint8_t> bytes, std::vector<InputEvent>& out) {

@@ -102,8 +102,8 @@ TEST(AbsFrame, FrameAtSynReportWithBothAxesAndHeldValues) {
   // Values of an open frame are not visible before its SYN_REPORT; the last one wins.
   d.feed(abs(3, kAbsX, 11));
   d.feed(abs(3, kAbsX, 12));
-  d.feed({3000, kEvKey, 0x120, 1});   // a button: ignored
-  d.feed(abs(3, 0x05, 9));         // another axis: ignored
+  d.feed({3000, kEvKey, 0x120, 1});  // a button: ignored
+  d.feed(abs(3, 0x05, 9));           // another axis: ignored
   const auto g = d.feed(syn(3));
   ASSERT_TRUE(g);
   EXPECT_EQ(g->value[0], 12);

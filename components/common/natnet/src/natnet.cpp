@@ -441,12 +441,11 @@ DecodeResult decode_frame(std::span<const std::uint8_t> datagram, Version v) {
       f.assets_skipped = static_cast<std::uint32_t>(n);
     }
   }
-  get_section(r, c, f.labeled_markers, kLabeledMarkerBytes, "labeled marker count",
-              [](Reader& rr, LabeledMarker& lm) {
-                return rr.get(lm.id, "labeled marker id") && rr.get_vec3(lm.position, "labeled marker position") &&
-                       rr.get(lm.size, "labeled marker size") && rr.get(lm.params, "labeled marker params") &&
-                       rr.get(lm.residual, "labeled marker residual");
-              });
+  get_section(r, c, f.labeled_markers, kLabeledMarkerBytes, "labeled marker count", [](Reader& rr, LabeledMarker& lm) {
+    return rr.get(lm.id, "labeled marker id") && rr.get_vec3(lm.position, "labeled marker position") &&
+           rr.get(lm.size, "labeled marker size") && rr.get(lm.params, "labeled marker params") &&
+           rr.get(lm.residual, "labeled marker residual");
+  });
   get_section(r, c, f.force_plates, 8, "force plate count", get_device);
   get_section(r, c, f.devices, 8, "device count", get_device);
   r.get(f.timecode, "timecode");
@@ -758,8 +757,8 @@ Decoded<ModelDefinitions> decode_model_definitions(std::span<const std::uint8_t>
           ok = r.skip(static_cast<std::size_t>(bytes), "dataset");
           if (ok) ++m.datasets_skipped;
         } else {
-          ok = r.fail(Error::kUnknownDataset, "dataset type " + std::to_string(type) +
-                                                  " cannot be skipped before NatNet 4.1 (no byte count)");
+          ok = r.fail(Error::kUnknownDataset,
+                      "dataset type " + std::to_string(type) + " cannot be skipped before NatNet 4.1 (no byte count)");
         }
     }
     if (!ok) {

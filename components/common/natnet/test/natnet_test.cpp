@@ -84,13 +84,13 @@ TEST(NatNet, GoldenPacketDecodesToKnownValues) {
   lef(p, 0.0f);
   lef(p, 1.0f);
   lef(p, 0.0005f);
-  le(p, 1, 2);  // params: tracking valid
-  le(p, 0, 4);  // skeletons
-  le(p, 0, 4);  // labeled markers
-  le(p, 0, 4);  // force plates
-  le(p, 0, 4);  // devices
-  le(p, 0, 4);  // timecode
-  le(p, 0, 4);  // timecode sub
+  le(p, 1, 2);                      // params: tracking valid
+  le(p, 0, 4);                      // skeletons
+  le(p, 0, 4);                      // labeled markers
+  le(p, 0, 4);                      // force plates
+  le(p, 0, 4);                      // devices
+  le(p, 0, 4);                      // timecode
+  le(p, 0, 4);                      // timecode sub
   le(p, 0x4004000000000000ull, 8);  // 2.5 as IEEE-754 double
   le(p, 11, 8);
   le(p, 22, 8);

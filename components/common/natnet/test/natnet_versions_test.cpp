@@ -142,8 +142,7 @@ TEST_P(FrameLayout3x40, HandBuiltFrameDecodes) {
   ASSERT_TRUE(r.ok()) << r.error;
   expect_hand_frame(*r.frame, false);
 }
-INSTANTIATE_TEST_SUITE_P(Versions, FrameLayout3x40, ::testing::Values(kV30, kV31, kV40),
-                         version_name);
+INSTANTIATE_TEST_SUITE_P(Versions, FrameLayout3x40, ::testing::Values(kV30, kV31, kV40), version_name);
 
 TEST(NatNet41, HandBuiltFrameWithSectionByteCountsAndAnAssetDecodes) {
   const DecodeResult r = decode_frame(hand_frame(true), kV41);
@@ -299,8 +298,7 @@ TEST_P(ModelDefLayout, HandBuiltModelDefinitionsDecode) {
   ASSERT_TRUE(again.ok()) << again.error;
   EXPECT_EQ(*again.value, kept);
 }
-INSTANTIATE_TEST_SUITE_P(Versions, ModelDefLayout, ::testing::Values(kV30, kV31, kV40, kV41),
-                         version_name);
+INSTANTIATE_TEST_SUITE_P(Versions, ModelDefLayout, ::testing::Values(kV30, kV31, kV40, kV41), version_name);
 
 TEST(ModelDef, UnknownDatasetIsSkippedIn41AndAnErrorBefore) {
   Bytes p41;
@@ -350,8 +348,7 @@ TEST_P(RoundTrip, EncodeThenDecodeAndEveryTruncationIsATypedError) {
     EXPECT_NE(c.code, Error::kNone);
   }
 }
-INSTANTIATE_TEST_SUITE_P(Versions, RoundTrip, ::testing::Values(kV30, kV31, kV40, kV41),
-                         version_name);
+INSTANTIATE_TEST_SUITE_P(Versions, RoundTrip, ::testing::Values(kV30, kV31, kV40, kV41), version_name);
 
 // ---- the committed corpus -------------------------------------------------------------
 

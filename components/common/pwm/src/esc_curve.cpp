@@ -23,7 +23,9 @@ void visit_config(config::Visitor& v, EscCurve& c) {
   field(v, "pwm_disarmed_us", c.pwm_disarmed_us,
         {.unit = "us", .min = 100.0, .max = 2500.0, .description = "ESC pulse of a stopped rotor (disarmed, killed)"});
   field(v, "thrust_model_factor", c.thrust_model_factor,
-        {.unit = "1", .min = 0.0, .max = 1.0,
+        {.unit = "1",
+         .min = 0.0,
+         .max = 1.0,
          .description = "a of thrust = a u^2 + (1 - a) u, u the normalised pulse (PX4 THR_MDL_FAC)"});
 }
 

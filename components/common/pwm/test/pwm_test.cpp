@@ -53,7 +53,7 @@ class SysfsTree : public ::testing::Test {
  protected:
   void SetUp() override {
     root = fs::path(::testing::TempDir()) / ("antiswing_pwm_" + std::to_string(::getpid()) + "_" +
-                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+                                             ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(root);
     fs::create_directories(root / "pwmchip2");
     cfg.root = root.string();

@@ -16,8 +16,8 @@ namespace {
 
 struct HeartbeatNodeConfig {
   std::string name = "heartbeat";
-  double rate_hz = 50.0;          // Hz
-  double status_period_s = 1.0;   // s
+  double rate_hz = 50.0;         // Hz
+  double status_period_s = 1.0;  // s
   std::int64_t max_iterations = 0;
 };
 

@@ -18,7 +18,12 @@ TEST(FixedRateLoop, RunsOnScheduleWhenTheWorkFitsThePeriod) {
   ManualClock clock(5 * kMs);
   FixedRateLoop loop(clock, 100.0);  // 10 ms
   std::vector<std::int64_t> starts;
-  loop.run([&](std::int64_t t) { starts.push_back(t); clock.advance(3 * kMs); }, [] { return true; }, 5);
+  loop.run(
+      [&](std::int64_t t) {
+        starts.push_back(t);
+        clock.advance(3 * kMs);
+      },
+      [] { return true; }, 5);
   EXPECT_EQ(starts, (std::vector<std::int64_t>{5 * kMs, 15 * kMs, 25 * kMs, 35 * kMs, 45 * kMs}));
   const LoopStats s = loop.stats();
   EXPECT_EQ(s.iterations, 5u);
@@ -36,7 +41,12 @@ TEST(FixedRateLoop, CountsOverrunsAndSkipsMissedStartsInsteadOfBursting) {
   const std::vector<std::int64_t> work{2 * kMs, 2 * kMs, 25 * kMs, 2 * kMs, 2 * kMs};
   std::vector<std::int64_t> starts;
   std::size_t k = 0;
-  loop.run([&](std::int64_t t) { starts.push_back(t); clock.advance(work[k++]); }, [] { return true; }, work.size());
+  loop.run(
+      [&](std::int64_t t) {
+        starts.push_back(t);
+        clock.advance(work[k++]);
+      },
+      [] { return true; }, work.size());
   // Tick 2 starts at 20 ms, ends at 45 ms > 30 ms: next start 45 + 10 = 55 ms, then 65, 75.
   EXPECT_EQ(starts, (std::vector<std::int64_t>{0, 10 * kMs, 20 * kMs, 55 * kMs, 65 * kMs}));
   const LoopStats s = loop.stats();

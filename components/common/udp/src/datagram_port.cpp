@@ -121,8 +121,8 @@ bool UdpPort::send_to(const Endpoint& to, std::span<const std::uint8_t> bytes) {
   a.sin_family = AF_INET;
   a.sin_port = htons(to.port);
   a.sin_addr.s_addr = htonl(to.address);
-  const auto n = ::sendto(fd_, bytes.data(), bytes.size(), MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&a),
-                          sizeof(a));
+  const auto n =
+      ::sendto(fd_, bytes.data(), bytes.size(), MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&a), sizeof(a));
   return n == static_cast<ssize_t>(bytes.size());
 }
 
@@ -149,8 +149,8 @@ void MemoryNetwork::close(MemoryPort* p) { ports_.erase(std::remove(ports_.begin
 bool MemoryNetwork::deliver(const Endpoint& from, const Endpoint& to, std::span<const std::uint8_t> bytes) {
   bool any = false;
   for (auto* p : ports_) {
-    const bool match = to.is_multicast() ? (p->group_ == to.address && p->local_.port == to.port)
-                                         : (!p->group_ && p->local_ == to);
+    const bool match =
+        to.is_multicast() ? (p->group_ == to.address && p->local_.port == to.port) : (!p->group_ && p->local_ == to);
     if (!match) continue;
     any = true;
     if (p->queue_.size() >= queue_limit_) {

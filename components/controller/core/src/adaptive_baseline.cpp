@@ -13,10 +13,13 @@ void visit_config(config::Visitor& v, AdaptiveBaselineParams& c) {
   field(v, "kd", c.kd, {.unit = "N s/m", .min = 0.0, .max = 1e4, .description = "Kd of the composite error, per axis"});
   field(v, "lambda_s", c.lambda_s,
         {.unit = "-", .min = -2.0, .max = 2.0, .description = "weight of the payload offset in the composite error"});
-  field(v, "cable_length", c.cable_length, {.unit = "m", .min = 0.01, .max = 10.0, .description = "nominal cable length"});
-  field(v, "theta_hat0", c.theta_hat0, {.unit = "N", .min = 0.0, .max = 500.0, .description = "initial gravity estimate"});
+  field(v, "cable_length", c.cable_length,
+        {.unit = "m", .min = 0.01, .max = 10.0, .description = "nominal cable length"});
+  field(v, "theta_hat0", c.theta_hat0,
+        {.unit = "N", .min = 0.0, .max = 500.0, .description = "initial gravity estimate"});
   field(v, "k_theta", c.k_theta, {.unit = "N/m", .min = 0.0, .max = 1e4, .description = "adaptation gain"});
-  field(v, "c_theta", c.c_theta, {.unit = "1/s", .min = 0.0, .max = 1e3, .description = "error weight in the adaptation"});
+  field(v, "c_theta", c.c_theta,
+        {.unit = "1/s", .min = 0.0, .max = 1e3, .description = "error weight in the adaptation"});
   field(v, "theta_min", c.theta_min, {.unit = "N", .min = 0.0, .max = 500.0, .description = "projection lower bound"});
   field(v, "theta_max", c.theta_max, {.unit = "N", .min = 0.0, .max = 500.0, .description = "projection upper bound"});
   field(v, "cascade", c.cascade, "F_W -> u1, roll/pitch set-points");

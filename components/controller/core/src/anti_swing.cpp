@@ -16,8 +16,10 @@ Vector6d to_vec(const std::array<double, 6>& a) { return Eigen::Map<const Vector
 
 void visit_config(config::Visitor& v, UnusedThesisGains& c) {
   using config::field;
-  field(v, "eta", c.eta, {.unit = "-", .min = -1e6, .max = 1e6, .description = "eta_0..2 of 3.0.2 (used by no equation)"});
-  field(v, "zeta", c.zeta, {.unit = "-", .min = -1e6, .max = 1e6, .description = "zeta_0..2 of 3.0.2 (used by no equation)"});
+  field(v, "eta", c.eta,
+        {.unit = "-", .min = -1e6, .max = 1e6, .description = "eta_0..2 of 3.0.2 (used by no equation)"});
+  field(v, "zeta", c.zeta,
+        {.unit = "-", .min = -1e6, .max = 1e6, .description = "zeta_0..2 of 3.0.2 (used by no equation)"});
   field(v, "gamma_0", c.gamma_0, {.unit = "-", .min = -1e6, .max = 1e6, .description = "gamma_0 of 3.0.2 (unused)"});
   field(v, "gamma_2", c.gamma_2, {.unit = "-", .min = -1e6, .max = 1e6, .description = "gamma_2 of 3.0.2 (unused)"});
 }
@@ -28,11 +30,15 @@ void visit_config(config::Visitor& v, AntiSwingParams& c) {
         {.unit = "s (pos rows) / s (att rows)", .min = 1e-4, .max = 1e4, .description = "Upsilon_a diagonal, (2.6)"});
   field(v, "gamma_a", c.gamma_a, {.unit = "-", .min = 1e-4, .max = 1e5, .description = "Gamma_a diagonal, (2.6)"});
   field(v, "upsilon_u", c.upsilon_u,
-        {.unit = "m s/rad", .min = 0.0, .max = 1e4, .description = "Upsilon_u entries (x, alpha_x), (y, alpha_y), (2.6)"});
+        {.unit = "m s/rad",
+         .min = 0.0,
+         .max = 1e4,
+         .description = "Upsilon_u entries (x, alpha_x), (y, alpha_y), (2.6)"});
   field(v, "gamma_u", c.gamma_u,
         {.unit = "m/rad", .min = 0.0, .max = 1e5, .description = "Gamma_u entries (x, alpha_x), (y, alpha_y), (2.6)"});
   field(v, "lambda", c.lambda, {.unit = "1/s", .min = 1e-4, .max = 1e4, .description = "Lambda diagonal, (2.8)"});
-  field(v, "b_hat", c.b_hat, {.unit = "see b_hat_reading", .min = 1e-6, .max = 1e4, .description = "b_hat diagonal (3.0.2)"});
+  field(v, "b_hat", c.b_hat,
+        {.unit = "see b_hat_reading", .min = 1e-6, .max = 1e4, .description = "b_hat diagonal (3.0.2)"});
   config::choice(v, "b_hat_reading", c.b_hat_reading, kBHatReadingNames,
                  "tau = b_hat^-1 v (inverse, verbatim) or tau = diag(b_hat) Upsilon_a^-1 v (nominal mass/inertia)");
   field(v, "E", c.E, {.unit = "-", .min = 0.0, .max = 0.99, .description = "bound of (2.9)"});
@@ -44,23 +50,41 @@ void visit_config(config::Visitor& v, AntiSwingParams& c) {
   field(v, "gamma0", c.gamma0, {.unit = "-", .min = 0.0, .max = 1e3, .description = "gamma(0), (2.20d)"});
   field(v, "use_gamma", c.use_gamma, "false: gamma held at 0 (the thesis's 'proposed without gamma')");
   field(v, "swing_scale", c.swing_scale,
-        {.unit = "1/rad", .min = 1e-3, .max = 1e3, .description = "|s_u|: swing angles in r and S_r multiplied by it (57.2958: degrees)"});
-  field(v, "swing_sign", c.swing_sign, {.unit = "-", .description = "+1 or -1: sign of alpha in r", .allowed = config::kSigns});
+        {.unit = "1/rad",
+         .min = 1e-3,
+         .max = 1e3,
+         .description = "|s_u|: swing angles in r and S_r multiplied by it (57.2958: degrees)"});
+  field(v, "swing_sign", c.swing_sign,
+        {.unit = "-", .description = "+1 or -1: sign of alpha in r", .allowed = config::kSigns});
   field(v, "gravity_ff_mass", c.gravity_ff_mass,
-        {.unit = "kg", .min = 0.0, .max = 50.0,
+        {.unit = "kg",
+         .min = 0.0,
+         .max = 50.0,
          .description = "NOMINAL (M_q + m_L) of the gravity term on tau_z, m_hat(0) of (2.8'); 0 = none"});
-  field(v, "kappa_max", c.kappa_max, {.unit = "-", .min = 0.0, .max = 1e9, .description = "safety clamp of kappa_hat_i"});
+  field(v, "kappa_max", c.kappa_max,
+        {.unit = "-", .min = 0.0, .max = 1e9, .description = "safety clamp of kappa_hat_i"});
   field(v, "freeze_on_saturation", c.freeze_on_saturation, "adaptive gains do not grow while the mixer saturates");
   field(v, "sigma", c.sigma,
-        {.unit = "1/s", .min = 0.0, .max = 1e3, .description = "sigma-modification leakage of kappa_hat_i (2.20a'); 0 = printed law"});
+        {.unit = "1/s",
+         .min = 0.0,
+         .max = 1e3,
+         .description = "sigma-modification leakage of kappa_hat_i (2.20a'); 0 = printed law"});
   field(v, "r_dead_zone", c.r_dead_zone,
-        {.unit = "units of r", .min = 0.0, .max = 1e3, .description = "dead zone on ||r|| in the kappa_hat law (2.20a'); 0 = none"});
+        {.unit = "units of r",
+         .min = 0.0,
+         .max = 1e3,
+         .description = "dead zone on ||r|| in the kappa_hat law (2.20a'); 0 = none"});
   field(v, "mass_adapt_gain", c.mass_adapt_gain,
-        {.unit = "kg s/m^2", .min = 0.0, .max = 1e3, .description = "k_m of the adaptive gravity term (2.8'); 0 = fixed feed-forward"});
+        {.unit = "kg s/m^2",
+         .min = 0.0,
+         .max = 1e3,
+         .description = "k_m of the adaptive gravity term (2.8'); 0 = fixed feed-forward"});
   field(v, "mass_leak", c.mass_leak,
         {.unit = "1/s", .min = 0.0, .max = 1e3, .description = "leakage of m_hat toward gravity_ff_mass (2.8')"});
-  field(v, "mass_min", c.mass_min, {.unit = "kg", .min = 0.0, .max = 50.0, .description = "projection: lower bound of m_hat"});
-  field(v, "mass_max", c.mass_max, {.unit = "kg", .min = 0.0, .max = 50.0, .description = "projection: upper bound of m_hat"});
+  field(v, "mass_min", c.mass_min,
+        {.unit = "kg", .min = 0.0, .max = 50.0, .description = "projection: lower bound of m_hat"});
+  field(v, "mass_max", c.mass_max,
+        {.unit = "kg", .min = 0.0, .max = 50.0, .description = "projection: upper bound of m_hat"});
   field(v, "robust_adaptive", c.robust_adaptive,
         "false: Delta_tau = 0 and no adaptation (the anti_swing_linear ablation)");
   field(v, "cascade", c.cascade, "tau_p -> u1, roll/pitch set-points");
@@ -111,14 +135,14 @@ AntiSwingTerms AntiSwingController::evaluate(const State8& x, const Vector6d& qa
     Gu_ud(i) = p_.gamma_u[static_cast<std::size_t>(i)] * ud(i);
   }
   t.r = Ya_.cwiseProduct(t.ed_a) + Ga_.cwiseProduct(t.e_a) + Yu_ud + Gu_u;  // (2.6)
-  t.S_r = Ga_.cwiseProduct(t.ed_a) + Gu_ud;                               // after (2.7)
+  t.S_r = Ga_.cwiseProduct(t.ed_a) + Gu_ud;                                 // after (2.7)
   t.xi << t.e_a, x.q.tail<2>(), t.ed_a, x.qd.tail<2>();
   t.chi << x.q.tail<2>(), x.qd.tail<2>();
   const double xn = t.xi.norm();
-  t.rho = (kappa_hat_[0] + kappa_hat_[1] * xn + kappa_hat_[2] * xn * xn + gamma_) / (1.0 - p_.E);  // (2.19)
+  t.rho = (kappa_hat_[0] + kappa_hat_[1] * xn + kappa_hat_[2] * xn * xn + gamma_) / (1.0 - p_.E);   // (2.19)
   t.delta_tau = p_.robust_adaptive ? Vector6d(t.rho * t.r / std::sqrt(t.r.squaredNorm() + p_.eps))  // Remark 3
                                    : Vector6d(Vector6d::Zero());
-  t.v = -Lambda_.cwiseProduct(t.r) - t.S_r - t.delta_tau;                                         // (2.8)
+  t.v = -Lambda_.cwiseProduct(t.r) - t.S_r - t.delta_tau;  // (2.8)
   t.tau = gain_.cwiseProduct(t.v);
   t.tau(idx::kZ) += m_hat_ * math::kGravity;  // (2.8'): m_hat = gravity_ff_mass unless adapted
   return t;

@@ -10,7 +10,8 @@ void visit_config(config::Visitor& v, AttitudePdParams& c) {
   using config::field;
   field(v, "kp", c.kp, {.unit = "1/s^2", .min = 0.0, .max = 1e5, .description = "attitude stiffness per axis"});
   field(v, "kd", c.kd, {.unit = "1/s", .min = 0.0, .max = 1e4, .description = "attitude damping per axis"});
-  field(v, "inertia", c.inertia, {.unit = "kg m^2", .min = 1e-5, .max = 10.0, .description = "nominal inertia diagonal"});
+  field(v, "inertia", c.inertia,
+        {.unit = "kg m^2", .min = 1e-5, .max = 10.0, .description = "nominal inertia diagonal"});
 }
 
 Vector3d attitude_pd(const State8& x, const Vector3d& eta_d, const AttitudePdParams& p) {

@@ -15,36 +15,24 @@ bool within(double v, double lim) { return std::isfinite(v) && std::abs(v) <= li
 
 const char* to_string(FlightMode m) {
   switch (m) {
-    case FlightMode::kTrack:
-      return "TRACK";
-    case FlightMode::kFailsafe:
-      return "FAILSAFE";
-    case FlightMode::kKill:
-      return "KILL";
+    case FlightMode::kTrack: return "TRACK";
+    case FlightMode::kFailsafe: return "FAILSAFE";
+    case FlightMode::kKill: return "KILL";
   }
   return "?";
 }
 
 const char* to_string(StateVerdict v) {
   switch (v) {
-    case StateVerdict::kAccepted:
-      return "accepted";
-    case StateVerdict::kDuplicate:
-      return "repeated timestamp_sample";
-    case StateVerdict::kTooSoon:
-      return "closer than min_dt_s to the last accepted state";
-    case StateVerdict::kNonFinite:
-      return "vehicle/state with NaN/inf";
-    case StateVerdict::kInvalid:
-      return "vehicle/state with valid = false";
-    case StateVerdict::kImplausible:
-      return "implausible vehicle/state (outside the plausibility gate)";
-    case StateVerdict::kFuture:
-      return "vehicle/state stamped in the future (beyond max_future_s)";
-    case StateVerdict::kTooOld:
-      return "vehicle/state stamped too long ago (beyond max_age_s)";
-    case StateVerdict::kOutOfOrder:
-      return "vehicle/state older than the last accepted one";
+    case StateVerdict::kAccepted: return "accepted";
+    case StateVerdict::kDuplicate: return "repeated timestamp_sample";
+    case StateVerdict::kTooSoon: return "closer than min_dt_s to the last accepted state";
+    case StateVerdict::kNonFinite: return "vehicle/state with NaN/inf";
+    case StateVerdict::kInvalid: return "vehicle/state with valid = false";
+    case StateVerdict::kImplausible: return "implausible vehicle/state (outside the plausibility gate)";
+    case StateVerdict::kFuture: return "vehicle/state stamped in the future (beyond max_future_s)";
+    case StateVerdict::kTooOld: return "vehicle/state stamped too long ago (beyond max_age_s)";
+    case StateVerdict::kOutOfOrder: return "vehicle/state older than the last accepted one";
   }
   return "?";
 }
@@ -57,14 +45,18 @@ void visit_config(config::Visitor& v, StateLimits& l) {
   using config::field;
   field(v, "position_m", l.position_m,
         {.unit = "m", .min = 0.1, .max = 1e4, .description = "largest plausible abs(x), abs(y), abs(z)"});
-  field(v, "tilt_rad", l.tilt_rad, {.unit = "rad", .min = 0.05, .max = 3.1416, .description = "largest plausible abs(phi), abs(theta)"});
-  field(v, "yaw_rad", l.yaw_rad, {.unit = "rad", .min = 3.1416, .max = 1e4, .description = "largest plausible abs(psi) (unwrapped yaw allowed)"});
+  field(v, "tilt_rad", l.tilt_rad,
+        {.unit = "rad", .min = 0.05, .max = 3.1416, .description = "largest plausible abs(phi), abs(theta)"});
+  field(
+      v, "yaw_rad", l.yaw_rad,
+      {.unit = "rad", .min = 3.1416, .max = 1e4, .description = "largest plausible abs(psi) (unwrapped yaw allowed)"});
   field(v, "swing_rad", l.swing_rad,
         {.unit = "rad", .min = 0.05, .max = 3.1416, .description = "largest plausible abs(alpha_x), abs(alpha_y)"});
   field(v, "velocity_mps", l.velocity_mps,
         {.unit = "m/s", .min = 0.1, .max = 1e3, .description = "largest plausible abs(xd), abs(yd), abs(zd)"});
-  field(v, "rate_radps", l.rate_radps,
-        {.unit = "rad/s", .min = 0.1, .max = 1e3, .description = "largest plausible angular rate (attitude and swing)"});
+  field(
+      v, "rate_radps", l.rate_radps,
+      {.unit = "rad/s", .min = 0.1, .max = 1e3, .description = "largest plausible angular rate (attitude and swing)"});
 }
 
 bool plausible(const State8& x, const StateLimits& l) {

@@ -12,14 +12,20 @@ namespace antiswing::control {
 
 void visit_config(config::Visitor& v, LqrParams& c) {
   using config::field;
-  field(v, "mass_vehicle", c.mass_vehicle, {.unit = "kg", .min = 0.01, .max = 50.0, .description = "nominal M_q of the model (L.1)"});
-  field(v, "mass_payload", c.mass_payload, {.unit = "kg", .min = 0.001, .max = 50.0, .description = "nominal m_L of the model (L.1)"});
-  field(v, "cable_length", c.cable_length, {.unit = "m", .min = 0.01, .max = 10.0, .description = "nominal L of the model (L.1)"});
+  field(v, "mass_vehicle", c.mass_vehicle,
+        {.unit = "kg", .min = 0.01, .max = 50.0, .description = "nominal M_q of the model (L.1)"});
+  field(v, "mass_payload", c.mass_payload,
+        {.unit = "kg", .min = 0.001, .max = 50.0, .description = "nominal m_L of the model (L.1)"});
+  field(v, "cable_length", c.cable_length,
+        {.unit = "m", .min = 0.01, .max = 10.0, .description = "nominal L of the model (L.1)"});
   field(v, "inertia", c.inertia, {.unit = "kg m^2", .min = 1e-6, .max = 10.0, .description = "nominal J diagonal"});
   field(v, "rotor_time_constant", c.rotor_time_constant,
         {.unit = "s", .min = 1e-4, .max = 1.0, .description = "nominal rotor lag of the delivered wrench (L.2)"});
   field(v, "rate_hz", c.rate_hz,
-        {.unit = "Hz", .min = 10.0, .max = 5000.0, .description = "design rate of (L.3); set from the top-level rate_hz"});
+        {.unit = "Hz",
+         .min = 10.0,
+         .max = 5000.0,
+         .description = "design rate of (L.3); set from the top-level rate_hz"});
   const config::Meta w{.unit = "-", .min = 1e-9, .max = 1e9, .description = "LQR weight (L.4)"};
   field(v, "q_pos_xy", c.q_pos_xy, w);
   field(v, "q_pos_z", c.q_pos_z, w);
@@ -39,7 +45,8 @@ void visit_config(config::Visitor& v, LqrParams& c) {
   field(v, "r_torque_yaw", c.r_torque_yaw, w);
   field(v, "max_position_error", c.max_position_error,
         {.unit = "m", .min = 0.01, .max = 100.0, .description = "position error clamp before the gain"});
-  field(v, "integral_limit", c.integral_limit, {.unit = "m s", .min = 0.0, .max = 100.0, .description = "clamp of the position integral"});
+  field(v, "integral_limit", c.integral_limit,
+        {.unit = "m s", .min = 0.0, .max = 100.0, .description = "clamp of the position integral"});
   field(v, "u1_max", c.u1_max, {.unit = "N", .min = 0.0, .max = 1000.0, .description = "thrust limit"});
 }
 

@@ -16,18 +16,23 @@ void visit_config(config::Visitor& v, PidParams& c) {
   field(v, "vel_i", c.vel_i, {.unit = "1/s^2", .min = 0.0, .max = 100.0, .description = "velocity I"});
   field(v, "vel_d", c.vel_d, {.unit = "-", .min = 0.0, .max = 10.0, .description = "velocity D (on measured v)"});
   field(v, "vel_max", c.vel_max, {.unit = "m/s", .min = 0.1, .max = 20.0, .description = "velocity set-point limit"});
-  field(v, "vel_i_limit", c.vel_i_limit, {.unit = "m/s^2", .min = 0.0, .max = 20.0, .description = "velocity integral limit"});
+  field(v, "vel_i_limit", c.vel_i_limit,
+        {.unit = "m/s^2", .min = 0.0, .max = 20.0, .description = "velocity integral limit"});
   field(v, "d_filter", c.d_filter, {.unit = "s", .min = 0.0, .max = 1.0, .description = "D-term filter time constant"});
   field(v, "att_p", c.att_p, {.unit = "1/s", .min = 0.0, .max = 100.0, .description = "attitude P (Euler angles)"});
-  field(v, "rate_max", c.rate_max, {.unit = "rad/s", .min = 0.1, .max = 50.0, .description = "Euler-rate set-point limit"});
+  field(v, "rate_max", c.rate_max,
+        {.unit = "rad/s", .min = 0.1, .max = 50.0, .description = "Euler-rate set-point limit"});
   field(v, "rate_p", c.rate_p, {.unit = "1/s", .min = 0.0, .max = 1000.0, .description = "rate P"});
   field(v, "rate_i", c.rate_i, {.unit = "1/s^2", .min = 0.0, .max = 1000.0, .description = "rate I"});
-  field(v, "rate_i_limit", c.rate_i_limit, {.unit = "rad/s^2", .min = 0.0, .max = 100.0, .description = "rate integral limit"});
+  field(v, "rate_i_limit", c.rate_i_limit,
+        {.unit = "rad/s^2", .min = 0.0, .max = 100.0, .description = "rate integral limit"});
   field(v, "mass", c.mass, {.unit = "kg", .min = 0.01, .max = 50.0, .description = "nominal M_q + m_L"});
-  field(v, "inertia", c.inertia, {.unit = "kg m^2", .min = 1e-5, .max = 10.0, .description = "nominal inertia diagonal"});
+  field(v, "inertia", c.inertia,
+        {.unit = "kg m^2", .min = 1e-5, .max = 10.0, .description = "nominal inertia diagonal"});
   field(v, "swing_rate_gain", c.swing_rate_gain,
         {.unit = "m/(s rad)", .min = 0.0, .max = 100.0, .description = "optional swing-rate feedback (0 = none)"});
-  field(v, "swing_sign", c.swing_sign, {.unit = "-", .description = "sign of the swing-rate feedback", .allowed = config::kSigns});
+  field(v, "swing_sign", c.swing_sign,
+        {.unit = "-", .description = "sign of the swing-rate feedback", .allowed = config::kSigns});
   field(v, "cascade", c.cascade, "thrust vector -> u1, roll/pitch set-points");
 }
 

@@ -198,10 +198,10 @@ TEST(AntiSwingController, BoundsOf221OverA60sDrivenRun) {
       k_min = std::min(k_min, kh);
     }
   }
-  EXPECT_GT(g_min, 0.0);      // (2.21) lower bound
-  EXPECT_LE(g_max, 0.1);      // (2.21) upper bound: max(gamma(0), nu)
+  EXPECT_GT(g_min, 0.0);  // (2.21) lower bound
+  EXPECT_LE(g_max, 0.1);  // (2.21) upper bound: max(gamma(0), nu)
   EXPECT_GE(k_min, 0.0);
-  EXPECT_LT(k_max, 1000.0);   // bounded, below the safety clamp
+  EXPECT_LT(k_max, 1000.0);  // bounded, below the safety clamp
   EXPECT_TRUE(std::isfinite(k_max));
 }
 

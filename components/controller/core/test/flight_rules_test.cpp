@@ -109,7 +109,7 @@ TEST_F(Rules, KillBookkeepsStatesButDoesNotStepTheCore) {
 TEST_F(Rules, StaleEpisodeBeginsOnceAndEndsWithAFreshState) {
   EXPECT_FALSE(r.update(0));
   EXPECT_FALSE(r.update(100 * kMs));
-  EXPECT_TRUE(r.update(101 * kMs));  // no state at all since the first update
+  EXPECT_TRUE(r.update(101 * kMs));   // no state at all since the first update
   EXPECT_FALSE(r.update(200 * kMs));  // one episode
   EXPECT_TRUE(r.stale());
   const auto d = feed(300 * kMs);
@@ -186,16 +186,16 @@ TEST(Plausibility, EveryGroupOfTheGate) {
     (rate ? s.qd : s.q)(i) = v;
     return s;
   };
-  EXPECT_FALSE(plausible(with(0, 1e6, false), l));                  // 1e6 m glitch
+  EXPECT_FALSE(plausible(with(0, 1e6, false), l));  // 1e6 m glitch
   EXPECT_FALSE(plausible(with(2, 1e300, false), l));
   EXPECT_FALSE(plausible(with(1, DBL_MAX, false), l));
-  EXPECT_FALSE(plausible(with(idx::kAlphaX, 1e154, false), l));    // swing angle
-  EXPECT_FALSE(plausible(with(idx::kPhi, 1.6, false), l));          // tilt
-  EXPECT_FALSE(plausible(with(idx::kPsi, 1e3, false), l));          // yaw
-  EXPECT_FALSE(plausible(with(0, 31.0, true), l));                  // velocity
-  EXPECT_FALSE(plausible(with(idx::kAlphaY, 51.0, true), l));       // swing rate
+  EXPECT_FALSE(plausible(with(idx::kAlphaX, 1e154, false), l));  // swing angle
+  EXPECT_FALSE(plausible(with(idx::kPhi, 1.6, false), l));       // tilt
+  EXPECT_FALSE(plausible(with(idx::kPsi, 1e3, false), l));       // yaw
+  EXPECT_FALSE(plausible(with(0, 31.0, true), l));               // velocity
+  EXPECT_FALSE(plausible(with(idx::kAlphaY, 51.0, true), l));    // swing rate
   EXPECT_TRUE(plausible(with(idx::kAlphaY, 1.5, false), l));
-  EXPECT_TRUE(plausible(with(idx::kPsi, 7.0, false), l));           // unwrapped yaw
+  EXPECT_TRUE(plausible(with(idx::kPsi, 7.0, false), l));  // unwrapped yaw
 }
 
 TEST(Plausibility, OutputsAndStatus) {

@@ -22,12 +22,12 @@ std::filesystem::path repo_file(const std::string& relative) {
 
 struct HoverResult {
   bool diverged = false;
-  double max_pos_err_late = 0.0;    // m, over the last 30 s
-  double max_kappa = 0.0;           // max kappa_hat_i over the run
-  double kappa_end = 0.0;           // max kappa_hat_i at the end
-  double kappa_mid = 0.0;           // at t = 30 s
-  double gravity_end = 0.0;         // N
-  double max_tilt_deg_late = 0.0;   // deg, last 30 s
+  double max_pos_err_late = 0.0;   // m, over the last 30 s
+  double max_kappa = 0.0;          // max kappa_hat_i over the run
+  double kappa_end = 0.0;          // max kappa_hat_i at the end
+  double kappa_mid = 0.0;          // at t = 30 s
+  double gravity_end = 0.0;        // N
+  double max_tilt_deg_late = 0.0;  // deg, last 30 s
 };
 
 HoverResult fly(const std::string& setting, sim::Scenario sc, std::uint64_t seed) {
@@ -65,15 +65,14 @@ HoverResult fly(const std::string& setting, sim::Scenario sc, std::uint64_t seed
     }
     simulation.step(omega);
     const State8& x = simulation.truth();
-    if (!x.q.allFinite() || std::abs(x.q(idx::kPhi)) > 1.5 || std::abs(x.q(idx::kTheta)) > 1.5 ||
-        x.q(idx::kZ) < 0.0) {
+    if (!x.q.allFinite() || std::abs(x.q(idx::kPhi)) > 1.5 || std::abs(x.q(idx::kTheta)) > 1.5 || x.q(idx::kZ) < 0.0) {
       r.diverged = true;
       break;
     }
     if (simulation.time() > sc.duration - 30.0) {
       r.max_pos_err_late = std::max(r.max_pos_err_late, (x.q.head<3>() - sc.target().p_WB).norm());
-      r.max_tilt_deg_late = std::max(
-          r.max_tilt_deg_late, 57.3 * std::max(std::abs(x.q(idx::kPhi)), std::abs(x.q(idx::kTheta))));
+      r.max_tilt_deg_late =
+          std::max(r.max_tilt_deg_late, 57.3 * std::max(std::abs(x.q(idx::kPhi)), std::abs(x.q(idx::kTheta))));
     }
   }
   return r;

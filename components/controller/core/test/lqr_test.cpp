@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 
 #include "antiswing/control/factory.hpp"
 
@@ -30,8 +30,8 @@ TEST(Dare, DoubleIntegratorMatchesRiccatiIteration) {
   B << T * T / 2, T;
   Eigen::MatrixXd P = Q;
   for (int k = 0; k < 20000; ++k)
-    P = A.transpose() * P * A -
-        A.transpose() * P * B * (R + B.transpose() * P * B).inverse() * B.transpose() * P * A + Q;
+    P = A.transpose() * P * A - A.transpose() * P * B * (R + B.transpose() * P * B).inverse() * B.transpose() * P * A +
+        Q;
   const Eigen::MatrixXd X = solve_dare(A, B, Q, R);
   EXPECT_LT((X - P).norm(), 1e-9 * P.norm());
 }
@@ -73,7 +73,7 @@ TEST(LqrModel, SwingFrequencyOfAPendulumOnAFreeMass) {
   // Tilt accelerates the whole mass: x'' = g theta (payload hanging, at the first instant):
   // row of xd depends on theta by g (M^-1 K): g * (M^-1 row x) . K col theta.
   EXPECT_GT(A(8, 4), 0.0);
-  EXPECT_LT(A(9, 3), 0.0);  // y'' = -g phi
+  EXPECT_LT(A(9, 3), 0.0);                   // y'' = -g phi
   EXPECT_NEAR(A(10, 16), 1.0 / 1.7, 1e-12);  // z'' = du1 / m
   EXPECT_NEAR(A(11, 17), 1.0 / 0.0125, 1e-9);
 }

@@ -65,22 +65,31 @@ void visit_config(config::Visitor& v, ControllerNodeConfig& c) {
   field(v, "state_timeout_s", c.state_timeout_s,
         {.unit = "s", .min = 0.005, .max = 5.0, .description = "no accepted vehicle/state for this long: stale"});
   field(v, "min_dt_s", c.min_dt_s,
-        {.unit = "s", .min = 0.00001, .max = 0.01,
+        {.unit = "s",
+         .min = 0.00001,
+         .max = 0.01,
          .description = "lower bound of the control dt: a state closer than this to the last accepted one is skipped"});
   field(v, "max_dt_s", c.max_dt_s,
         {.unit = "s", .min = 0.0005, .max = 0.1, .description = "upper clamp of the control dt from timestamp_sample"});
   field(v, "max_future_s", c.max_future_s,
-        {.unit = "s", .min = 0.0, .max = 1.0,
+        {.unit = "s",
+         .min = 0.0,
+         .max = 1.0,
          .description = "a vehicle/state stamped further ahead of the node clock is rejected"});
   field(v, "max_age_s", c.max_age_s,
-        {.unit = "s", .min = 0.001, .max = 10.0,
+        {.unit = "s",
+         .min = 0.001,
+         .max = 10.0,
          .description = "a vehicle/state stamped further behind the node clock is rejected"});
   field(v, "failsafe_descent_rate", c.failsafe_descent_rate,
         {.unit = "m/s", .min = 0.05, .max = 2.0, .description = "FAILSAFE: descent rate of the z set-point ramp"});
   field(v, "failsafe_landing_height", c.failsafe_landing_height,
         {.unit = "m", .min = -10.0, .max = 10.0, .description = "FAILSAFE: z (world, up) where the ramp stops"});
   field(v, "hover_p_WB", c.hover_p_WB,
-        {.unit = "m", .min = -100.0, .max = 100.0, .description = "position set-point (W) until one arrives on setpoint"});
+        {.unit = "m",
+         .min = -100.0,
+         .max = 100.0,
+         .description = "position set-point (W) until one arrives on setpoint"});
   field(v, "hover_psi", c.hover_psi,
         {.unit = "rad", .min = -3.1416, .max = 3.1416, .description = "yaw set-point until one arrives on setpoint"});
   field(v, "use_allocation_status", c.use_allocation_status,
@@ -119,7 +128,7 @@ control::ControllerType law_of(const std::string& controller) {
 }
 
 std::string resolve_controller_file(const std::string& file, const std::string& node_config_file,
-                                 const std::string& repo_root) {
+                                    const std::string& repo_root) {
   return config::resolve_relative_file("controller_file", file, node_config_file, repo_root);
 }
 
@@ -135,8 +144,7 @@ control::ControllerConfig load_gains(const ControllerNodeConfig& cfg, const std:
     (void)control::make_controller(cfg.controller, gains);
   } catch (const std::invalid_argument& e) {
     throw config::ConfigError(resolved_file + ": key '" + control::to_string(law) +
-                              "': value '<gains>': expected gains the controller accepts (" +
-                              e.what() + ")");
+                              "': value '<gains>': expected gains the controller accepts (" + e.what() + ")");
   }
   return gains;
 }
@@ -171,7 +179,8 @@ void ControllerNode::poll_inputs(std::int64_t t_ns) {
   if (safety_sub_.poll() > 0) {
     const Mode before = rules_.mode();
     const bool reset = rules_.safety(safety_sub_.latest().state());
-    if (rules_.mode() != before) spdlog::warn("safety/status: {} -> {}", control::to_string(before), control::to_string(rules_.mode()));
+    if (rules_.mode() != before)
+      spdlog::warn("safety/status: {} -> {}", control::to_string(before), control::to_string(rules_.mode()));
     if (reset) controller_->reset();
   }
   if (setpoint_sub_.poll() > 0) {
@@ -214,14 +223,11 @@ void ControllerNode::handle_state(std::int64_t t_ns, const msg::VehicleState& s)
   const State8 x = to_state(s);
   const control::StateDecision d = rules_.on_state(t_ns, ts, x, s.valid(), setpoint_);
   switch (d.verdict) {
-    case control::StateVerdict::kAccepted:
-      break;
+    case control::StateVerdict::kAccepted: break;
     case control::StateVerdict::kDuplicate:
       ++stats_.duplicates;  // the same sample again: not new, not re-used
       return;
-    case control::StateVerdict::kTooSoon:
-      ++stats_.too_soon;
-      return;
+    case control::StateVerdict::kTooSoon: ++stats_.too_soon; return;
     default:
       ++stats_.rejected_states;
       if (d.verdict == control::StateVerdict::kImplausible) ++stats_.implausible_states;
@@ -252,9 +258,10 @@ void ControllerNode::handle_state(std::int64_t t_ns, const msg::VehicleState& s)
   if (!control::plausible(*w, rules_.params().outputs) || !control::finite(cs)) {
     ++stats_.rejected_outputs;
     controller_->reset();  // whatever made the output absurd is inside the core: start it afresh
-    spdlog::error("computed wrench u1 {} tau_B [{} {} {}] or its status is non-finite or absurd: not published, "
-                  "core reset ({} so far)",
-                  w->u1, w->tau_B.x(), w->tau_B.y(), w->tau_B.z(), stats_.rejected_outputs);
+    spdlog::error(
+        "computed wrench u1 {} tau_B [{} {} {}] or its status is non-finite or absurd: not published, "
+        "core reset ({} so far)",
+        w->u1, w->tau_B.x(), w->tau_B.y(), w->tau_B.z(), stats_.rejected_outputs);
     reject(t_ns, "controller output", ts);
     return;
   }

@@ -59,10 +59,11 @@ int main(int argc, char** argv) {
     loop.run([&](std::int64_t t_ns) { node.step(t_ns, loop.stats()); }, [] { return !rt::shutdown_requested(); });
     node.stop(clock.now_ns(), loop.stats());
     const auto& s = node.stats();
-    spdlog::info("stopped after {} ticks ({} overruns): {} states accepted, {} wrenches, {} rejected inputs, {} stale "
-                 "episodes",
-                 loop.stats().iterations, loop.stats().overruns, s.states_accepted, s.wrenches, s.rejected_inputs(),
-                 s.stale_episodes);
+    spdlog::info(
+        "stopped after {} ticks ({} overruns): {} states accepted, {} wrenches, {} rejected inputs, {} stale "
+        "episodes",
+        loop.stats().iterations, loop.stats().overruns, s.states_accepted, s.wrenches, s.rejected_inputs(),
+        s.stale_episodes);
     return rt::kExitOk;
   });
 }

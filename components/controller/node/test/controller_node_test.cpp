@@ -4,16 +4,16 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <unistd.h>
 
+#include <sstream>
 #include "antiswing/bus/fake_bus.hpp"
 #include "antiswing/config/doc_writer.hpp"
 #include "antiswing/config/yaml_loader.hpp"
-#include <sstream>
 
 namespace antiswing::controller_node {
 namespace {
@@ -306,7 +306,7 @@ TEST_F(SpyNode, FailsafeHoldsTheLatchedXYAndDescendsAtTheConfiguredRateToTheLand
     ts += 4 * kMs;
     const double drift = 0.001 * k;
     feed(t, ts, Vector3d(0.6 + drift, -0.2 - drift, 2.0 - 0.0003 * k));
-    if (k == 100) bus.inject(topics::kSetpoint, setpoint(-3.0, -3.0, 5.0, 0.0));  // ignored in FAILSAFE
+    if (k == 100) bus.inject(topics::kSetpoint, setpoint(-3.0, -3.0, 5.0, 0.0));    // ignored in FAILSAFE
     if (k == 200) bus.inject(topics::kSafetyStatus, safety(msg::SAFETY_FAILSAFE));  // repeated: no re-latch
   }
   EXPECT_EQ(node->mode(), Mode::kFailsafe);
@@ -719,7 +719,8 @@ TEST_F(NodeConfig, DocsCarryTheCurrentKeyTable) {
   std::ifstream in(fs::path(ANTISWING_SOURCE_DIR) / "docs/controller_node.md");
   const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(doc.find(table.str()), std::string::npos)
-      << "docs/controller_node.md lacks the key table of write_markdown<ControllerNodeConfig>:\n" << table.str();
+      << "docs/controller_node.md lacks the key table of write_markdown<ControllerNodeConfig>:\n"
+      << table.str();
 }
 
 }  // namespace

@@ -70,20 +70,13 @@ std::int64_t to_ns(double s) { return static_cast<std::int64_t>(std::llround(s *
 
 const char* to_string(InputResult r) {
   switch (r) {
-    case InputResult::kAccepted:
-      return "accepted";
-    case InputResult::kNonFinite:
-      return "non-finite";
-    case InputResult::kOutOfOrder:
-      return "out of order";
-    case InputResult::kTooOld:
-      return "too old";
-    case InputResult::kAbsurd:
-      return "absurd";
-    case InputResult::kGated:
-      return "gated outlier";
-    case InputResult::kNotReady:
-      return "not ready";
+    case InputResult::kAccepted: return "accepted";
+    case InputResult::kNonFinite: return "non-finite";
+    case InputResult::kOutOfOrder: return "out of order";
+    case InputResult::kTooOld: return "too old";
+    case InputResult::kAbsurd: return "absurd";
+    case InputResult::kGated: return "gated outlier";
+    case InputResult::kNotReady: return "not ready";
   }
   return "?";
 }
@@ -113,7 +106,9 @@ void visit_config(config::Visitor& v, EstimatorParams& p) {
   field(v, "swing_angle_std_deg", p.swing_angle_std_deg,
         {.unit = "deg", .min = 1e-3, .max = 20.0, .description = "noise of a measured swing angle (W)"});
   field(v, "swing_accel_noise_density", p.swing_accel_noise_density,
-        {.unit = "rad/s^2/sqrt(Hz)", .min = 1e-4, .max = 1000.0,
+        {.unit = "rad/s^2/sqrt(Hz)",
+         .min = 1e-4,
+         .max = 1000.0,
          .description = "unmodelled swing angular acceleration (pushes, drag)"});
   field(v, "init_swing_rate_std", p.init_swing_rate_std,
         {.unit = "rad/s", .min = 1e-4, .max = 100.0, .description = "initial swing-rate uncertainty"});
@@ -121,13 +116,19 @@ void visit_config(config::Visitor& v, EstimatorParams& p) {
   field(v, "swing_rate_std", p.swing_rate_std,
         {.unit = "rad/s", .min = 1e-4, .max = 100.0, .description = "noise of a measured swing rate (if fused)"});
   field(v, "pose_gate_chi2", p.pose_gate_chi2,
-        {.unit = "-", .min = 1.0, .max = 1e6,
+        {.unit = "-",
+         .min = 1.0,
+         .max = 1e6,
          .description = "Mahalanobis gate of a pose (squared distance, 6 DoF; 22.5 is p = 0.999)"});
   field(v, "swing_gate_chi2", p.swing_gate_chi2,
-        {.unit = "-", .min = 1.0, .max = 1e6,
+        {.unit = "-",
+         .min = 1.0,
+         .max = 1e6,
          .description = "Mahalanobis gate of a swing measurement (squared distance, 2 or 4 DoF)"});
   field(v, "reset_after_rejections", p.reset_after_rejections,
-        {.unit = "-", .min = 1, .max = 1000,
+        {.unit = "-",
+         .min = 1,
+         .max = 1000,
          .description = "this many consecutive gated measurements of one kind re-initialise that filter from it"});
   field(v, "history_s", p.history_s,
         {.unit = "s", .min = 0.01, .max = 2.0, .description = "how far back a late measurement is still fused"});
@@ -138,10 +139,13 @@ void visit_config(config::Visitor& v, EstimatorParams& p) {
   field(v, "swing_timeout_s", p.swing_timeout_s,
         {.unit = "s", .min = 0.005, .max = 5.0, .description = "no fused swing for this long: swing_valid false"});
   field(v, "max_imu_gap_s", p.max_imu_gap_s,
-        {.unit = "s", .min = 0.001, .max = 5.0,
+        {.unit = "s",
+         .min = 0.001,
+         .max = 5.0,
          .description = "a longer gap between IMU samples re-initialises the navigation filter"});
   field(v, "require_swing", p.require_swing, "valid needs swing_valid as well as pose_valid");
-  field(v, "max_gyro", p.max_gyro, {.unit = "rad/s", .min = 0.1, .max = 1000.0, .description = "plausible |gyro| per axis"});
+  field(v, "max_gyro", p.max_gyro,
+        {.unit = "rad/s", .min = 0.1, .max = 1000.0, .description = "plausible |gyro| per axis"});
   field(v, "max_accel", p.max_accel,
         {.unit = "m/s^2", .min = 1.0, .max = 10000.0, .description = "plausible |accel| per axis"});
   field(v, "max_position", p.max_position,
@@ -178,13 +182,19 @@ Vector2d swing_acceleration(const Vector4d& s, const Vector3d& a, double L) {
 // ---- Estimator ------------------------------------------------------------------------------
 
 Estimator::Estimator(const EstimatorParams& p) : p_(p) {
-  const double pos[] = {p.gyro_noise_density, p.accel_noise_density, p.gyro_bias_walk, p.accel_bias_walk,
-                        p.mocap_position_std, p.mocap_attitude_std_deg, p.init_velocity_std,
-                        p.init_gyro_bias_std, p.init_accel_bias_std, p.cable_length, p.swing_angle_std_deg,
-                        p.swing_accel_noise_density, p.init_swing_rate_std, p.swing_rate_std, p.pose_gate_chi2,
-                        p.swing_gate_chi2, p.history_s, p.pose_timeout_s, p.imu_timeout_s, p.swing_timeout_s,
-                        p.max_imu_gap_s, p.max_gyro, p.max_accel, p.max_position, p.max_swing_deg,
-                        p.max_swing_rate};
+  const double pos[] = {p.gyro_noise_density,  p.accel_noise_density,
+                        p.gyro_bias_walk,      p.accel_bias_walk,
+                        p.mocap_position_std,  p.mocap_attitude_std_deg,
+                        p.init_velocity_std,   p.init_gyro_bias_std,
+                        p.init_accel_bias_std, p.cable_length,
+                        p.swing_angle_std_deg, p.swing_accel_noise_density,
+                        p.init_swing_rate_std, p.swing_rate_std,
+                        p.pose_gate_chi2,      p.swing_gate_chi2,
+                        p.history_s,           p.pose_timeout_s,
+                        p.imu_timeout_s,       p.swing_timeout_s,
+                        p.max_imu_gap_s,       p.max_gyro,
+                        p.max_accel,           p.max_position,
+                        p.max_swing_deg,       p.max_swing_rate};
   for (double x : pos) check(std::isfinite(x) && x > 0.0, "every noise, gate, time and limit must be finite and > 0");
   check(p.reset_after_rejections >= 1, "reset_after_rejections must be >= 1");
   check(p.max_swing_deg < 90.0, "max_swing_deg must be < 90");
@@ -204,23 +214,12 @@ void Estimator::reset() {
 
 InputResult Estimator::count(InputResult r) {
   switch (r) {
-    case InputResult::kNonFinite:
-      ++stats_.non_finite;
-      break;
-    case InputResult::kOutOfOrder:
-      ++stats_.out_of_order;
-      break;
-    case InputResult::kTooOld:
-      ++stats_.too_old;
-      break;
-    case InputResult::kAbsurd:
-      ++stats_.absurd;
-      break;
-    case InputResult::kNotReady:
-      ++stats_.not_ready;
-      break;
-    default:
-      break;
+    case InputResult::kNonFinite: ++stats_.non_finite; break;
+    case InputResult::kOutOfOrder: ++stats_.out_of_order; break;
+    case InputResult::kTooOld: ++stats_.too_old; break;
+    case InputResult::kAbsurd: ++stats_.absurd; break;
+    case InputResult::kNotReady: ++stats_.not_ready; break;
+    default: break;
   }
   return r;
 }
@@ -239,7 +238,7 @@ void Estimator::predict(const Node& from, Node& to) const {
   const double dt = static_cast<double>(to.t_ns - from.t_ns) * 1e-9;
   if (dt <= 0.0) return;
   Nav& n = to.nav;
-  const Vector3d w = 0.5 * (from.gyro + to.gyro) - from.nav.bg;  // rad/s, B
+  const Vector3d w = 0.5 * (from.gyro + to.gyro) - from.nav.bg;    // rad/s, B
   const Vector3d f = 0.5 * (from.accel + to.accel) - from.nav.ba;  // m/s^2, B
   const Matrix3d R0 = from.nav.q.toRotationMatrix();
   const Eigen::Quaterniond dq = quat_exp(w * dt);
@@ -407,8 +406,8 @@ bool Estimator::update_swing(Node& n, const Applied<SwingMeasurement>& a, bool g
 
 std::size_t Estimator::insert_node(std::int64_t t) {
   // history_ is non-empty, front().t_ns < t <= back().t_ns.
-  auto it = std::lower_bound(history_.begin(), history_.end(), t,
-                             [](const Node& n, std::int64_t tt) { return n.t_ns < tt; });
+  auto it =
+      std::lower_bound(history_.begin(), history_.end(), t, [](const Node& n, std::int64_t tt) { return n.t_ns < tt; });
   const auto i = static_cast<std::size_t>(it - history_.begin());
   if (it != history_.end() && it->t_ns == t) return i;
   const Node& a = history_[i - 1];
@@ -603,8 +602,7 @@ InputResult Estimator::add_swing_checked(const SwingMeasurement& m, bool body) {
   if (!m.alpha.allFinite() || (m.alpha_rate && !m.alpha_rate->allFinite())) return count(InputResult::kNonFinite);
   if (last_swing_t_ && m.t_ns <= *last_swing_t_) return count(InputResult::kOutOfOrder);
   const double lim = p_.max_swing_deg * math::kDegToRad;
-  if (m.alpha.cwiseAbs().maxCoeff() > lim ||
-      (m.alpha_rate && m.alpha_rate->cwiseAbs().maxCoeff() > p_.max_swing_rate))
+  if (m.alpha.cwiseAbs().maxCoeff() > lim || (m.alpha_rate && m.alpha_rate->cwiseAbs().maxCoeff() > p_.max_swing_rate))
     return count(InputResult::kAbsurd);
   if (history_.empty()) return count(InputResult::kNotReady);
   if (m.t_ns <= history_.front().t_ns) return count(InputResult::kTooOld);
@@ -680,8 +678,7 @@ std::optional<Estimate> Estimator::estimate(std::int64_t t_now_ns) const {
   e.pose_valid = imu_ok && fresh(last_pose_fused_t_, p_.pose_timeout_s);
   e.swing_valid = imu_ok && n.sw.init && fresh(last_swing_fused_t_, p_.swing_timeout_s);
   e.valid = e.pose_valid && (e.swing_valid || !p_.require_swing);
-  if (!e.x.q.allFinite() || !e.x.qd.allFinite() || !e.q_std.allFinite() || !e.qd_std.allFinite())
-    return std::nullopt;
+  if (!e.x.q.allFinite() || !e.x.qd.allFinite() || !e.q_std.allFinite() || !e.qd_std.allFinite()) return std::nullopt;
   return e;
 }
 

@@ -44,8 +44,11 @@ struct Errors {
   };
   Rms rms() const {
     const double k = 1.0 / n;
-    return {std::sqrt(pos * k), std::sqrt(vel * k), std::sqrt(att * k) * math::kRadToDeg,
-            std::sqrt(att_rate * k) * math::kRadToDeg, std::sqrt(swing * k) * math::kRadToDeg,
+    return {std::sqrt(pos * k),
+            std::sqrt(vel * k),
+            std::sqrt(att * k) * math::kRadToDeg,
+            std::sqrt(att_rate * k) * math::kRadToDeg,
+            std::sqrt(swing * k) * math::kRadToDeg,
             std::sqrt(swing_rate * k) * math::kRadToDeg};
   }
 };
@@ -88,16 +91,16 @@ struct FiniteDifference {
 struct FlightResult {
   Errors::Rms est, fd;
   EstimatorStats stats;
-  std::vector<double> t;                 // s, control ticks
-  std::vector<bool> pose_valid, valid;   // at each tick
-  std::vector<double> pos_err;           // m, at each tick
+  std::vector<double> t;                // s, control ticks
+  std::vector<bool> pose_valid, valid;  // at each tick
+  std::vector<double> pos_err;          // m, at each tick
 };
 
 struct FlightOptions {
-  double duration = 8.0;     // s
-  double mocap_latency = -1.0;  // s, < 0: the scenario's
+  double duration = 8.0;                    // s
+  double mocap_latency = -1.0;              // s, < 0: the scenario's
   double drop_from = -1.0, drop_to = -1.0;  // s, mocap frames sampled in [from, to) are not delivered
-  double score_from = 1.0;  // s
+  double score_from = 1.0;                  // s
   std::uint64_t seed = 7;
 };
 
@@ -164,8 +167,9 @@ FlightResult fly(const FlightOptions& o, const EstimatorParams& prm = {}) {
 }
 
 void print(const char* name, const Errors::Rms& r) {
-  std::printf("%-22s pos %.2f mm  vel %.1f mm/s  att %.3f deg  att rate %.2f deg/s  swing %.3f deg  swing rate %.2f deg/s\n",
-              name, r.pos * 1e3, r.vel * 1e3, r.att_deg, r.att_rate_deg, r.swing_deg, r.swing_rate_deg);
+  std::printf(
+      "%-22s pos %.2f mm  vel %.1f mm/s  att %.3f deg  att rate %.2f deg/s  swing %.3f deg  swing rate %.2f deg/s\n",
+      name, r.pos * 1e3, r.vel * 1e3, r.att_deg, r.att_rate_deg, r.swing_deg, r.swing_rate_deg);
 }
 
 TEST(EstimatorFlight, CableAnglesOfTheSimulatorInvertWithTheAttitude) {
@@ -182,12 +186,12 @@ TEST(EstimatorFlight, RmsErrorsOnHoverPushWindWithinBoundsAndBetterThanFiniteDif
   const auto r = fly({});
   print("estimator", r.est);
   print("finite differences", r.fd);
-  EXPECT_LT(r.est.pos, 0.002);          // m
-  EXPECT_LT(r.est.vel, 0.03);           // m/s
-  EXPECT_LT(r.est.att_deg, 0.3);        // deg
-  EXPECT_LT(r.est.att_rate_deg, 2.0);   // deg/s
-  EXPECT_LT(r.est.swing_deg, 0.5);      // deg
-  EXPECT_LT(r.est.swing_rate_deg, 6.0); // deg/s
+  EXPECT_LT(r.est.pos, 0.002);           // m
+  EXPECT_LT(r.est.vel, 0.03);            // m/s
+  EXPECT_LT(r.est.att_deg, 0.3);         // deg
+  EXPECT_LT(r.est.att_rate_deg, 2.0);    // deg/s
+  EXPECT_LT(r.est.swing_deg, 0.5);       // deg
+  EXPECT_LT(r.est.swing_rate_deg, 6.0);  // deg/s
   EXPECT_LT(r.est.pos, r.fd.pos);
   EXPECT_LT(r.est.vel, r.fd.vel);
   EXPECT_LT(r.est.att_deg, r.fd.att_deg);

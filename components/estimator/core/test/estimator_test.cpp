@@ -72,13 +72,13 @@ TEST(SwingModel, SmallAnglePendulumAndTiltedEquilibrium) {
   EXPECT_NEAR(acc.y(), -math::kGravity / L * std::cos(0.01) * std::sin(-0.02), 1e-9);
   // Attachment accelerating along +X_W at a: the payload hangs back at ax = -atan(a/g).
   const double a = 2.0;
-  const Vector2d eq = swing_acceleration(Vector4d(-std::atan(a / math::kGravity), 0.0, 0.0, 0.0),
-                                         Vector3d(a, 0.0, 0.0), L);
+  const Vector2d eq =
+      swing_acceleration(Vector4d(-std::atan(a / math::kGravity), 0.0, 0.0, 0.0), Vector3d(a, 0.0, 0.0), L);
   EXPECT_NEAR(eq.x(), 0.0, 1e-12);
   EXPECT_NEAR(eq.y(), 0.0, 1e-12);
   // Along +Y_W: ay = -atan(a/g).
-  const Vector2d eqy = swing_acceleration(Vector4d(0.0, -std::atan(a / math::kGravity), 0.0, 0.0),
-                                          Vector3d(0.0, a, 0.0), L);
+  const Vector2d eqy =
+      swing_acceleration(Vector4d(0.0, -std::atan(a / math::kGravity), 0.0, 0.0), Vector3d(0.0, a, 0.0), L);
   EXPECT_NEAR(eqy.y(), 0.0, 1e-12);
 }
 

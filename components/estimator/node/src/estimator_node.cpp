@@ -28,7 +28,10 @@ std::array<double, N> arr(const Eigen::Matrix<double, static_cast<int>(N), 1>& v
 void visit_config(config::Visitor& v, EstimatorNodeConfig& c) {
   using config::field;
   field(v, "rate_hz", c.rate_hz,
-        {.unit = "Hz", .min = 10.0, .max = 2000.0, .description = "publication rate of vehicle/state (the control rate)"});
+        {.unit = "Hz",
+         .min = 10.0,
+         .max = 2000.0,
+         .description = "publication rate of vehicle/state (the control rate)"});
   field(v, "status_period_s", c.status_period_s,
         {.unit = "s", .min = 0.01, .max = 60.0, .description = "component/status heartbeat period"});
   field(v, "log_period_s", c.log_period_s,

@@ -32,10 +32,11 @@ int main(int argc, char** argv) {
     node.stop(clock.now_ns(), loop.stats());
     const auto& s = node.stats();
     const auto& c = node.core().stats();
-    spdlog::info("stopped after {} ticks ({} overruns): {} states published; fused {} IMU, {} poses, {} swings; {} "
-                 "rejected inputs, {} gated poses, {} gated swings, {} mocap dropouts",
-                 loop.stats().iterations, loop.stats().overruns, s.published, c.imu_accepted, c.pose_accepted,
-                 c.swing_accepted, node.rejected_inputs(), c.pose_gated, c.swing_gated, c.pose_dropouts);
+    spdlog::info(
+        "stopped after {} ticks ({} overruns): {} states published; fused {} IMU, {} poses, {} swings; {} "
+        "rejected inputs, {} gated poses, {} gated swings, {} mocap dropouts",
+        loop.stats().iterations, loop.stats().overruns, s.published, c.imu_accepted, c.pose_accepted, c.swing_accepted,
+        node.rejected_inputs(), c.pose_gated, c.swing_gated, c.pose_dropouts);
     return rt::kExitOk;
   });
 }

@@ -105,7 +105,7 @@ TEST_F(EstimatorNodeTest, NonFiniteAndFlaggedInputsAreCountedAndNeverPublished) 
   auto bad_swing = swing(499 * kMs, std::numeric_limits<double>::infinity());
   bus_.inject(topics::kSwing, bad_swing);
   node_.step(501 * kMs);
-  bus_.inject(topics::kImu, imu(502 * kMs, 0.0, false));  // the sensor says bad
+  bus_.inject(topics::kImu, imu(502 * kMs, 0.0, false));         // the sensor says bad
   bus_.inject(topics::kMocapPose, pose(505 * kMs, 0.2, false));  // mocap lost the body
   node_.step(503 * kMs);
   EXPECT_EQ(node_.core().stats().non_finite, 3u);

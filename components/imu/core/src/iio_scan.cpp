@@ -69,7 +69,8 @@ const ScanLayout::Slot* ScanLayout::find(std::string_view name) const {
 }
 
 std::optional<ScanLayout> compute_layout(std::vector<ScanChannel> channels) {
-  std::sort(channels.begin(), channels.end(), [](const ScanChannel& a, const ScanChannel& b) { return a.index < b.index; });
+  std::sort(channels.begin(), channels.end(),
+            [](const ScanChannel& a, const ScanChannel& b) { return a.index < b.index; });
   ScanLayout l;
   std::size_t bytes = 0;
   std::size_t largest = 1;

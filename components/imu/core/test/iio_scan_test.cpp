@@ -14,19 +14,21 @@ namespace {
 TEST(ScanType, ParsesEveryFieldExactly) {
   auto t = parse_scan_type("le:s16/16>>0\n");
   ASSERT_TRUE(t);
-  EXPECT_EQ(*t, (ScanType{.big_endian = false, .is_signed = true, .bits = 16, .storage_bits = 16, .shift = 0, .repeat = 1}));
+  EXPECT_EQ(
+      *t, (ScanType{.big_endian = false, .is_signed = true, .bits = 16, .storage_bits = 16, .shift = 0, .repeat = 1}));
   t = parse_scan_type("be:u12/16>>4");
   ASSERT_TRUE(t);
-  EXPECT_EQ(*t, (ScanType{.big_endian = true, .is_signed = false, .bits = 12, .storage_bits = 16, .shift = 4, .repeat = 1}));
+  EXPECT_EQ(
+      *t, (ScanType{.big_endian = true, .is_signed = false, .bits = 12, .storage_bits = 16, .shift = 4, .repeat = 1}));
   t = parse_scan_type("le:s20/32X3>>2");
   ASSERT_TRUE(t);
   EXPECT_EQ(t->repeat, 3);
   EXPECT_EQ(t->shift, 2);
   EXPECT_EQ(format_scan_type(*t), "le:s20/32X3>>2");
   EXPECT_EQ(format_scan_type(*parse_scan_type("le:s64/64>>0")), "le:s64/64>>0");
-  for (const char* bad : {"", "le:s16/16", "xx:s16/16>>0", "le:q16/16>>0", "le:s16/12>>0", "le:s17/16>>0",
-                          "le:s12/16>>5", "le:s16/24>>0", "le:s0/16>>0", "le:s16/16X0>>0", "le:s16/16>>0junk",
-                          "le:s-3/16>>0"}) {
+  for (const char* bad :
+       {"", "le:s16/16", "xx:s16/16>>0", "le:q16/16>>0", "le:s16/12>>0", "le:s17/16>>0", "le:s12/16>>5", "le:s16/24>>0",
+        "le:s0/16>>0", "le:s16/16X0>>0", "le:s16/16>>0junk", "le:s-3/16>>0"}) {
     EXPECT_FALSE(parse_scan_type(bad)) << bad;
   }
 }
@@ -46,7 +48,8 @@ TEST(ScanType, ExtractHandlesEndiannessSignShiftAndBits) {
   for (const char* type : {"le:s16/16>>0", "be:s16/16>>0", "be:s12/16>>4", "le:s24/32>>8", "be:u20/32>>0",
                            "le:s64/64>>0", "be:s32/32>>0", "le:s8/8>>0"}) {
     const auto t = *parse_scan_type(type);
-    const std::int64_t hi = t.bits >= 63 ? 1'000'000'000'000LL : (std::int64_t{1} << (t.bits - (t.is_signed ? 1 : 0))) - 1;
+    const std::int64_t hi =
+        t.bits >= 63 ? 1'000'000'000'000LL : (std::int64_t{1} << (t.bits - (t.is_signed ? 1 : 0))) - 1;
     const std::int64_t lo = t.is_signed ? -hi - 1 : hi / 2;
     const std::int64_t small = t.is_signed ? -5 : 5;
     for (std::int64_t v : std::vector<std::int64_t>{0, 1, hi, lo, small}) {

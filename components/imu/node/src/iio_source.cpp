@@ -92,7 +92,8 @@ IioResult SysfsIioSource::open() {
     for (const std::string type : {"anglvel", "accel"}) {
       auto& cs = type == "anglvel" ? info_.scales.anglvel[i] : info_.scales.accel[i];
       const auto scale = channel_attr(dir, type, kAxes[i], "scale");
-      if (!scale) return {IioStatus::kError, dir_ + ": no in_" + type + "_" + kAxes[i] + "_scale (nor in_" + type + "_scale)"};
+      if (!scale)
+        return {IioStatus::kError, dir_ + ": no in_" + type + "_" + kAxes[i] + "_scale (nor in_" + type + "_scale)"};
       cs.scale = *scale;
       cs.offset = channel_attr(dir, type, kAxes[i], "offset").value_or(0.0);
     }
@@ -126,7 +127,8 @@ IioResult SysfsIioSource::open() {
       const auto type_text = read_text(se / (ch + "_type"));
       const auto type = type_text ? imu::parse_scan_type(*type_text) : std::nullopt;
       if (!idx || !type)
-        return {IioStatus::kError, dir_ + ": scan element " + ch + ": bad _index or _type '" + type_text.value_or("") + "'"};
+        return {IioStatus::kError,
+                dir_ + ": scan element " + ch + ": bad _index or _type '" + type_text.value_or("") + "'"};
       channels.push_back({ch, static_cast<int>(*idx), *type});
     }
     auto layout = imu::compute_layout(channels);
@@ -134,7 +136,8 @@ IioResult SysfsIioSource::open() {
     info_.layout = *layout;
     for (std::size_t i = 0; i < kWanted.size(); ++i) {
       slots_[i] = info_.layout.find(kWanted[i]);
-      if (slots_[i] == nullptr && i < 6) return {IioStatus::kError, dir_ + ": scan element " + kWanted[i] + " not enabled"};
+      if (slots_[i] == nullptr && i < 6)
+        return {IioStatus::kError, dir_ + ": scan element " + kWanted[i] + " not enabled"};
     }
     if (c_.configure) write_text(dir / "buffer" / "enable", "1");
     const std::string dev = (fs::path(c_.dev_root) / devname).string();

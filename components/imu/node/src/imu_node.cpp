@@ -23,7 +23,8 @@ const std::vector<std::string>& modes() {
 
 void visit_config(config::Visitor& v, ImuNodeConfig& c) {
   using config::field;
-  v.choice("mode", c.mode, modes(), "buffered: read /dev/iio:deviceN records; sysfs: poll the in_*_raw files each step");
+  v.choice("mode", c.mode, modes(),
+           "buffered: read /dev/iio:deviceN records; sysfs: poll the in_*_raw files each step");
   field(v, "sysfs_root", c.sysfs_root, "directory holding the iio:deviceN directories");
   field(v, "dev_root", c.dev_root, "directory holding the iio:deviceN character devices");
   field(v, "device", c.device, "IIO device directory, e.g. iio:device0 (empty: find it by device_name)");
@@ -42,7 +43,8 @@ void visit_config(config::Visitor& v, ImuNodeConfig& c) {
         "stamp samples with the IIO timestamp channel (CLOCK_MONOTONIC) when plausible; else the receive time");
   field(v, "max_sample_age_s", c.max_sample_age_s,
         {.unit = "s", .min = 0.001, .max = 10.0, .description = "an older (or > 10 ms ahead) stamp is implausible"});
-  field(v, "max_gyro", c.max_gyro, {.unit = "rad/s", .min = 0.1, .max = 1000.0, .description = "larger rates are rejected"});
+  field(v, "max_gyro", c.max_gyro,
+        {.unit = "rad/s", .min = 0.1, .max = 1000.0, .description = "larger rates are rejected"});
   field(v, "max_accel", c.max_accel,
         {.unit = "m/s^2", .min = 1.0, .max = 10000.0, .description = "larger specific forces are rejected"});
   field(v, "stale_timeout_s", c.stale_timeout_s,
@@ -122,7 +124,8 @@ void ImuNode::open_device(std::int64_t t_ns) {
     last_reject_ns_ = t_ns;
     warn(t_ns, kOpen,
          fmt::format("imu: {} ({}); retrying in {:.2f} s",
-                     r.status == IioStatus::kMissing ? "device missing" : "cannot use the device", r.message, backoff_s_));
+                     r.status == IioStatus::kMissing ? "device missing" : "cannot use the device", r.message,
+                     backoff_s_));
     next_open_ns_ = t_ns + to_ns(backoff_s_);
     backoff_s_ = std::min(2.0 * backoff_s_, cfg_.reconnect_max_s);
     return;
@@ -196,8 +199,9 @@ void ImuNode::step(std::int64_t t_ns, const runtime::LoopStats& loop) {
       stale_ = true;
       ++stats_.stale_episodes;
       last_reject_ns_ = t_ns;
-      warn(t_ns, kStale, fmt::format("imu: stale, no sample for {:.3f} s ({})", static_cast<double>(t_ns - ref) * 1e-9,
-                                     source_->is_open() ? "device open but silent" : "device not connected"));
+      warn(t_ns, kStale,
+           fmt::format("imu: stale, no sample for {:.3f} s ({})", static_cast<double>(t_ns - ref) * 1e-9,
+                       source_->is_open() ? "device open but silent" : "device not connected"));
     }
   }
   heartbeat_.update(t_ns, loop, health(), stats_.rejected_inputs());

@@ -28,17 +28,18 @@ int main(int argc, char** argv) {
     rt::FixedRateLoop loop(clock, cfg.rate_hz);
     in::ImuNode node(bus, cfg, &source);
     spdlog::info("imu: {} mode, {}/{}, body axes ({}, {}, {}), {} Hz on domain {}", cfg.mode, cfg.sysfs_root,
-                 cfg.device.empty() ? "<name " + cfg.device_name + ">" : cfg.device, cfg.body_x, cfg.body_y,
-                 cfg.body_z, cfg.rate_hz, args.domain);
+                 cfg.device.empty() ? "<name " + cfg.device_name + ">" : cfg.device, cfg.body_x, cfg.body_y, cfg.body_z,
+                 cfg.rate_hz, args.domain);
     std::printf("ready\n");
     std::fflush(stdout);
     loop.run([&](std::int64_t t_ns) { node.step(t_ns, loop.stats()); }, [] { return !rt::shutdown_requested(); });
     node.stop(clock.now_ns(), loop.stats());
     const auto& s = node.stats();
-    spdlog::info("stopped after {} ticks: {} samples, {} published, {} rejected inputs, {} open failures, {} "
-                 "disconnects, {} truncated records",
-                 loop.stats().iterations, s.samples, s.published, s.rejected_inputs(), s.open_failures,
-                 s.disconnects, source.truncated_records());
+    spdlog::info(
+        "stopped after {} ticks: {} samples, {} published, {} rejected inputs, {} open failures, {} "
+        "disconnects, {} truncated records",
+        loop.stats().iterations, s.samples, s.published, s.rejected_inputs(), s.open_failures, s.disconnects,
+        source.truncated_records());
     return rt::kExitOk;
   });
 }

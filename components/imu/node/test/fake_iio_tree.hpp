@@ -59,8 +59,8 @@ class FakeIioTree {
   }
 
   /// One record for the layout with gyro, accel, timestamp enabled (24 bytes).
-  static std::vector<std::uint8_t> record(const std::array<std::int64_t, 3>& gyro, const std::array<std::int64_t, 3>& accel,
-                                          std::int64_t t_ns) {
+  static std::vector<std::uint8_t> record(const std::array<std::int64_t, 3>& gyro,
+                                          const std::array<std::int64_t, 3>& accel, std::int64_t t_ns) {
     std::vector<std::uint8_t> r(24, 0);
     const auto a = *imu::parse_scan_type("le:s12/16>>4");
     const auto g = *imu::parse_scan_type("be:s16/16>>0");

@@ -77,7 +77,7 @@ TEST(ImuNode, OutOfRangeAndOutOfOrderSamplesAreRejected) {
   src.push(raw({40'000, 0, 0}, {0, 0, 981}, kT0 - kMs));  // 40 rad/s > max_gyro
   src.push(raw({0, 0, 0}, {0, 0, 17'000}, kT0 - kMs));    // 170 m/s^2 > max_accel
   src.push(raw({0, 0, 0}, {0, 0, 981}, kT0 - kMs));
-  src.push(raw({0, 0, 0}, {0, 0, 981}, kT0 - 2 * kMs));   // older than the previous one
+  src.push(raw({0, 0, 0}, {0, 0, 981}, kT0 - 2 * kMs));  // older than the previous one
   node.step(kT0);
   EXPECT_EQ(node.stats().rejected_values, 2u);
   EXPECT_EQ(node.stats().out_of_order, 1u);

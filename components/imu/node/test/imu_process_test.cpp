@@ -38,8 +38,9 @@ TEST_F(ImuProcess, MissingDeviceIsReportedCountedAndDegraded) {
   constexpr int kDomain = 175;
   antiswing::bus::FastDdsBus bus(kDomain, "imu_process_test");
   auto status_sub = bus.subscriber(topics::kComponentStatus);
-  const std::string f = write_file("missing.yaml", "sysfs_root: " + (dir_ / "nothing").string() +
-                                                       "\nstatus_period_s: 0.1\nreconnect_max_s: 0.2\nlog_period_s: 0\n");
+  const std::string f =
+      write_file("missing.yaml", "sysfs_root: " + (dir_ / "nothing").string() +
+                                     "\nstatus_period_s: 0.1\nreconnect_max_s: 0.2\nlog_period_s: 0\n");
   ChildProcess node({IMU_BIN, "--config", f, "--domain", std::to_string(kDomain)});
   ASSERT_TRUE(node.wait_for_stdout("ready", 20s)) << node.stderr_text();
   EXPECT_TRUE(node.wait_for_stderr("device missing", 10s)) << node.stderr_text();
@@ -64,9 +65,9 @@ TEST_F(ImuProcess, DeviceDisappearsAndComesBackGarbageNeverNonFinite) {
   auto imu_sub = bus.subscriber(topics::kImu);
   const auto root = dir_ / "tree";
   auto tree = std::make_unique<FakeIioTree>(root);
-  const std::string f = write_file("ok.yaml", "sysfs_root: " + tree->sysfs_root().string() + "\ndev_root: " +
-                                                  tree->dev_root().string() +
-                                                  "\nreconnect_min_s: 0.02\nreconnect_max_s: 0.1\nlog_period_s: 0\n");
+  const std::string f =
+      write_file("ok.yaml", "sysfs_root: " + tree->sysfs_root().string() + "\ndev_root: " + tree->dev_root().string() +
+                                "\nreconnect_min_s: 0.02\nreconnect_max_s: 0.1\nlog_period_s: 0\n");
   ChildProcess node({IMU_BIN, "--config", f, "--domain", std::to_string(kDomain)});
   ASSERT_TRUE(node.wait_for_stdout("ready", 20s)) << node.stderr_text();
   ASSERT_TRUE(imu_sub.wait_for_writers(1, 20s));
@@ -76,7 +77,8 @@ TEST_F(ImuProcess, DeviceDisappearsAndComesBackGarbageNeverNonFinite) {
     while (std::chrono::steady_clock::now() < end) {
       const std::int64_t ts = now_ns();
       t.append(FakeIioTree::record({0, 0, 939}, {0, 0, 1034}, ts));
-      if (imu_sub.wait_for_sample(2ms) && imu_sub.latest().timestamp_sample() >= static_cast<std::uint64_t>(ts) - 50'000'000u &&
+      if (imu_sub.wait_for_sample(2ms) &&
+          imu_sub.latest().timestamp_sample() >= static_cast<std::uint64_t>(ts) - 50'000'000u &&
           std::abs(imu_sub.latest().gyro_B()[2] - 1.0) < 1e-2)
         return true;
     }

@@ -19,13 +19,10 @@ using config::ConfigError;
   throw ConfigError(fmt::format("{}: key '{}': value '{}': expected {}", file, key, value, expected));
 }
 
-std::string component_key(std::size_t i, std::string_view field) {
-  return fmt::format("components[{}].{}", i, field);
-}
+std::string component_key(std::size_t i, std::string_view field) { return fmt::format("components[{}].{}", i, field); }
 
 bool same_process(const ComponentSpec& a, const ComponentSpec& b) {
-  return a.kind == b.kind && a.binary == b.binary && a.config == b.config && a.args == b.args &&
-         a.vendor == b.vendor;
+  return a.kind == b.kind && a.binary == b.binary && a.config == b.config && a.args == b.args && a.vendor == b.vendor;
 }
 
 }  // namespace
@@ -53,8 +50,9 @@ void visit_config(config::Visitor& v, RealtimeSpec& r) {
 void visit_config(config::Visitor& v, ComponentSpec& c) {
   using config::field;
   field(v, "name", c.name, "unique name of the component in the graph");
-  field(v, "kind", c.kind, "component kind (decides its topics): simulator, mocap_bridge, swing_sensor, imu, "
-                           "estimator, controller, mixer, safety_monitor, heartbeat");
+  field(v, "kind", c.kind,
+        "component kind (decides its topics): simulator, mocap_bridge, swing_sensor, imu, "
+        "estimator, controller, mixer, safety_monitor, heartbeat");
   field(v, "binary", c.binary, "executable: a name in the launcher's bin directory, or a path");
   field(v, "config", c.config, "--config file, relative to the repository root; empty: the process's defaults");
   field(v, "args", c.args, "extra command-line arguments");
@@ -131,8 +129,8 @@ void check_graph(const GraphSpec& g, const std::string& file, const BinaryExists
     const ComponentSpec& c = g.components[i];
     if (c.name.empty()) fail(file, component_key(i, "name"), "", "a non-empty name");
     if (!by_name.emplace(c.name, i).second) {
-      fail(file, component_key(i, "name"), c.name, "a name used once (also components[" +
-                                                       std::to_string(by_name[c.name]) + "])");
+      fail(file, component_key(i, "name"), c.name,
+           "a name used once (also components[" + std::to_string(by_name[c.name]) + "])");
     }
     const KindInfo* k = find_kind(c.kind);
     if (k == nullptr) {
@@ -153,8 +151,7 @@ void check_graph(const GraphSpec& g, const std::string& file, const BinaryExists
            "1..99 with scheduler " + c.realtime.scheduler);
     }
     if (!rt && c.realtime.priority != 0) {
-      fail(file, component_key(i, "realtime.priority"), std::to_string(c.realtime.priority),
-           "0 with scheduler other");
+      fail(file, component_key(i, "realtime.priority"), std::to_string(c.realtime.priority), "0 with scheduler other");
     }
     for (std::size_t j = 0; j < c.realtime.cpus.size(); ++j) {
       const double cpu = c.realtime.cpus[j];
@@ -231,16 +228,16 @@ std::string describe_plan(const GraphSpec& g, const std::string& file) {
   int step = 1;
   for (std::size_t i : start_order(g, file)) {
     const ComponentSpec& c = g.components[i];
-    std::string rt = c.realtime.scheduler == "other" ? "other" : fmt::format("{} {}", c.realtime.scheduler,
-                                                                               c.realtime.priority);
+    std::string rt =
+        c.realtime.scheduler == "other" ? "other" : fmt::format("{} {}", c.realtime.scheduler, c.realtime.priority);
     if (!c.realtime.cpus.empty()) rt += fmt::format(" cpus [{}]", fmt::join(c.realtime.cpus, ","));
     if (c.realtime.lock_memory) rt += " mlockall";
-    std::string restart = c.restart.policy == "respawn"
-                              ? fmt::format("respawn (max {}, backoff {} s)", c.restart.max_restarts, c.restart.backoff_s)
-                              : c.restart.policy;
+    std::string restart = c.restart.policy == "respawn" ? fmt::format("respawn (max {}, backoff {} s)",
+                                                                      c.restart.max_restarts, c.restart.backoff_s)
+                                                        : c.restart.policy;
     os << fmt::format("{:2}. {:<15} {} --config {}{}{}  [{}; {}; {}]\n", step++, c.name, c.binary,
-                      c.config.empty() ? "<defaults>" : c.config, c.args.empty() ? "" : " ",
-                      fmt::join(c.args, " "), c.vendor, restart, rt);
+                      c.config.empty() ? "<defaults>" : c.config, c.args.empty() ? "" : " ", fmt::join(c.args, " "),
+                      c.vendor, restart, rt);
   }
   os << "topics:\n";
   std::map<std::string_view, std::vector<std::string>> pubs, subs;
@@ -257,7 +254,8 @@ std::string describe_plan(const GraphSpec& g, const std::string& file) {
   for (auto t : all) {
     const auto p = pubs.find(t);
     const auto s = subs.find(t);
-    os << fmt::format("  {:<22} {} -> {}\n", t, p == pubs.end() ? "(outside the graph)" : fmt::format("{}", fmt::join(p->second, ", ")),
+    os << fmt::format("  {:<22} {} -> {}\n", t,
+                      p == pubs.end() ? "(outside the graph)" : fmt::format("{}", fmt::join(p->second, ", ")),
                       s == subs.end() ? "(no subscriber)" : fmt::format("{}", fmt::join(s->second, ", ")));
   }
   return os.str();

@@ -183,8 +183,7 @@ TEST_F(GraphFile, ASafetyCriticalComponentMustStopTheGraph) {
 TEST_F(GraphFile, DuplicateNamesUnknownAfterAndUnknownKindsAreRejected) {
   std::string dup = sim_text();
   replace(dup, "name: controller", "name: mixer");
-  EXPECT_NE(error_of(dup).find("key 'components[6].name': value 'mixer': expected a name used once"),
-            std::string::npos)
+  EXPECT_NE(error_of(dup).find("key 'components[6].name': value 'mixer': expected a name used once"), std::string::npos)
       << error_of(dup);
 
   std::string after = sim_text();
@@ -201,8 +200,7 @@ TEST_F(GraphFile, DuplicateNamesUnknownAfterAndUnknownKindsAreRejected) {
 TEST_F(GraphFile, RealtimeSettingsAreCheckedAgainstTheScheduler) {
   std::string text = sim_text();
   replace(text, kControllerRt, "realtime: {scheduler: fifo, priority: 0}");
-  EXPECT_NE(error_of(text).find("key 'components[6].realtime.priority': value '0': expected 1..99"),
-            std::string::npos)
+  EXPECT_NE(error_of(text).find("key 'components[6].realtime.priority': value '0': expected 1..99"), std::string::npos)
       << error_of(text);
   std::string other = sim_text();
   replace(other, kControllerRt, "realtime: {scheduler: other, priority: 10}");
@@ -256,8 +254,7 @@ TEST_F(GraphFile, AfterMustBeAListOfNames) {
       << error_of(text);
   std::string nested = sim_text();
   replace(nested, "after: [estimator]", "after: [[estimator]]");
-  EXPECT_NE(error_of(nested).find("key 'components[6].after[0]': value '<list>': expected a string"),
-            std::string::npos)
+  EXPECT_NE(error_of(nested).find("key 'components[6].after[0]': value '<list>': expected a string"), std::string::npos)
       << error_of(nested);
 }
 

@@ -56,9 +56,10 @@ sockaddr_un unix_address(const std::string& path) {
   sockaddr_un a{};
   a.sun_family = AF_UNIX;
   if (path.size() >= sizeof(a.sun_path)) {
-    throw antiswing::config::ConfigError(fmt::format("<command line>: key '--run-dir': value '{}': expected a path "
-                                                     "shorter than {} characters for its control socket",
-                                                     path, sizeof(a.sun_path) - 12));
+    throw antiswing::config::ConfigError(
+        fmt::format("<command line>: key '--run-dir': value '{}': expected a path "
+                    "shorter than {} characters for its control socket",
+                    path, sizeof(a.sun_path) - 12));
   }
   std::memcpy(a.sun_path, path.c_str(), path.size() + 1);
   return a;
@@ -155,8 +156,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1e7));
   app.add_option("--run-dir", run_dir, "logs and the control socket go here (default runs/<graph>-<time>)");
   app.add_option("--bin-dir", bin_dir, "where the components' binaries are (default: beside antiswing-launch)");
-  app.add_option("--root", root, "the components' working directory; graph configs are relative to it "
-                                 "(default: the repository root)");
+  app.add_option("--root", root,
+                 "the components' working directory; graph configs are relative to it "
+                 "(default: the repository root)");
   app.add_option("--domain", domain, "DDS domain id of the graph")->check(CLI::Range(0, 232));
   app.add_option("--log-level", log_level, "log level");
   auto* restart = app.add_subcommand("restart", "ask the launcher running with --run-dir to restart one component");

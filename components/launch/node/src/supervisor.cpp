@@ -89,8 +89,8 @@ bool Supervisor::spawn(Child& c) {
   }
   const RealtimeSpec& rt = c.spec->realtime;
   // Prepared before fork: only async-signal-safe calls in the child.
-  const std::string rt_fail = fmt::format("antiswing-launch: realtime: {} priority {} not applied: ", rt.scheduler,
-                                          rt.priority);
+  const std::string rt_fail =
+      fmt::format("antiswing-launch: realtime: {} priority {} not applied: ", rt.scheduler, rt.priority);
   const std::string aff_fail = "antiswing-launch: realtime: CPU affinity not applied: ";
   const std::string exec_fail = fmt::format("antiswing-launch: cannot execute {}: ", argv_s[0]);
   cpu_set_t cpus;

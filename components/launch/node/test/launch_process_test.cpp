@@ -34,9 +34,11 @@ class Launch : public antiswing::testing::ProcessFixture {
     return write_file("graph.yaml", "name: test\ndescription: heartbeats\ncomponents:\n" + components);
   }
   std::vector<std::string> args(const std::string& graph_file, std::vector<std::string> more = {}) {
-    std::vector<std::string> a{LAUNCH_BIN,   graph_file,          "--bin-dir", fs::path(HEARTBEAT_BIN).parent_path().string(),
-                               "--root",     dir_.string(),       "--run-dir", (dir_ / "run").string(),
-                               "--domain",   std::to_string(kDomain)};
+    std::vector<std::string> a{LAUNCH_BIN,  graph_file,
+                               "--bin-dir", fs::path(HEARTBEAT_BIN).parent_path().string(),
+                               "--root",    dir_.string(),
+                               "--run-dir", (dir_ / "run").string(),
+                               "--domain",  std::to_string(kDomain)};
     a.insert(a.end(), more.begin(), more.end());
     return a;
   }
@@ -78,8 +80,8 @@ TEST_F(Launch, StartsInOrderWaitsForEachRunsForTheDurationAndStopsCleanly) {
 }
 
 TEST_F(Launch, ARespawnComponentIsRestartedWithinItsLimitThenLeftStopped) {
-  const std::string g = graph(component("hb_a") +
-                              component("hb_b", "    restart: {policy: respawn, max_restarts: 1, backoff_s: 0.2}\n"));
+  const std::string g =
+      graph(component("hb_a") + component("hb_b", "    restart: {policy: respawn, max_restarts: 1, backoff_s: 0.2}\n"));
   ChildProcess p(args(g));
   ASSERT_TRUE(p.wait_for_stdout("all components are up", 60s)) << p.stdout_text() << p.stderr_text();
   const pid_t first = pid_of(p, "hb_b");
@@ -109,7 +111,8 @@ TEST_F(Launch, AStopGraphComponentThatDiesStopsTheWholeGraph) {
   const auto rc = p.wait_for_exit(30s);
   ASSERT_TRUE(rc.has_value()) << p.stdout_text();
   EXPECT_EQ(*rc, 1);
-  EXPECT_NE(p.stdout_text().find("hb_b exited (killed by signal 9 (Killed)); its policy stops the graph"), std::string::npos)
+  EXPECT_NE(p.stdout_text().find("hb_b exited (killed by signal 9 (Killed)); its policy stops the graph"),
+            std::string::npos)
       << p.stdout_text();
   EXPECT_NE(p.stdout_text().find("stopped hb_a (exit code 0)"), std::string::npos) << p.stdout_text();
 }
@@ -134,8 +137,9 @@ TEST_F(Launch, RestartThroughTheControlSocketStopsAndStartsOneComponent) {
 TEST_F(Launch, AComponentThatNeverComesUpFailsTheStartAndStopsTheOthers) {
   // hb_b reports itself as "other", so no heartbeat named hb_b ever arrives.
   write_file("hb_b.yaml", "name: other\nrate_hz: 50\nstatus_period_s: 0.1\n");
-  std::string b = "  - name: hb_b\n    kind: heartbeat\n    binary: antiswing-heartbeat\n    config: hb_b.yaml\n"
-                  "    ready_timeout_s: 2\n    after: [hb_a]\n";
+  std::string b =
+      "  - name: hb_b\n    kind: heartbeat\n    binary: antiswing-heartbeat\n    config: hb_b.yaml\n"
+      "    ready_timeout_s: 2\n    after: [hb_a]\n";
   const std::string g = graph(component("hb_a") + b);
   ChildProcess p(args(g));
   const auto rc = p.wait_for_exit(60s);
@@ -158,19 +162,17 @@ TEST_F(Launch, DryRunPrintsThePlanAndStartsNothing) {
 
 TEST_F(Launch, BadGraphsExitTwoWithOneLineAndStartNothing) {
   const std::string unknown_key = graph(component("hb_a", "    colour: blue\n"));
-  expect_bad_input(LAUNCH_BIN, tail(args(unknown_key)),
-                   {"graph.yaml", "key 'components[0].colour'"});
+  expect_bad_input(LAUNCH_BIN, tail(args(unknown_key)), {"graph.yaml", "key 'components[0].colour'"});
   EXPECT_FALSE(fs::exists(dir_ / "run"));
-  const std::string missing = write_file("missing.yaml", "name: t\ncomponents:\n  - name: x\n    kind: heartbeat\n"
-                                                         "    binary: antiswing-no-such-binary\n");
+  const std::string missing = write_file("missing.yaml",
+                                         "name: t\ncomponents:\n  - name: x\n    kind: heartbeat\n"
+                                         "    binary: antiswing-no-such-binary\n");
   expect_bad_input(LAUNCH_BIN, tail(args(missing)),
                    {"key 'components[0].binary': value 'antiswing-no-such-binary': expected an existing executable"});
   const std::string cycle = graph(component("hb_a", "    after: [hb_b]\n") + component("hb_b", "    after: [hb_a]\n"));
-  expect_bad_input(LAUNCH_BIN, tail(args(cycle)),
-                   {"expected no cycle in the start order", "hb_a -> hb_b -> hb_a"});
+  expect_bad_input(LAUNCH_BIN, tail(args(cycle)), {"expected no cycle in the start order", "hb_a -> hb_b -> hb_a"});
   const std::string vendor = graph(component("hb_a", "    vendor: cyclone\n"));
-  expect_bad_input(LAUNCH_BIN, tail(args(vendor)),
-                   {"key 'components[0].vendor': value 'cyclone': expected 'fastdds'"});
+  expect_bad_input(LAUNCH_BIN, tail(args(vendor)), {"key 'components[0].vendor': value 'cyclone': expected 'fastdds'"});
   EXPECT_FALSE(fs::exists(dir_ / "run"));
 }
 

@@ -1,7 +1,7 @@
 #include "antiswing/mixer/arming.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 #include <stdexcept>
 #include <utility>
 
@@ -14,14 +14,10 @@ double age_s(std::int64_t t_ns, std::int64_t then_ns) { return static_cast<doubl
 
 SafetyLevel level_of(std::uint8_t v) {
   switch (v) {
-    case 0:
-      return SafetyLevel::kNominal;
-    case 1:
-      return SafetyLevel::kWarning;
-    case 3:
-      return SafetyLevel::kKill;
-    default:
-      return SafetyLevel::kFailsafe;  // FAILSAFE and any unknown value: the cautious reading
+    case 0: return SafetyLevel::kNominal;
+    case 1: return SafetyLevel::kWarning;
+    case 3: return SafetyLevel::kKill;
+    default: return SafetyLevel::kFailsafe;  // FAILSAFE and any unknown value: the cautious reading
   }
 }
 
@@ -29,34 +25,27 @@ SafetyLevel level_of(std::uint8_t v) {
 
 const char* to_string(ArmingState s) {
   switch (s) {
-    case ArmingState::kDisarmed:
-      return "DISARMED";
-    case ArmingState::kArmed:
-      return "ARMED";
-    case ArmingState::kFailsafe:
-      return "FAILSAFE";
-    case ArmingState::kKilled:
-      return "KILLED";
+    case ArmingState::kDisarmed: return "DISARMED";
+    case ArmingState::kArmed: return "ARMED";
+    case ArmingState::kFailsafe: return "FAILSAFE";
+    case ArmingState::kKilled: return "KILLED";
   }
   return "?";
 }
 
 const char* to_string(SafetyLevel s) {
   switch (s) {
-    case SafetyLevel::kNominal:
-      return "NOMINAL";
-    case SafetyLevel::kWarning:
-      return "WARNING";
-    case SafetyLevel::kFailsafe:
-      return "FAILSAFE";
-    case SafetyLevel::kKill:
-      return "KILL";
+    case SafetyLevel::kNominal: return "NOMINAL";
+    case SafetyLevel::kWarning: return "WARNING";
+    case SafetyLevel::kFailsafe: return "FAILSAFE";
+    case SafetyLevel::kKill: return "KILL";
   }
   return "?";
 }
 
 ArmingStateMachine::ArmingStateMachine(const ArmingParams& params)
-    : params_(params), command_timeout_ns_(to_ns(params.command_timeout_s)),
+    : params_(params),
+      command_timeout_ns_(to_ns(params.command_timeout_s)),
       monitor_timeout_ns_(to_ns(params.monitor_timeout_s)) {
   if (!(std::isfinite(params.command_timeout_s) && params.command_timeout_s > 0.0 &&
         std::isfinite(params.monitor_timeout_s) && params.monitor_timeout_s > 0.0))
@@ -132,8 +121,7 @@ const ArmingEvent& ArmingStateMachine::command(std::uint8_t kind, std::int64_t t
         transition(ArmingState::kDisarmed, t_ns, "RESET command");
       }
       break;
-    default:
-      refuse(t_ns, fmt::format("command refused: unknown kind {}", static_cast<int>(kind)));
+    default: refuse(t_ns, fmt::format("command refused: unknown kind {}", static_cast<int>(kind)));
   }
   return last_;
 }

@@ -248,7 +248,7 @@ TEST(DescentProfile, HoldThenLinearRampThenStop) {
   d.ramp_s = 1.0;
   EXPECT_DOUBLE_EQ(*d.thrust(0.0), 18.0);
   EXPECT_DOUBLE_EQ(*d.thrust(1.999), 18.0);
-  EXPECT_DOUBLE_EQ(*d.thrust(2.5), 9.0);   // halfway down the ramp
+  EXPECT_DOUBLE_EQ(*d.thrust(2.5), 9.0);  // halfway down the ramp
   EXPECT_NEAR(*d.thrust(2.75), 4.5, 1e-12);
   EXPECT_FALSE(d.thrust(3.0));
   EXPECT_FALSE(d.thrust(100.0));

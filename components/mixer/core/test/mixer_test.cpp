@@ -45,7 +45,7 @@ TEST(Effectiveness, PlusGeometryIsThesisEq11) {
   math::RotorGeometry g = quad_x();
   g.angle = {0.0, kPi / 2, kPi, 3 * kPi / 2};
   const double l = kL * kCt, m = kCt * kCm;
-  Matrix4d thesis;  // eq. (1.1) verbatim
+  Matrix4d thesis;               // eq. (1.1) verbatim
   thesis << kCt, kCt, kCt, kCt,  //
       0, l, 0, -l,               //
       -l, 0, l, 0,               //
@@ -88,8 +88,8 @@ TEST(Mixer, AirmodeShiftsCollectiveToKeepRollPitch) {
   Mixer mixer(params());
   const double u_max = mixer.max_thrust();
   Wrench w;
-  w.u1 = 0.97 * u_max;                 // near full thrust
-  w.tau_B = Vector3d(0.4, 0.0, 0.0);   // roll that needs a rotor above omega_max at this thrust
+  w.u1 = 0.97 * u_max;                // near full thrust
+  w.tau_B = Vector3d(0.4, 0.0, 0.0);  // roll that needs a rotor above omega_max at this thrust
   const Allocation& a = mixer.allocate(w);
   EXPECT_FALSE(a.saturation.roll_pitch_reduced);
   EXPECT_NEAR(a.achieved.tau_B.x(), 0.4, 1e-9);
@@ -246,9 +246,9 @@ TEST(MixerSignedStatus, PriorityRollPitchThenThrustThenYaw) {
   w.u1 = 0.97 * mixer.max_thrust();
   w.tau_B = Vector3d(0.4, 0.0, 0.3);
   const Allocation& a = mixer.allocate(w);
-  EXPECT_EQ(a.saturation.limit[kRoll], kFree);    // kept whole
-  EXPECT_EQ(a.saturation.limit[kThrust], kUp);    // collective lowered to keep roll
-  EXPECT_EQ(a.saturation.limit[kYaw], kUp);       // yaw gets what headroom is left
+  EXPECT_EQ(a.saturation.limit[kRoll], kFree);  // kept whole
+  EXPECT_EQ(a.saturation.limit[kThrust], kUp);  // collective lowered to keep roll
+  EXPECT_EQ(a.saturation.limit[kYaw], kUp);     // yaw gets what headroom is left
   EXPECT_NEAR(a.achieved.tau_B.x(), 0.4, 1e-9);
 }
 

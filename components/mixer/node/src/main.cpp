@@ -58,10 +58,11 @@ int main(int argc, char** argv) {
     loop.run([&](std::int64_t t_ns) { node.step(t_ns, loop.stats()); }, [] { return !rt::shutdown_requested(); });
     node.stop(clock.now_ns(), loop.stats());
     const auto& s = node.stats();
-    spdlog::info("stopped after {} ticks ({} overruns) in {}: {} wrenches ({} rejected), {} arming commands, {} "
-                 "transitions, {} refusals",
-                 loop.stats().iterations, loop.stats().overruns, antiswing::mixer::to_string(node.state()), s.wrenches,
-                 s.rejected_wrenches, s.commands, node.arming().transitions(), node.arming().refusals());
+    spdlog::info(
+        "stopped after {} ticks ({} overruns) in {}: {} wrenches ({} rejected), {} arming commands, {} "
+        "transitions, {} refusals",
+        loop.stats().iterations, loop.stats().overruns, antiswing::mixer::to_string(node.state()), s.wrenches,
+        s.rejected_wrenches, s.commands, node.arming().transitions(), node.arming().refusals());
     return rt::kExitOk;
   });
 }

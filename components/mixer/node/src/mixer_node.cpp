@@ -47,26 +47,42 @@ void visit_config(config::Visitor& v, MixerNodeConfig& c) {
         "then to the repository root");
   field(v, "rate_hz", c.rate_hz, {.unit = "Hz", .min = 10.0, .max = 2000.0, .description = "loop rate"});
   field(v, "command_timeout_s", c.command_timeout_s,
-        {.unit = "s", .min = 0.005, .max = 5.0, .description = "ARMED without a valid control/wrench this long: FAILSAFE"});
+        {.unit = "s",
+         .min = 0.005,
+         .max = 5.0,
+         .description = "ARMED without a valid control/wrench this long: FAILSAFE"});
   field(v, "monitor_timeout_s", c.monitor_timeout_s,
         {.unit = "s", .min = 0.01, .max = 10.0, .description = "ARMED without safety/status this long: FAILSAFE"});
   field(v, "require_safety_monitor", c.require_safety_monitor,
         "arming needs a safety/status newer than monitor_timeout_s, and its silence while armed is FAILSAFE");
   field(v, "arm_on_warning", c.arm_on_warning, "safety WARNING allows arming (NOMINAL always does)");
-  field(v, "failsafe_thrust_fraction", c.failsafe_thrust_fraction,
-        {.unit = "1", .min = 0.5, .max = 1.0, .description = "FAILSAFE: hold thrust as a fraction of the hover thrust"});
+  field(
+      v, "failsafe_thrust_fraction", c.failsafe_thrust_fraction,
+      {.unit = "1", .min = 0.5, .max = 1.0, .description = "FAILSAFE: hold thrust as a fraction of the hover thrust"});
   field(v, "failsafe_hold_s", c.failsafe_hold_s,
         {.unit = "s", .min = 0.0, .max = 30.0, .description = "FAILSAFE: time at the hold thrust"});
   field(v, "failsafe_ramp_s", c.failsafe_ramp_s,
-        {.unit = "s", .min = 0.01, .max = 30.0, .description = "FAILSAFE: linear ramp from the hold thrust to zero, then the rotors stop"});
+        {.unit = "s",
+         .min = 0.01,
+         .max = 30.0,
+         .description = "FAILSAFE: linear ramp from the hold thrust to zero, then the rotors stop"});
   field(v, "max_thrust_n", c.max_thrust_n,
-        {.unit = "N", .min = 1.0, .max = 1000.0, .description = "a wrench with abs(u1) above this is implausible: rejected"});
+        {.unit = "N",
+         .min = 1.0,
+         .max = 1000.0,
+         .description = "a wrench with abs(u1) above this is implausible: rejected"});
   field(v, "max_torque_nm", c.max_torque_nm,
-        {.unit = "N m", .min = 0.01, .max = 100.0, .description = "a wrench with any abs(tau_i) above this is implausible: rejected"});
+        {.unit = "N m",
+         .min = 0.01,
+         .max = 100.0,
+         .description = "a wrench with any abs(tau_i) above this is implausible: rejected"});
   v.choice("output", c.output, {"dds", "pwm", "both"},
            "rotor command sink: dds (actuators/motors, the simulator), pwm (ESCs through sysfs), both");
   field(v, "pwm_period_us", c.pwm_period_us,
-        {.unit = "us", .min = 1000.0, .max = 50000.0, .description = "PWM period (2500 us = 400 Hz); above the longest pulse"});
+        {.unit = "us",
+         .min = 1000.0,
+         .max = 50000.0,
+         .description = "PWM period (2500 us = 400 Hz); above the longest pulse"});
   field(v, "pwm", c.pwm, "sysfs PWM channels of the ESCs (output pwm or both)");
   field(v, "status_period_s", c.status_period_s,
         {.unit = "s", .min = 0.01, .max = 60.0, .description = "actuators/status and component/status period"});
@@ -84,8 +100,8 @@ MixerVehicle load_vehicle(const std::string& resolved_file) {
   try {
     p.check();
   } catch (const std::invalid_argument& e) {
-    throw config::ConfigError(resolved_file + ": key '<vehicle>': value '<parameters>': expected a consistent vehicle (" +
-                              e.what() + ")");
+    throw config::ConfigError(
+        resolved_file + ": key '<vehicle>': value '<parameters>': expected a consistent vehicle (" + e.what() + ")");
   }
   MixerVehicle v;
   v.mixer.geometry = p.rotor_geometry();
@@ -288,8 +304,7 @@ void MixerNode::step(std::int64_t t_ns, const runtime::LoopStats& loop) {
       }
       break;
     }
-    default:
-      output_stopped(t_ns);
+    default: output_stopped(t_ns);
   }
   publish_events(t_ns);
   if (!last_status_ns_ || t_ns - *last_status_ns_ >= to_ns(cfg_.status_period_s)) publish_status(t_ns);

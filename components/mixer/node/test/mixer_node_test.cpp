@@ -27,9 +27,7 @@ using mixer::ArmingState;
 constexpr std::int64_t kMs = 1'000'000;  // ns
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-MixerVehicle q450() {
-  return load_vehicle((fs::path(ANTISWING_SOURCE_DIR) / "config/vehicle/q450.yaml").string());
-}
+MixerVehicle q450() { return load_vehicle((fs::path(ANTISWING_SOURCE_DIR) / "config/vehicle/q450.yaml").string()); }
 
 msg::ControlWrench wrench(double u1, double tx = 0.0, double ty = 0.0, double tz = 0.0, std::uint64_t ts = 1) {
   msg::ControlWrench w;
@@ -354,7 +352,8 @@ TEST(MixerConfig, DocsCarryTheCurrentKeyTable) {
   std::ifstream in(fs::path(ANTISWING_SOURCE_DIR) / "docs/mixer.md");
   const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(doc.find(table.str()), std::string::npos)
-      << "docs/mixer.md lacks the key table of write_markdown<MixerNodeConfig>:\n" << table.str();
+      << "docs/mixer.md lacks the key table of write_markdown<MixerNodeConfig>:\n"
+      << table.str();
 }
 
 }  // namespace

@@ -175,9 +175,10 @@ std::optional<Pose> BridgeCore::on_data(std::span<const std::uint8_t> d, bool tr
 
 std::string BridgeCore::no_frames_cause() const {
   std::ostringstream o;
-  const std::string listen = cfg_.multicast ? ("multicast group " + cfg_.multicast_group + ":" +
-                                               std::to_string(cfg_.data_port) + " on " + cfg_.interface_address)
-                                            : ("unicast " + cfg_.interface_address + ":" + std::to_string(cfg_.data_port));
+  const std::string listen = cfg_.multicast
+                                 ? ("multicast group " + cfg_.multicast_group + ":" + std::to_string(cfg_.data_port) +
+                                    " on " + cfg_.interface_address)
+                                 : ("unicast " + cfg_.interface_address + ":" + std::to_string(cfg_.data_port));
   o << "server " << server_->application << " (NatNet " << server_->version().str() << ") answers but no frame of data"
     << " arrives on " << listen << ": ";
   if (!server_->has_connection_info) {

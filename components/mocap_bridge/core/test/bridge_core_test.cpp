@@ -143,7 +143,7 @@ TEST(BridgeCore, GarbageAndVersionMismatchAreDecodeErrorsWithTheLikelyCause) {
   const std::vector<std::uint8_t> garbage{7, 0, 200, 0, 1, 2, 3};
   EXPECT_FALSE(core.on_data(garbage, false, kMs).has_value());
   EXPECT_FALSE(core.on_data(frame(1, 7, true, nn::kV31), false, 2 * kMs).has_value());  // 3.1 bytes
-  EXPECT_FALSE(core.on_data(frame(2, 7), true, 3 * kMs).has_value());                    // truncated by the port
+  EXPECT_FALSE(core.on_data(frame(2, 7), true, 3 * kMs).has_value());                   // truncated by the port
   EXPECT_EQ(core.counters().decode_errors, 3u);
   core.update(4 * kMs);
   EXPECT_EQ(core.state(), State::kDecodeErrors);

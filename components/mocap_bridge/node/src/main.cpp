@@ -33,12 +33,13 @@ int main(int argc, char** argv) {
     rt::WallClock clock;
     rt::FixedRateLoop loop(clock, cfg.rate_hz);
     const std::int64_t t_start = clock.now_ns();
-    spdlog::info("NatNet server {}:{} ({}), data {} port {}, NatNet {}, body {}, {}-up, domain {}", cfg.server_address,
-                 cfg.command_port, cfg.local_address,
-                 cfg.transport == "multicast" ? "multicast " + cfg.multicast_group : std::string("unicast"),
-                 cfg.data_port, cfg.natnet_version,
-                 cfg.rigid_body_name.empty() ? "id " + std::to_string(cfg.rigid_body_id) : "'" + cfg.rigid_body_name + "'",
-                 cfg.up_axis, args.domain);
+    spdlog::info(
+        "NatNet server {}:{} ({}), data {} port {}, NatNet {}, body {}, {}-up, domain {}", cfg.server_address,
+        cfg.command_port, cfg.local_address,
+        cfg.transport == "multicast" ? "multicast " + cfg.multicast_group : std::string("unicast"), cfg.data_port,
+        cfg.natnet_version,
+        cfg.rigid_body_name.empty() ? "id " + std::to_string(cfg.rigid_body_id) : "'" + cfg.rigid_body_name + "'",
+        cfg.up_axis, args.domain);
     std::printf("ready\n");
     std::fflush(stdout);
     loop.run([&](std::int64_t t_ns) { node.step(t_ns, loop.stats()); },
@@ -48,11 +49,11 @@ int main(int argc, char** argv) {
              });
     node.stop(clock.now_ns(), loop.stats());
     const auto& c = node.core().counters();
-    spdlog::info("stopped in state {}: {} datagrams, {} frames, {} poses, {} decode errors, {} out of order, {} missed, "
-                 "{} without the body, {} untracked, {} rejected, last latency {:.4f} s",
-                 antiswing::mocap::state_name(node.core().state()), c.datagrams, c.frames, c.poses, c.decode_errors,
-                 c.out_of_order, c.frames_missed, c.body_missing, c.untracked, c.rejected,
-                 node.core().last_latency_s());
+    spdlog::info(
+        "stopped in state {}: {} datagrams, {} frames, {} poses, {} decode errors, {} out of order, {} missed, "
+        "{} without the body, {} untracked, {} rejected, last latency {:.4f} s",
+        antiswing::mocap::state_name(node.core().state()), c.datagrams, c.frames, c.poses, c.decode_errors,
+        c.out_of_order, c.frames_missed, c.body_missing, c.untracked, c.rejected, node.core().last_latency_s());
     return rt::kExitOk;
   });
 }

@@ -30,7 +30,8 @@ void visit_config(config::Visitor& v, MocapBridgeConfig& c) {
   field(v, "rigid_body_id", c.rigid_body_id,
         {.unit = "", .min = 0, .max = 2147483647, .description = "rigid body id, used when rigid_body_name is empty"});
   v.choice("up_axis", c.up_axis, {"y", "z"}, "Motive's streaming up axis (Motive default: y)");
-  field(v, "rate_hz", c.rate_hz, {.unit = "Hz", .min = 10.0, .max = 5000.0, .description = "loop rate (socket polling)"});
+  field(v, "rate_hz", c.rate_hz,
+        {.unit = "Hz", .min = 10.0, .max = 5000.0, .description = "loop rate (socket polling)"});
   field(v, "request_period_s", c.request_period_s,
         {.unit = "s", .min = 0.01, .max = 60.0, .description = "retry period of NAT_CONNECT and NAT_REQUEST_MODELDEF"});
   field(v, "keepalive_period_s", c.keepalive_period_s,
@@ -42,7 +43,10 @@ void visit_config(config::Visitor& v, MocapBridgeConfig& c) {
   field(v, "stale_timeout_s", c.stale_timeout_s,
         {.unit = "s", .min = 0.001, .max = 60.0, .description = "no frame for this long after frames: STALE"});
   field(v, "max_latency_s", c.max_latency_s,
-        {.unit = "s", .min = 0.0, .max = 10.0, .description = "exposure-to-transmit latencies above this are not trusted"});
+        {.unit = "s",
+         .min = 0.0,
+         .max = 10.0,
+         .description = "exposure-to-transmit latencies above this are not trusted"});
   field(v, "max_datagrams_per_step", c.max_datagrams_per_step,
         {.unit = "", .min = 1, .max = 100000, .description = "data datagrams handled per loop step at most"});
   field(v, "status_period_s", c.status_period_s,
@@ -132,8 +136,7 @@ void MocapBridgeNode::step(std::int64_t t, const runtime::LoopStats& stats) {
                  s.app_version[0], s.app_version[1], s.app_version[2], s.app_version[3], server_.str(),
                  s.version().str(), s.multicast ? "multicast" : "unicast", s.data_port, s.clock_frequency_hz);
     if (!nn::decodable(s.version()))
-      spdlog::warn("the server's NatNet {} is not decoded (3.0, 3.1, 4.0, 4.1): set natnet_version",
-                   s.version().str());
+      spdlog::warn("the server's NatNet {} is not decoded (3.0, 3.1, 4.0, 4.1): set natnet_version", s.version().str());
   }
   for (std::int64_t i = 0; i < cfg_.max_datagrams_per_step; ++i) {
     auto d = data_.receive();

@@ -74,18 +74,18 @@ class BridgeProcess : public antiswing::testing::ProcessFixture {
                                 std::string(ANTISWING_REPO_DIR) + "\"\nnatnet: {port: " + std::to_string(data_port_) +
                                 ", command_port: " + std::to_string(command_port_) + ", version: \"" + r.sim_version +
                                 "\", transport: " + r.transport + ", rigid_body_name: quad, rigid_body_id: 3}\n");
-      sim_ = std::make_unique<ChildProcess>(std::vector<std::string>{
-          SIMULATOR_BIN, "--config", sim_cfg, "--domain", std::to_string(domain), "--log-level", "warn"});
+      sim_ = std::make_unique<ChildProcess>(std::vector<std::string>{SIMULATOR_BIN, "--config", sim_cfg, "--domain",
+                                                                     std::to_string(domain), "--log-level", "warn"});
       ASSERT_TRUE(sim_->wait_for_stdout("ready", 20s)) << sim_->stderr_text();
     }
-    const std::string bridge_cfg = write_file(
-        "bridge.yaml", "command_port: " + std::to_string(command_port_) + "\ndata_port: " + std::to_string(data_port_) +
-                           "\ntransport: " + r.transport + "\nnatnet_version: \"" + r.bridge_version +
-                           "\"\nrigid_body_name: " + r.body +
-                           "\nconnect_timeout_s: 0.5\nframe_timeout_s: 0.5\nrequest_period_s: 0.2\n"
-                           "status_period_s: 0.2\n");
-    bridge_ = std::make_unique<ChildProcess>(std::vector<std::string>{
-        BRIDGE_BIN, "--config", bridge_cfg, "--domain", std::to_string(domain), "--log-level", "info"});
+    const std::string bridge_cfg =
+        write_file("bridge.yaml", "command_port: " + std::to_string(command_port_) +
+                                      "\ndata_port: " + std::to_string(data_port_) + "\ntransport: " + r.transport +
+                                      "\nnatnet_version: \"" + r.bridge_version + "\"\nrigid_body_name: " + r.body +
+                                      "\nconnect_timeout_s: 0.5\nframe_timeout_s: 0.5\nrequest_period_s: 0.2\n"
+                                      "status_period_s: 0.2\n");
+    bridge_ = std::make_unique<ChildProcess>(std::vector<std::string>{BRIDGE_BIN, "--config", bridge_cfg, "--domain",
+                                                                      std::to_string(domain), "--log-level", "info"});
     ASSERT_TRUE(bridge_->wait_for_stdout("ready", 20s)) << bridge_->stderr_text();
   }
 
@@ -115,7 +115,7 @@ class BridgeProcess : public antiswing::testing::ProcessFixture {
       EXPECT_EQ(p.rigid_body_id(), 3u);
       EXPECT_LE(p.timestamp_sample(), p.timestamp());
       if (!p.tracking_valid()) continue;  // a modelled dropout: flagged, position meaningless
-      EXPECT_GT(p.p_WB()[2], 0.5);  // held on the stand at its start height (Z up in W)
+      EXPECT_GT(p.p_WB()[2], 0.5);        // held on the stand at its start height (Z up in W)
       EXPECT_LT(p.p_WB()[2], 3.0);
       ++valid;
     }

@@ -60,8 +60,7 @@ FlightTrace extract_flight_trace(const McapContents& file) {
       sp[3] = s.number("psi");
       out.had_setpoint = true;
       break;
-    } catch (const CdrError&) {
-    }
+    } catch (const CdrError&) {}
   }
   bool have_t0 = false;
   std::uint64_t t0 = 0;
@@ -78,7 +77,8 @@ FlightTrace extract_flight_trace(const McapContents& file) {
         sp[2] = s.number("p_WB[2]");
         sp[3] = s.number("psi");
       } else if (r->second == "vehicle/state") {
-        const auto ts = static_cast<std::uint64_t>(s.get("timestamp_sample") ? s.get("timestamp_sample")->u64 : m.publish_time);
+        const auto ts =
+            static_cast<std::uint64_t>(s.get("timestamp_sample") ? s.get("timestamp_sample")->u64 : m.publish_time);
         if (!have_t0) {
           t0 = ts;
           have_t0 = true;
@@ -159,12 +159,15 @@ std::string flight_gnuplot_script(const std::string& title, bool have_safety) {
   fig("position_error.png", "Position error", {{2, "x (m)"}, {3, "y (m)"}, {4, "z (m)"}});
   fig("attitude_error.png", "Attitude error", {{5, "phi (deg)"}, {6, "theta (deg)"}, {7, "psi (deg)"}});
   fig("swing_angles.png", "Swing angles", {{8, "alpha_x (deg)"}, {9, "alpha_y (deg)"}});
-  gp += "set terminal pngcairo noenhanced size 820,300 font ',9'\nset output 'safety_state.png'\n"
-        "set title 'Safety state - " + t + "'\nset ylabel 'safety/status'\nset yrange [-0.5:3.5]\n"
-        "set ytics ('NOMINAL' 0, 'WARNING' 1, 'FAILSAFE' 2, 'KILL' 3)\n"
-        + (have_safety ? std::string("plot 'safety.csv' skip 1 using 1:2 with steps lw 2\n")
-                       : std::string("set label 1 'no safety/status in the recording' at graph 0.5, 0.5 center\n"
-                                     "plot [0:1] -10 notitle\n"));
+  gp +=
+      "set terminal pngcairo noenhanced size 820,300 font ',9'\nset output 'safety_state.png'\n"
+      "set title 'Safety state - " +
+      t +
+      "'\nset ylabel 'safety/status'\nset yrange [-0.5:3.5]\n"
+      "set ytics ('NOMINAL' 0, 'WARNING' 1, 'FAILSAFE' 2, 'KILL' 3)\n" +
+      (have_safety ? std::string("plot 'safety.csv' skip 1 using 1:2 with steps lw 2\n")
+                   : std::string("set label 1 'no safety/status in the recording' at graph 0.5, 0.5 center\n"
+                                 "plot [0:1] -10 notitle\n"));
   return gp;
 }
 

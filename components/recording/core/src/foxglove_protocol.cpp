@@ -22,7 +22,8 @@ std::string FoxgloveServer::advertise_json(const std::vector<Channel>& channels)
   return json{{"op", "advertise"}, {"channels", list}}.dump();
 }
 
-std::uint32_t FoxgloveServer::add_channel(const std::string& topic, const std::string& schema_name, const std::string& idl) {
+std::uint32_t FoxgloveServer::add_channel(const std::string& topic, const std::string& schema_name,
+                                          const std::string& idl) {
   const auto id = static_cast<std::uint32_t>(channels_.size() + 1);
   channels_.push_back({id, topic, schema_name, idl});
   const std::string adv = advertise_json({channels_.back()});
@@ -38,7 +39,8 @@ void FoxgloveServer::publish(std::uint32_t channel, std::uint64_t timestamp_ns, 
       frame.assign(1 + 4 + 8, 0);
       frame[0] = 0x01;
       for (int i = 0; i < 4; ++i) frame[1 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(sub >> (8 * i));
-      for (int i = 0; i < 8; ++i) frame[5 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(timestamp_ns >> (8 * i));
+      for (int i = 0; i < 8; ++i)
+        frame[5 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(timestamp_ns >> (8 * i));
       frame.insert(frame.end(), cdr.begin(), cdr.end());
       outbox_.send_binary(client, frame);
       ++counters_.messages_sent;
@@ -108,7 +110,8 @@ void FoxgloveServer::on_text(ClientId client, const std::string& text) {
     } else if (op == "unsubscribe") {
       for (const auto& s : msg.at("subscriptionIds")) {
         const auto sub = s.get<std::uint32_t>();
-        if (c.subscriptions.erase(sub) == 0) status(client, 1, "unsubscribe: unknown subscription " + std::to_string(sub));
+        if (c.subscriptions.erase(sub) == 0)
+          status(client, 1, "unsubscribe: unknown subscription " + std::to_string(sub));
       }
     } else if (op == "advertise") {
       for (const auto& ch : msg.at("channels")) {
@@ -149,9 +152,11 @@ void FoxgloveServer::on_binary(ClientId client, std::span<const std::uint8_t> by
   const auto ch = it->second.advertised.find(id);
   if (ch == it->second.advertised.end()) {
     ++counters_.refused_publishes;
-    return status(client, 2, "client publish on channel " + std::to_string(id) + " refused: not advertised or not allowed");
+    return status(client, 2,
+                  "client publish on channel " + std::to_string(id) + " refused: not advertised or not allowed");
   }
-  const auto error = on_publish_ ? on_publish_(ch->second, bytes.subspan(5)) : std::optional<std::string>("no publisher");
+  const auto error =
+      on_publish_ ? on_publish_(ch->second, bytes.subspan(5)) : std::optional<std::string>("no publisher");
   if (error) {
     ++counters_.refused_publishes;
     return status(client, 2, "client publish on '" + ch->second + "' refused: " + *error);

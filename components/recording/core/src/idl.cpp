@@ -20,7 +20,8 @@ void resolve(const std::string& name, const IdlLoader& load, std::set<std::strin
   }
   const auto text = load(name);
   if (!text) {
-    throw IdlError("IDL file not found: " + name + (stack.empty() ? std::string() : " (included from " + stack.back() + ")"));
+    throw IdlError("IDL file not found: " + name +
+                   (stack.empty() ? std::string() : " (included from " + stack.back() + ")"));
   }
   stack.push_back(name);
   std::istringstream in(*text);
@@ -137,7 +138,8 @@ class Parser {
   }
   std::string identifier() {
     const std::string s = next();
-    if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) fail("expected a name, found '" + s + "'");
+    if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_'))
+      fail("expected a name, found '" + s + "'");
     return s;
   }
   std::string qualified_name() {
@@ -387,8 +389,8 @@ CdrValue read_prim(CdrReader& r, IdlPrim p) {
   return v;
 }
 
-void decode_struct(const IdlSchema& schema, const IdlStruct& s, const std::string& prefix, CdrReader& r,
-                   CdrSample& out, int depth) {
+void decode_struct(const IdlSchema& schema, const IdlStruct& s, const std::string& prefix, CdrReader& r, CdrSample& out,
+                   int depth) {
   if (depth > 16) throw CdrError("struct nesting too deep");
   for (const auto& f : s.fields) {
     std::size_t count = 1;
@@ -501,13 +503,20 @@ CdrSample decode_cdr(const IdlSchema& schema, const std::string& type, std::span
   switch (rep) {
     case 0x0000: little = false; break;  // CDR_BE
     case 0x0001: little = true; break;   // CDR_LE
-    case 0x0006: little = false; align = 4; break;  // PLAIN_CDR2_BE
-    case 0x0007: little = true; align = 4; break;   // PLAIN_CDR2_LE
-    default: throw CdrError("unsupported CDR encapsulation 0x" + [&] {
-      char b[8];
-      std::snprintf(b, sizeof b, "%04x", rep);
-      return std::string(b);
-    }());
+    case 0x0006:
+      little = false;
+      align = 4;
+      break;  // PLAIN_CDR2_BE
+    case 0x0007:
+      little = true;
+      align = 4;
+      break;  // PLAIN_CDR2_LE
+    default:
+      throw CdrError("unsupported CDR encapsulation 0x" + [&] {
+        char b[8];
+        std::snprintf(b, sizeof b, "%04x", rep);
+        return std::string(b);
+      }());
   }
   const std::size_t padding = bytes[3] & 0x03u;  // options: number of padding bytes at the end
   CdrReader r(bytes.subspan(4), little, align);

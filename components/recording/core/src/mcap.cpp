@@ -115,7 +115,8 @@ std::vector<std::uint8_t> decompress(const std::string& compression, std::span<c
                                      std::uint64_t uncompressed_size, std::uint64_t at) {
   const std::string where = " (chunk at byte " + std::to_string(at) + ")";
   // Check the claimed size against the compressed data before allocating it.
-  if (compression.empty() && in.size() != uncompressed_size) throw McapError("uncompressed chunk size mismatch" + where);
+  if (compression.empty() && in.size() != uncompressed_size)
+    throw McapError("uncompressed chunk size mismatch" + where);
   if (compression == "zstd") {
     const unsigned long long fcs = ZSTD_getFrameContentSize(in.data(), in.size());
     if (fcs == ZSTD_CONTENTSIZE_ERROR) throw McapError("zstd: not a zstd frame" + where);
@@ -183,7 +184,8 @@ class Cursor {
  private:
   void need(std::uint64_t n) const {
     if (n > b_.size() - pos_) {
-      throw McapError("field of " + std::to_string(n) + " bytes overruns its record at byte " + std::to_string(offset()));
+      throw McapError("field of " + std::to_string(n) + " bytes overruns its record at byte " +
+                      std::to_string(offset()));
     }
   }
   std::uint64_t le(int n) {
@@ -256,7 +258,8 @@ std::optional<RawRecord> next_record(std::span<const std::uint8_t> b, std::uint6
 std::string at(std::uint64_t offset) { return " at byte " + std::to_string(offset); }
 
 void check_magic(std::span<const std::uint8_t> b, std::uint64_t pos, const char* which) {
-  if (b.size() < pos + kMagic.size() || !std::equal(kMagic.begin(), kMagic.end(), b.begin() + static_cast<std::ptrdiff_t>(pos))) {
+  if (b.size() < pos + kMagic.size() ||
+      !std::equal(kMagic.begin(), kMagic.end(), b.begin() + static_cast<std::ptrdiff_t>(pos))) {
     throw McapError(std::string("not an MCAP file: ") + which + " magic bytes missing" + at(pos));
   }
 }
@@ -545,7 +548,8 @@ McapContents read_mcap(std::span<const std::uint8_t> file, std::size_t max_chunk
   };
   auto add_channel = [&](McapChannel ch, std::uint64_t off) {
     if (ch.schema_id != 0 && !out.schemas.contains(ch.schema_id)) {
-      throw McapError("channel " + std::to_string(ch.id) + " names unknown schema " + std::to_string(ch.schema_id) + at(off));
+      throw McapError("channel " + std::to_string(ch.id) + " names unknown schema " + std::to_string(ch.schema_id) +
+                      at(off));
     }
     const auto it = out.channels.find(ch.id);
     if (it != out.channels.end() && (it->second.topic != ch.topic || it->second.schema_id != ch.schema_id)) {
@@ -639,7 +643,8 @@ McapContents read_mcap(std::span<const std::uint8_t> file, std::size_t max_chunk
       case kMetadata: break;  // allowed, not used by this project
       default:
         if (r->op >= kHeader && r->op <= kDataEnd) {
-          throw McapError("record opcode " + std::to_string(r->op) + " not allowed in the data section" + at(r->offset));
+          throw McapError("record opcode " + std::to_string(r->op) + " not allowed in the data section" +
+                          at(r->offset));
         }
         break;  // opcodes beyond the spec's are reserved for extensions: skipped
     }
@@ -748,7 +753,8 @@ McapContents read_mcap(std::span<const std::uint8_t> file, std::size_t max_chunk
     Cursor c(r->content, r->offset + 9);
     c.u8();
     const std::uint64_t gs = c.u64(), gl = c.u64();
-    if (gs < summary_start || gs + gl > summary_end || gl > summary_end) throw McapError("summary offset group out of range" + at(p));
+    if (gs < summary_start || gs + gl > summary_end || gl > summary_end)
+      throw McapError("summary offset group out of range" + at(p));
     p = r->offset + 9 + r->content.size();
   }
 

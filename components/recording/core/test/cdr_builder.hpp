@@ -43,8 +43,8 @@ inline std::vector<std::uint8_t> vehicle_state_cdr(std::uint64_t ts, const doubl
   for (int i = 0; i < 8; ++i) b.f64(q[i]);
   for (int i = 0; i < 8; ++i) b.f64(0.5 * q[i]);
   b.u8(1).u8(1).u8(1);
-  for (int i = 0; i < 8; ++i) b.f64(0.01 * (i + 1));   // q_std
-  for (int i = 0; i < 8; ++i) b.f64(0.02 * (i + 1));   // qd_std
+  for (int i = 0; i < 8; ++i) b.f64(0.01 * (i + 1));  // q_std
+  for (int i = 0; i < 8; ++i) b.f64(0.02 * (i + 1));  // qd_std
   return b.bytes();
 }
 

@@ -22,7 +22,8 @@ TEST(FlightPlot, ErrorsAgainstTheSetpointInForceAndSafetySteps) {
   McapWriter w(sink, {});
   const auto vs = w.add_channel(w.add_schema("antiswing::msg::VehicleState", "omgidl", idl("vehicle_state.idl")),
                                 "vehicle/state", "cdr");
-  const auto sp = w.add_channel(w.add_schema("antiswing::msg::Setpoint", "omgidl", idl("setpoint.idl")), "setpoint", "cdr");
+  const auto sp =
+      w.add_channel(w.add_schema("antiswing::msg::Setpoint", "omgidl", idl("setpoint.idl")), "setpoint", "cdr");
   const auto ss = w.add_channel(w.add_schema("antiswing::msg::SafetyStatus", "omgidl", idl("safety_status.idl")),
                                 "safety/status", "cdr");
   auto setpoint = [](double z) {
@@ -40,7 +41,8 @@ TEST(FlightPlot, ErrorsAgainstTheSetpointInForceAndSafetySteps) {
   for (int i = 0; i < 10; ++i) {
     const double q[8] = {0.1, 0, 1.5, 0, 0, 0, 0.01 * i, 0};
     const auto t = static_cast<std::uint64_t>(1'000'000'000 + i * 100'000'000);
-    w.write_message(vs, static_cast<std::uint32_t>(i), 20 + static_cast<std::uint64_t>(i) * 10, t, test::vehicle_state_cdr(t, q));
+    w.write_message(vs, static_cast<std::uint32_t>(i), 20 + static_cast<std::uint64_t>(i) * 10, t,
+                    test::vehicle_state_cdr(t, q));
     if (i == 4) w.write_message(sp, 1, 65, 0, setpoint(2.0));
     if (i == 6) w.write_message(ss, 1, 85, 0, safety(2));
   }

@@ -40,8 +40,8 @@ TEST(IdlIncludes, InlinedOnceInDependencyOrder) {
 }
 
 TEST(IdlIncludes, MissingFileAndCycleAreErrors) {
-  const std::map<std::string, std::string> files{{"x.idl", "#include \"y.idl\"\n"}, {"y.idl", "#include \"x.idl\"\n"},
-                                                 {"z.idl", "#include \"nope.idl\"\n"}};
+  const std::map<std::string, std::string> files{
+      {"x.idl", "#include \"y.idl\"\n"}, {"y.idl", "#include \"x.idl\"\n"}, {"z.idl", "#include \"nope.idl\"\n"}};
   const auto load = [&](const std::string& n) -> std::optional<std::string> {
     const auto it = files.find(n);
     return it == files.end() ? std::nullopt : std::optional(it->second);

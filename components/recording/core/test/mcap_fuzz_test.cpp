@@ -62,8 +62,7 @@ TEST(McapFuzz, CorruptedFilesReadOrFailCleanly) {
         (void)contents;
         try {
           (void)repair_mcap(f, Compression::kZstd);
-        } catch (const McapError&) {
-        }
+        } catch (const McapError&) {}
       } catch (const McapError& e) {
         ++errors;
         ASSERT_GT(std::string(e.what()).size(), 10u);

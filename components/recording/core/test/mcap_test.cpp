@@ -20,7 +20,8 @@ std::vector<std::uint8_t> sample_file(Compression c, int n, std::size_t chunk = 
   o.compression = c;
   o.chunk_size = chunk;
   McapWriter w(sink, o);
-  const auto s = w.add_schema("antiswing::msg::A", "omgidl", "module antiswing { module msg { @final struct A { double x; }; }; };");
+  const auto s = w.add_schema("antiswing::msg::A", "omgidl",
+                              "module antiswing { module msg { @final struct A { double x; }; }; };");
   const auto a = w.add_channel(s, "a", "cdr", {{"k", "v"}});
   const auto b = w.add_channel(s, "b", "cdr");
   for (int i = 0; i < n; ++i) {

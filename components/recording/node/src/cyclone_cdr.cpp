@@ -35,14 +35,17 @@ CycloneCdrSource::CycloneCdrSource(bus::CycloneParticipant& participant, std::ve
   for (const auto& t : topics_) {
     const dds_topic_descriptor_t* desc = cyclone_descriptor_for(t);
     if (!desc) throw std::runtime_error("recorder: no Cyclone type for topic " + std::string(t.name));
-    const dds_entity_t topic = dds_create_topic(participant.handle(), desc, std::string(t.name).c_str(), nullptr, nullptr);
-    if (topic < 0) throw std::runtime_error("recorder: cannot create topic " + std::string(t.name) + ": " + dds_strretcode(topic));
+    const dds_entity_t topic =
+        dds_create_topic(participant.handle(), desc, std::string(t.name).c_str(), nullptr, nullptr);
+    if (topic < 0)
+      throw std::runtime_error("recorder: cannot create topic " + std::string(t.name) + ": " + dds_strretcode(topic));
     bus::QosSpec q = t.qos;
     q.depth = std::max(q.depth, depth);
     dds_qos_t* qos = bus::make_cyclone_qos(q);
     const dds_entity_t r = dds_create_reader(participant.handle(), topic, qos, nullptr);
     dds_delete_qos(qos);
-    if (r < 0) throw std::runtime_error("recorder: cannot create reader on " + std::string(t.name) + ": " + dds_strretcode(r));
+    if (r < 0)
+      throw std::runtime_error("recorder: cannot create reader on " + std::string(t.name) + ": " + dds_strretcode(r));
     readers_.push_back(r);
   }
 }
@@ -94,7 +97,8 @@ std::optional<std::string> CycloneSimCommandSink::write(const std::string& topic
       m.wind_W[i] = s.number("wind_W[" + std::to_string(i) + "]");
     }
     m.duration_s = s.number("duration_s");
-    for (const double v : {m.force_W[0], m.force_W[1], m.force_W[2], m.wind_W[0], m.wind_W[1], m.wind_W[2], m.duration_s}) {
+    for (const double v :
+         {m.force_W[0], m.force_W[1], m.force_W[2], m.wind_W[0], m.wind_W[1], m.wind_W[2], m.duration_s}) {
       if (!std::isfinite(v)) return std::string("non-finite value in SimCommand");
     }
     writer_.publish(m);

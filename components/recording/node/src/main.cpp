@@ -58,8 +58,9 @@ rec::McapContents load(const fs::path& file, std::uint64_t* size = nullptr) {
 
 void warn_truncated(const fs::path& file, const rec::McapContents& c) {
   if (!c.truncated) return;
-  std::fprintf(stderr, "antiswing-record: warning: %s is truncated at byte %llu (%s); using the %zu messages before it "
-                       "(antiswing-record repair %s rewrites its summary)\n",
+  std::fprintf(stderr,
+               "antiswing-record: warning: %s is truncated at byte %llu (%s); using the %zu messages before it "
+               "(antiswing-record repair %s rewrites its summary)\n",
                file.c_str(), static_cast<unsigned long long>(c.truncated_at), c.truncation_reason.c_str(),
                c.messages.size(), file.c_str());
 }
@@ -122,9 +123,11 @@ int run_plot(const fs::path& file, fs::path out, const std::string& title) {
   std::ofstream(out / "flight.csv") << rec::flight_csv(trace);
   std::ofstream(out / "safety.csv") << rec::safety_csv(trace);
   std::ofstream(out / "plots.gp") << rec::flight_gnuplot_script(title.empty() ? file.filename().string() : title,
-                                                                 !trace.safety.empty());
-  if (!trace.had_setpoint) std::fprintf(stderr, "antiswing-record: warning: no setpoint in the recording; errors are against 0\n");
-  if (trace.undecodable) std::fprintf(stderr, "antiswing-record: warning: %zu messages did not decode\n", trace.undecodable);
+                                                                !trace.safety.empty());
+  if (!trace.had_setpoint)
+    std::fprintf(stderr, "antiswing-record: warning: no setpoint in the recording; errors are against 0\n");
+  if (trace.undecodable)
+    std::fprintf(stderr, "antiswing-record: warning: %zu messages did not decode\n", trace.undecodable);
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
     throw std::runtime_error("gnuplot not found (the data and plots.gp are in " + out.string() + ")");
   }
@@ -192,9 +195,10 @@ int run_view(const rt::CommonArgs& args, std::optional<int> port, const std::vec
       [] { return !rt::shutdown_requested(); });
   transport.stop();
   const auto& n = node.server().counters();
-  spdlog::info("live view stopped: {} messages sent ({} dropped for slow clients), {} malformed client messages, "
-               "{} client publishes ({} refused)",
-               n.messages_sent, transport.dropped_frames(), n.malformed, n.client_publishes, n.refused_publishes);
+  spdlog::info(
+      "live view stopped: {} messages sent ({} dropped for slow clients), {} malformed client messages, "
+      "{} client publishes ({} refused)",
+      n.messages_sent, transport.dropped_frames(), n.malformed, n.client_publishes, n.refused_publishes);
   return 0;
 }
 

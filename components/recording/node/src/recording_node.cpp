@@ -17,17 +17,30 @@ namespace antiswing::recording {
 void visit_config(config::Visitor& v, RecordingConfig& c) {
   using config::field;
   field(v, "rate_hz", c.rate_hz,
-        {.unit = "Hz", .min = 10.0, .max = 5000.0, .description = "loop rate: samples are taken and stamped (log time) per tick"});
+        {.unit = "Hz",
+         .min = 10.0,
+         .max = 5000.0,
+         .description = "loop rate: samples are taken and stamped (log time) per tick"});
   field(v, "chunk_period_s", c.chunk_period_s,
-        {.unit = "s", .min = 0.01, .max = 60.0, .description = "an open chunk is written at least this often (a kill loses at most this much)"});
+        {.unit = "s",
+         .min = 0.01,
+         .max = 60.0,
+         .description = "an open chunk is written at least this often (a kill loses at most this much)"});
   field(v, "chunk_size_kib", c.chunk_size_kib,
-        {.unit = "KiB", .min = 1.0, .max = 65536.0, .description = "a chunk is written when its records reach this size"});
+        {.unit = "KiB",
+         .min = 1.0,
+         .max = 65536.0,
+         .description = "a chunk is written when its records reach this size"});
   v.choice("compression", c.compression, {"zstd", "lz4", "none"}, "chunk compression");
   field(v, "reader_depth", c.reader_depth,
-        {.unit = "samples", .min = 1, .max = 10000, .description = "history of each topic reader (samples kept between two ticks)"});
+        {.unit = "samples",
+         .min = 1,
+         .max = 10000,
+         .description = "history of each topic reader (samples kept between two ticks)"});
   field(v, "fsync", c.fsync, "fdatasync after every chunk (survives power loss, not only a killed process)");
-  field(v, "view_port", c.view_port,
-        {.unit = "", .min = 0, .max = 65535, .description = "TCP port of the live view on 127.0.0.1 (0: any free port)"});
+  field(
+      v, "view_port", c.view_port,
+      {.unit = "", .min = 0, .max = 65535, .description = "TCP port of the live view on 127.0.0.1 (0: any free port)"});
   field(v, "view_client_publish", c.view_client_publish, "live view accepts client publishes on sim/command");
 }
 
@@ -56,8 +69,7 @@ std::filesystem::path find_idl_dir(const std::string& flag) {
   try {
     const fs::path repo = bus::dds_config_dir().parent_path().parent_path();
     if (fs::exists(repo / "idl" / "vehicle_state.idl")) return repo / "idl";
-  } catch (const std::runtime_error&) {
-  }
+  } catch (const std::runtime_error&) {}
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
@@ -150,7 +162,8 @@ LiveViewNode::LiveViewNode(CdrSource& source, FoxgloveOutbox& outbox, IdlCatalog
               FoxgloveServerOptions{"antiswing-view", cfg.view_client_publish && client_publish_sink
                                                           ? std::set<std::string>{"sim/command"}
                                                           : std::set<std::string>{}},
-              [client_publish_sink](const std::string& topic, std::span<const std::uint8_t> cdr) -> std::optional<std::string> {
+              [client_publish_sink](const std::string& topic,
+                                    std::span<const std::uint8_t> cdr) -> std::optional<std::string> {
                 if (!client_publish_sink) return std::string("client publish disabled");
                 return client_publish_sink->write(topic, cdr);
               }) {
@@ -220,8 +233,9 @@ std::string format_info(const std::string& file_name, std::uint64_t file_size, c
     const auto s = c.schemas.find(ch.schema_id);
     const std::string schema = s == c.schemas.end() ? "(no schema)" : s->second.name + " [" + s->second.encoding + "]";
     const std::string tag = "(" + std::to_string(id) + ")";
-    std::snprintf(line, sizeof line, "  %-5s %-*s %8llu msgs (%.2f Hz) : %s [%s]\n", tag.c_str(), static_cast<int>(width),
-                  ch.topic.c_str(), static_cast<unsigned long long>(n), rate, schema.c_str(), ch.message_encoding.c_str());
+    std::snprintf(line, sizeof line, "  %-5s %-*s %8llu msgs (%.2f Hz) : %s [%s]\n", tag.c_str(),
+                  static_cast<int>(width), ch.topic.c_str(), static_cast<unsigned long long>(n), rate, schema.c_str(),
+                  ch.message_encoding.c_str());
     os << line;
   }
   os << "schemas:     " << c.schemas.size() << "\n";

@@ -70,7 +70,8 @@ WsTransport::WsTransport(std::uint16_t port, std::string subprotocol, Handler& h
   });
   websocketpp::lib::error_code ec;
   d.server.listen(boost::asio::ip::tcp::endpoint(boost::asio::ip::make_address("127.0.0.1"), port), ec);
-  if (ec) throw std::runtime_error("live view: cannot listen on 127.0.0.1:" + std::to_string(port) + ": " + ec.message());
+  if (ec)
+    throw std::runtime_error("live view: cannot listen on 127.0.0.1:" + std::to_string(port) + ": " + ec.message());
   d.server.start_accept(ec);
   if (ec) throw std::runtime_error("live view: cannot accept: " + ec.message());
   boost::system::error_code bec;

@@ -28,8 +28,8 @@ int main(int argc, char** argv) {
   rt::CommonArgs args;
   CLI::App app{"antiswing recording flight publisher (documentation figures)"};
   rt::add_common_options(app, args);
-  std::string scenario_file = "config/scenarios/hover_push_wind.yaml", controller_file = "config/controller/anti_swing.yaml",
-              root = ANTISWING_SOURCE_DIR;
+  std::string scenario_file = "config/scenarios/hover_push_wind.yaml",
+              controller_file = "config/controller/anti_swing.yaml", root = ANTISWING_SOURCE_DIR;
   double speed = 1.0, rate = 0.0;
   std::uint64_t seed = 0;
   app.add_option("--scenario", scenario_file, "scenario file (relative to --root)");
@@ -76,8 +76,8 @@ int main(int argc, char** argv) {
       antiswing_msg_VehicleState s{};
       s.timestamp_sample = s.timestamp = kT0 + static_cast<std::uint64_t>(std::llround(row.t * 1e9));
       const double deg = M_PI / 180.0;
-      const double q[8] = {sp_p[0] + row.e_p.x(), sp_p[1] + row.e_p.y(), sp_p[2] + row.e_p.z(),
-                           row.att_deg.x() * deg, row.att_deg.y() * deg, sp_psi + row.att_deg.z() * deg,
+      const double q[8] = {sp_p[0] + row.e_p.x(),   sp_p[1] + row.e_p.y(),  sp_p[2] + row.e_p.z(),
+                           row.att_deg.x() * deg,   row.att_deg.y() * deg,  sp_psi + row.att_deg.z() * deg,
                            row.swing_deg.x() * deg, row.swing_deg.y() * deg};
       for (int i = 0; i < 8; ++i) {
         s.q[i] = q[i];

@@ -107,7 +107,8 @@ TEST(LiveViewNode, StreamsSamplesToSubscribersAndForwardsAllowedPublishes) {
   ASSERT_EQ(out.binary[1].size(), 1u);
   EXPECT_EQ(out.binary[1][0][5], 42);  // timestamp = step time
   EXPECT_EQ(std::vector<std::uint8_t>(out.binary[1][0].begin() + 13, out.binary[1][0].end()), state_cdr(5));
-  node.server().on_text(1, R"({"op":"advertise","channels":[{"id":9,"topic":"sim/command","encoding":"cdr","schemaName":"S"}]})");
+  node.server().on_text(
+      1, R"({"op":"advertise","channels":[{"id":9,"topic":"sim/command","encoding":"cdr","schemaName":"S"}]})");
   node.server().on_binary(1, std::vector<std::uint8_t>{0x01, 9, 0, 0, 0, 0, 1, 0, 0});
   ASSERT_EQ(sink.got.size(), 1u);
   EXPECT_EQ(sink.got[0].first, "sim/command");
@@ -120,7 +121,8 @@ TEST(LiveViewNode, ClientPublishOffByDefault) {
   Sink sink;
   LiveViewNode node(src, out, idl, RecordingConfig{}, &sink);
   node.server().on_open(1);
-  node.server().on_text(1, R"({"op":"advertise","channels":[{"id":9,"topic":"sim/command","encoding":"cdr","schemaName":"S"}]})");
+  node.server().on_text(
+      1, R"({"op":"advertise","channels":[{"id":9,"topic":"sim/command","encoding":"cdr","schemaName":"S"}]})");
   node.server().on_binary(1, std::vector<std::uint8_t>{0x01, 9, 0, 0, 0, 0, 1, 0, 0});
   EXPECT_TRUE(sink.got.empty());
   EXPECT_EQ(out.text[1].back()["op"], "status");
@@ -130,7 +132,9 @@ TEST(FormatInfo, ChannelsCountsRatesDurationAndTruncation) {
   VectorSink sink;
   McapWriter w(sink, {});
   const auto ch = w.add_channel(w.add_schema("antiswing::msg::X", "omgidl", "struct X { double a; };"), "x/y", "cdr");
-  for (int i = 0; i <= 100; ++i) w.write_message(ch, 0, 1'000'000'000ull + 10'000'000ull * static_cast<std::uint64_t>(i), 0, std::vector<std::uint8_t>(12));
+  for (int i = 0; i <= 100; ++i)
+    w.write_message(ch, 0, 1'000'000'000ull + 10'000'000ull * static_cast<std::uint64_t>(i), 0,
+                    std::vector<std::uint8_t>(12));
   w.flush_chunk();
   auto c = read_mcap(sink.data);
   const std::string s = format_info("f.mcap", sink.data.size(), c);
@@ -158,7 +162,8 @@ TEST(FoxgloveLayout, ThreeThesisPlotsSafetyAnd3dOnTopicsOfTheGraph) {
   for (const auto& [id, cfg] : j.at("configById").items()) {
     if (id.rfind("Plot!", 0) == 0) {
       ++plots;
-      for (const auto& p : cfg.at("paths")) EXPECT_EQ(p.at("value").get<std::string>().rfind("/antiswing/errors.", 0), 0u);
+      for (const auto& p : cfg.at("paths"))
+        EXPECT_EQ(p.at("value").get<std::string>().rfind("/antiswing/errors.", 0), 0u);
     }
     if (id.rfind("StateTransitions!", 0) == 0) {
       ++safety;

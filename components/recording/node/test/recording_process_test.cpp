@@ -70,7 +70,8 @@ TEST_F(RecordingProcess, RecordsEveryPublishedMessageWithItsValues) {
   ASSERT_EQ(by_topic["setpoint"].size(), 1u);
   ASSERT_EQ(by_topic["safety/status"].size(), 20u);
   EXPECT_EQ(c.channels.size(), bus::topic_info::kAll.size());
-  const auto& ch = *std::find_if(c.channels.begin(), c.channels.end(), [](const auto& p) { return p.second.topic == "vehicle/state"; });
+  const auto& ch = *std::find_if(c.channels.begin(), c.channels.end(),
+                                 [](const auto& p) { return p.second.topic == "vehicle/state"; });
   const IdlSchema schema = IdlSchema::parse(c.schemas.at(ch.second.schema_id).data);
   for (int k = 0; k < 200; ++k) {
     const McapMessage& m = *by_topic["vehicle/state"][static_cast<std::size_t>(k)];
@@ -154,7 +155,8 @@ TEST_F(RecordingProcess, CorruptedFileIsAClearErrorFromInfoAndPlot) {
   ASSERT_NE(it, bytes.end());
   *it = 8;  // chunk CRC no longer matches
   const fs::path file = dir_ / "bad.mcap";
-  std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(file, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   for (const char* cmd : {"info", "plot"}) {
     ChildProcess p({RECORD_BIN, cmd, file.string()});
     EXPECT_EQ(p.wait_for_exit(10s), 1) << cmd;

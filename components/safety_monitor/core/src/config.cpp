@@ -21,7 +21,9 @@ void visit_common(config::Visitor& v, RuleCommon& c) {
   field(v, "trigger_time_s", c.trigger_time_s,
         {.unit = "s", .min = 0.0, .max = 60.0, .description = "the violation must persist this long to activate"});
   field(v, "clear_time_s", c.clear_time_s,
-        {.unit = "s", .min = 0.0, .max = 600.0,
+        {.unit = "s",
+         .min = 0.0,
+         .max = 600.0,
          .description = "below the clear threshold this long to release (the rule's dwell)"});
   field(v, "armed_only", c.armed_only, "evaluate only while actuators/status says ARMED or FAILSAFE");
 }
@@ -51,16 +53,21 @@ SafetyState severity_from_name(const std::string& name) {
 
 void visit_config(config::Visitor& v, WatchedComponent& c) {
   field(v, "name", c.name, "ComponentStatus.name of the component");
-  field(v, "timeout_s", c.timeout_s,
-        {.unit = "s", .min = 0.05, .max = 600.0, .description = "no component/status heartbeat for this long: missing"});
+  field(
+      v, "timeout_s", c.timeout_s,
+      {.unit = "s", .min = 0.05, .max = 600.0, .description = "no component/status heartbeat for this long: missing"});
 }
 
 void visit_config(config::Visitor& v, SafetyConfig& c) {
   field(v, "min_dwell_s", c.min_dwell_s,
-        {.unit = "s", .min = 0.0, .max = 600.0,
+        {.unit = "s",
+         .min = 0.0,
+         .max = 600.0,
          .description = "a state is kept at least this long before a less severe one (escalation is immediate)"});
   field(v, "startup_grace_s", c.startup_grace_s,
-        {.unit = "s", .min = 0.0, .max = 600.0,
+        {.unit = "s",
+         .min = 0.0,
+         .max = 600.0,
          .description = "topics and heartbeats never seen count as missing only after this time from start"});
   field(v, "latch_kill", c.latch_kill, "KILL is kept until the monitor restarts");
 
@@ -74,7 +81,8 @@ void visit_config(config::Visitor& v, SafetyConfig& c) {
   v.section("tilt", "tilt of Z_B from vertical, acos(cos(phi) cos(theta)) (vehicle/state, mocap/pose)",
             [&c](config::Visitor& s) {
               visit_common(s, c.tilt.common);
-              field(s, "limit_deg", c.tilt.limit_deg, {.unit = "deg", .min = 1.0, .max = 180.0, .description = "limit"});
+              field(s, "limit_deg", c.tilt.limit_deg,
+                    {.unit = "deg", .min = 1.0, .max = 180.0, .description = "limit"});
               field(s, "clear_deg", c.tilt.clear_deg,
                     {.unit = "deg", .min = 0.0, .max = 180.0, .description = "cleared below this (< limit_deg)"});
             });
@@ -84,7 +92,8 @@ void visit_config(config::Visitor& v, SafetyConfig& c) {
     field(s, "clear_m", c.position_error.clear_m,
           {.unit = "m", .min = 0.0, .max = 100.0, .description = "cleared below this (< limit_m)"});
   });
-  v.section("swing_angle", "payload swing angle sqrt(alpha_x^2 + alpha_y^2) (payload/swing, vehicle/state): human safety",
+  v.section("swing_angle",
+            "payload swing angle sqrt(alpha_x^2 + alpha_y^2) (payload/swing, vehicle/state): human safety",
             [&c](config::Visitor& s) {
               visit_common(s, c.swing_angle.common);
               field(s, "limit_deg", c.swing_angle.limit_deg,
@@ -104,7 +113,8 @@ void visit_config(config::Visitor& v, SafetyConfig& c) {
             [&c](config::Visitor& s) {
               auto& r = c.stale_data;
               visit_common(s, r.common);
-              const config::Meta m{.unit = "s", .min = 0.0, .max = 60.0, .description = "stale after this; 0 = not watched"};
+              const config::Meta m{
+                  .unit = "s", .min = 0.0, .max = 60.0, .description = "stale after this; 0 = not watched"};
               field(s, "mocap_pose_s", r.mocap_pose_s, m);
               field(s, "imu_s", r.imu_s, m);
               field(s, "swing_s", r.swing_s, m);
@@ -141,7 +151,8 @@ void visit_config(config::Visitor& v, SafetyConfig& c) {
 void check(const SafetyConfig& c, const std::string& origin) {
   for (int i = 0; i < 3; ++i) {
     if (!(c.geofence.min_W[static_cast<std::size_t>(i)] < c.geofence.max_W[static_cast<std::size_t>(i)])) {
-      fail(origin, fmt::format("geofence.min_W[{}]", i), fmt::format("{}", c.geofence.min_W[static_cast<std::size_t>(i)]),
+      fail(origin, fmt::format("geofence.min_W[{}]", i),
+           fmt::format("{}", c.geofence.min_W[static_cast<std::size_t>(i)]),
            fmt::format("less than geofence.max_W[{}] ({})", i, c.geofence.max_W[static_cast<std::size_t>(i)]));
     }
   }

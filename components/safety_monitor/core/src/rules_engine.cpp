@@ -22,7 +22,8 @@ bool all_finite(const C& c) {
 }
 
 /// Distance of p outside the box (negative inside: minus the distance to the nearest face).
-double outside_distance(const std::array<double, 3>& p, const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
+double outside_distance(const std::array<double, 3>& p, const std::array<double, 3>& lo,
+                        const std::array<double, 3>& hi) {
   double d = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < 3; ++i) d = std::max({d, lo[i] - p[i], p[i] - hi[i]});
   return d;
@@ -74,8 +75,8 @@ RulesEngine::RulesEngine(const SafetyConfig& cfg) : cfg_(cfg) {
     throw std::invalid_argument(e.what());
   }
   const std::array<const RuleCommon*, kRuleCount> commons{
-      &cfg_.geofence.common,   &cfg_.tilt.common,     &cfg_.position_error.common, &cfg_.swing_angle.common,
-      &cfg_.swing_rate.common, &cfg_.stale_data.common, &cfg_.liveness.common,   &cfg_.estimator.common,
+      &cfg_.geofence.common,   &cfg_.tilt.common,       &cfg_.position_error.common, &cfg_.swing_angle.common,
+      &cfg_.swing_rate.common, &cfg_.stale_data.common, &cfg_.liveness.common,       &cfg_.estimator.common,
       &cfg_.non_finite.common, &cfg_.saturation.common};
   for (std::size_t i = 0; i < kRuleCount; ++i) {
     rules_[i].common = commons[i];
@@ -230,7 +231,8 @@ RulesEngine::Eval RulesEngine::eval_position_error() const {
   const auto& r = cfg_.position_error;
   Eval e;
   if (!setpoint_ || (!vehicle_ && !pose_)) return e;
-  const std::array<double, 3> p = vehicle_ ? std::array<double, 3>{vehicle_->q[0], vehicle_->q[1], vehicle_->q[2]} : pose_->p_WB;
+  const std::array<double, 3> p =
+      vehicle_ ? std::array<double, 3>{vehicle_->q[0], vehicle_->q[1], vehicle_->q[2]} : pose_->p_WB;
   const double dx = p[0] - setpoint_->p_WB[0];
   const double dy = p[1] - setpoint_->p_WB[1];
   const double dz = p[2] - setpoint_->p_WB[2];
@@ -275,12 +277,12 @@ RulesEngine::Eval RulesEngine::eval_swing(bool rate) const {
 RulesEngine::Eval RulesEngine::eval_stale(std::int64_t t_ns) const {
   const auto& r = cfg_.stale_data;
   const std::array<std::pair<WatchedTopic, double>, 7> watched{{{WatchedTopic::kMocapPose, r.mocap_pose_s},
-                                                               {WatchedTopic::kImu, r.imu_s},
-                                                               {WatchedTopic::kSwing, r.swing_s},
-                                                               {WatchedTopic::kVehicleState, r.vehicle_state_s},
-                                                               {WatchedTopic::kControlWrench, r.control_wrench_s},
-                                                               {WatchedTopic::kMotors, r.motors_s},
-                                                               {WatchedTopic::kAllocation, r.allocation_s}}};
+                                                                {WatchedTopic::kImu, r.imu_s},
+                                                                {WatchedTopic::kSwing, r.swing_s},
+                                                                {WatchedTopic::kVehicleState, r.vehicle_state_s},
+                                                                {WatchedTopic::kControlWrench, r.control_wrench_s},
+                                                                {WatchedTopic::kMotors, r.motors_s},
+                                                                {WatchedTopic::kAllocation, r.allocation_s}}};
   Eval e;
   double worst_ratio = 0.0;
   int stale = 0;
@@ -351,12 +353,12 @@ RulesEngine::Eval RulesEngine::eval_liveness(std::int64_t t_ns) const {
   if (r.use_dds_liveliness) {
     const auto& s = cfg_.stale_data;
     const std::array<std::pair<WatchedTopic, double>, 7> streams{{{WatchedTopic::kMocapPose, s.mocap_pose_s},
-                                                                 {WatchedTopic::kImu, s.imu_s},
-                                                                 {WatchedTopic::kSwing, s.swing_s},
-                                                                 {WatchedTopic::kVehicleState, s.vehicle_state_s},
-                                                                 {WatchedTopic::kControlWrench, s.control_wrench_s},
-                                                                 {WatchedTopic::kMotors, s.motors_s},
-                                                                 {WatchedTopic::kAllocation, s.allocation_s}}};
+                                                                  {WatchedTopic::kImu, s.imu_s},
+                                                                  {WatchedTopic::kSwing, s.swing_s},
+                                                                  {WatchedTopic::kVehicleState, s.vehicle_state_s},
+                                                                  {WatchedTopic::kControlWrench, s.control_wrench_s},
+                                                                  {WatchedTopic::kMotors, s.motors_s},
+                                                                  {WatchedTopic::kAllocation, s.allocation_s}}};
     for (const auto& [topic, timeout] : streams) {
       const auto& tr = topics_[static_cast<std::size_t>(topic)];
       if (timeout <= 0.0 || !tr.ever_alive || tr.alive_writers > 0) continue;
@@ -512,7 +514,8 @@ Decision RulesEngine::update(std::int64_t t_ns) {
     if (!others.empty()) d.reason += "; " + others;
     held_reason_ = d.reason;
   } else {
-    d.reason = fmt::format("{} {} ({})", state_name(state_), latched ? "latched" : "held for min_dwell_s", held_reason_);
+    d.reason =
+        fmt::format("{} {} ({})", state_name(state_), latched ? "latched" : "held for min_dwell_s", held_reason_);
     if (!others.empty()) d.reason += "; now: " + others;
   }
   return d;

@@ -273,7 +273,8 @@ TEST(RulesEngine, OldTimestampSampleIsStale) {
   cfg.stale_data.vehicle_state_s = 0.1;
   Harness h(cfg);
   // New samples keep arriving, but each was sampled 0.3 s ago (a lagging pipeline).
-  const auto d = h.run(300, [&h](std::int64_t now) { h.engine.on_state(now, hover(static_cast<std::uint64_t>(now - 300 * kMs))); });
+  const auto d = h.run(
+      300, [&h](std::int64_t now) { h.engine.on_state(now, hover(static_cast<std::uint64_t>(now - 300 * kMs))); });
   EXPECT_EQ(d.state, SafetyState::kFailsafe);
   EXPECT_NE(d.reason.find("sample too old"), std::string::npos) << d.reason;
 }
@@ -312,7 +313,8 @@ TEST(RulesEngine, GenericTopicsRefreshStaleness) {
   cfg.stale_data.control_wrench_s = 0.1;
   Harness h(cfg);
   const auto d = h.run(2000, [&h](std::int64_t now) {
-    h.engine.on_generic(now, WatchedTopic::kControlWrench, {.timestamp_sample = static_cast<std::uint64_t>(now), .values = {9.0, 0, 0, 0}});
+    h.engine.on_generic(now, WatchedTopic::kControlWrench,
+                        {.timestamp_sample = static_cast<std::uint64_t>(now), .values = {9.0, 0, 0, 0}});
   });
   EXPECT_EQ(d.state, SafetyState::kNominal);
 }
@@ -429,7 +431,8 @@ TEST(RulesEngine, NonFiniteSampleIsCountedIgnoredAndActivatesTheRule) {
   EXPECT_NE(d.reason.find("NaN/inf on vehicle/state"), std::string::npos) << d.reason;
   EXPECT_FALSE(h.engine.rule(SafetyRule::kGeofence).active);
   // Each topic's watched fields: inf on control/wrench, NaN on swing, setpoint, allocation, heartbeat, pose.
-  h.engine.on_generic(h.t, WatchedTopic::kControlWrench, {.timestamp_sample = 1, .values = {std::numeric_limits<double>::infinity()}});
+  h.engine.on_generic(h.t, WatchedTopic::kControlWrench,
+                      {.timestamp_sample = 1, .values = {std::numeric_limits<double>::infinity()}});
   h.engine.on_swing(h.t, {.timestamp_sample = 1, .alpha_x = kNaN});
   h.engine.on_setpoint(h.t, {.timestamp_sample = 1, .p_WB = {0, kNaN, 0}});
   h.engine.on_allocation(h.t, {.timestamp_sample = 1, .unallocated = {0, 0, 0, kNaN}, .saturated = true});
@@ -458,7 +461,9 @@ TEST(RulesEngine, PersistentSaturationWhileArmedIsAWarning) {
   Harness h(cfg);
   const auto alloc = [&h](bool saturated) {
     return [&h, saturated](std::int64_t now) {
-      h.engine.on_allocation(now, {.timestamp_sample = static_cast<std::uint64_t>(now), .unallocated = {0, 0, 0.1, 0}, .saturated = saturated});
+      h.engine.on_allocation(
+          now,
+          {.timestamp_sample = static_cast<std::uint64_t>(now), .unallocated = {0, 0, 0.1, 0}, .saturated = saturated});
     };
   };
   h.run(1000, alloc(true));
@@ -496,7 +501,8 @@ TEST(RulesEngine, MostSevereActiveRuleWins) {
     s.q[3] = 80 * kDeg;
   }));
   EXPECT_EQ(d.state, SafetyState::kKill);
-  const std::uint32_t all3 = rule_bit(SafetyRule::kGeofence) | rule_bit(SafetyRule::kTilt) | rule_bit(SafetyRule::kPositionError);
+  const std::uint32_t all3 =
+      rule_bit(SafetyRule::kGeofence) | rule_bit(SafetyRule::kTilt) | rule_bit(SafetyRule::kPositionError);
   EXPECT_EQ(d.violated, all3);
   EXPECT_EQ(d.cause, rule_bit(SafetyRule::kTilt));
   EXPECT_EQ(d.worst_rule, static_cast<std::uint8_t>(SafetyRule::kTilt));

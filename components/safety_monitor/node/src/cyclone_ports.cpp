@@ -19,11 +19,13 @@ class Reader {
   Reader(bus::CycloneParticipant& dp, const bus::CycloneTopic<T>& topic) {
     const std::string name(topic.info.name);
     topic_ = dds_create_topic(dp.handle(), topic.descriptor, name.c_str(), nullptr, nullptr);
-    if (topic_ < 0) throw std::runtime_error("Cyclone DDS: cannot create topic " + name + ": " + dds_strretcode(topic_));
+    if (topic_ < 0)
+      throw std::runtime_error("Cyclone DDS: cannot create topic " + name + ": " + dds_strretcode(topic_));
     dds_qos_t* q = bus::make_cyclone_qos(topic.info.qos);
     reader_ = dds_create_reader(dp.handle(), topic_, q, nullptr);
     dds_delete_qos(q);
-    if (reader_ < 0) throw std::runtime_error("Cyclone DDS: cannot create reader on " + name + ": " + dds_strretcode(reader_));
+    if (reader_ < 0)
+      throw std::runtime_error("Cyclone DDS: cannot create reader on " + name + ": " + dds_strretcode(reader_));
   }
   ~Reader() { dds_delete(reader_); }
   dds_entity_t topic() const { return topic_; }
@@ -43,7 +45,8 @@ class Reader {
   safety::ReaderStatus status() const {
     safety::ReaderStatus st;
     dds_requested_deadline_missed_status_t dl{};
-    if (dds_get_requested_deadline_missed_status(reader_, &dl) == DDS_RETCODE_OK) st.deadline_missed_total = dl.total_count;
+    if (dds_get_requested_deadline_missed_status(reader_, &dl) == DDS_RETCODE_OK)
+      st.deadline_missed_total = dl.total_count;
     dds_liveliness_changed_status_t lv{};
     if (dds_get_liveliness_changed_status(reader_, &lv) == DDS_RETCODE_OK) st.alive_writers = lv.alive_count;
     return st;
@@ -125,8 +128,9 @@ void CycloneMonitorPorts::read(MonitorInputs& in) {
     in.poses.push_back({s.timestamp_sample, to_array(s.p_WB), to_array(s.q_WB), s.mean_marker_error, s.tracking_valid});
   });
   m.imu.take([&in](const antiswing_msg_ImuSample& s) {
-    in.generic.push_back({WatchedTopic::kImu,
-                          {s.timestamp_sample, {s.gyro_B[0], s.gyro_B[1], s.gyro_B[2], s.accel_B[0], s.accel_B[1], s.accel_B[2]}}});
+    in.generic.push_back(
+        {WatchedTopic::kImu,
+         {s.timestamp_sample, {s.gyro_B[0], s.gyro_B[1], s.gyro_B[2], s.accel_B[0], s.accel_B[1], s.accel_B[2]}}});
   });
   m.swing.take([&in](const antiswing_msg_SwingState& s) {
     in.swings.push_back({s.timestamp_sample, s.alpha_x, s.alpha_y, s.alpha_x_rate, s.alpha_y_rate, s.valid});
@@ -138,16 +142,20 @@ void CycloneMonitorPorts::read(MonitorInputs& in) {
     in.setpoints.push_back({s.timestamp_sample, to_array(s.p_WB), s.psi});
   });
   m.wrench.take([&in](const antiswing_msg_ControlWrench& s) {
-    in.generic.push_back({WatchedTopic::kControlWrench, {s.timestamp_sample, {s.u1, s.tau_B[0], s.tau_B[1], s.tau_B[2]}}});
+    in.generic.push_back(
+        {WatchedTopic::kControlWrench, {s.timestamp_sample, {s.u1, s.tau_B[0], s.tau_B[1], s.tau_B[2]}}});
   });
   m.motors.take([&in](const antiswing_msg_MotorCommand& s) {
-    in.generic.push_back({WatchedTopic::kMotors, {s.timestamp_sample, {s.omega[0], s.omega[1], s.omega[2], s.omega[3]}}});
+    in.generic.push_back(
+        {WatchedTopic::kMotors, {s.timestamp_sample, {s.omega[0], s.omega[1], s.omega[2], s.omega[3]}}});
   });
   m.allocation.take([&in](const antiswing_msg_AllocationStatus& s) {
     in.allocations.push_back({s.timestamp_sample, to_array(s.unallocated), s.saturated});
   });
   m.component.take([&in](const antiswing_msg_ComponentStatus& s) {
-    in.heartbeats.push_back({s.timestamp_sample, std::string(bus::get_text(s.name)), s.health,
+    in.heartbeats.push_back({s.timestamp_sample,
+                             std::string(bus::get_text(s.name)),
+                             s.health,
                              {s.rate_hz, s.period_mean_s, s.period_max_s, s.period_jitter_s}});
   });
   m.mixer.take([&in](const antiswing_msg_MixerStatus& s) { in.mixers.push_back({s.timestamp_sample, s.state}); });

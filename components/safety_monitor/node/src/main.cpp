@@ -36,10 +36,11 @@ int main(int argc, char** argv) {
     loop.run([&](std::int64_t t_ns) { node.step(t_ns, loop.stats()); }, [] { return !rt::shutdown_requested(); });
     node.stop(clock.now_ns(), loop.stats());
     const auto& d = node.decision();
-    spdlog::info("stopped after {} ticks ({} overruns): state {}, {} transitions, {} non-finite samples, {} "
-                 "safety/status published",
-                 loop.stats().iterations, loop.stats().overruns, antiswing::safety::state_name(d.state), d.transitions,
-                 d.non_finite_samples, node.published());
+    spdlog::info(
+        "stopped after {} ticks ({} overruns): state {}, {} transitions, {} non-finite samples, {} "
+        "safety/status published",
+        loop.stats().iterations, loop.stats().overruns, antiswing::safety::state_name(d.state), d.transitions,
+        d.non_finite_samples, node.published());
     return rt::kExitOk;
   });
 }

@@ -23,9 +23,12 @@ const char* mixer_state_name(std::uint8_t s) {
 
 void visit_config(config::Visitor& v, SafetyMonitorConfig& c) {
   using config::field;
-  field(v, "rate_hz", c.rate_hz, {.unit = "Hz", .min = 10.0, .max = 2000.0, .description = "loop rate (rule evaluation)"});
+  field(v, "rate_hz", c.rate_hz,
+        {.unit = "Hz", .min = 10.0, .max = 2000.0, .description = "loop rate (rule evaluation)"});
   field(v, "publish_period_s", c.publish_period_s,
-        {.unit = "s", .min = 0.001, .max = 1.0,
+        {.unit = "s",
+         .min = 0.001,
+         .max = 1.0,
          .description = "safety/status published at least this often (and on every transition)"});
   field(v, "status_period_s", c.status_period_s,
         {.unit = "s", .min = 0.01, .max = 60.0, .description = "component/status heartbeat period"});

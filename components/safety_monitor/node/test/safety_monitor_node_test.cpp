@@ -141,7 +141,8 @@ TEST(SafetyMonitorNode, NonFiniteSamplesAreCountedInTheHeartbeatAndNeverUsed) {
     if (i == 20) s.q[3] = std::numeric_limits<double>::quiet_NaN();
     ports.next.states.push_back(s);
     ports.next.heartbeats.push_back(beat(t));
-    if (i == 40) ports.next.generic.push_back({WatchedTopic::kControlWrench, {static_cast<std::uint64_t>(t), {INFINITY}}});
+    if (i == 40)
+      ports.next.generic.push_back({WatchedTopic::kControlWrench, {static_cast<std::uint64_t>(t), {INFINITY}}});
     node.step(t);
     if (i == 20 || i == 40) {
       EXPECT_EQ(node.decision().state, SafetyState::kFailsafe);

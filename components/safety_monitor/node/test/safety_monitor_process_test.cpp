@@ -26,7 +26,8 @@ namespace msg = antiswing::msg;
 
 std::uint64_t now_ns() {
   return static_cast<std::uint64_t>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count());
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+          .count());
 }
 
 msg::VehicleState hover_state(std::uint64_t ts) {
@@ -149,16 +150,16 @@ TEST_F(SafetyMonitorProcess, CycloneMonitorDecidesOnFastDdsTopicsAndAFastDdsRead
     EXPECT_NEAR(m.worst_limit(), 30.0 * std::numbers::pi / 180.0, 1e-9);
     EXPECT_EQ(m.previous_state(), msg::SAFETY_NOMINAL);
     EXPECT_NE(std::string(antiswing::bus::get_text(m.reason())).find("swing_angle"), std::string::npos)
-        << antiswing::bus::get_text(m.reason())
-        << "\n" << monitor.stderr_text();
+        << antiswing::bus::get_text(m.reason()) << "\n"
+        << monitor.stderr_text();
   }
   swing_deg = 0.0;
   ASSERT_TRUE(pump(in_state(msg::SAFETY_NOMINAL), 10s)) << monitor.stderr_text();
 
   // A NaN in vehicle/state: counted, FAILSAFE by non_finite.
   nan_state = true;
-  ASSERT_TRUE(pump([](const msg::SafetyStatus& m) { return m.non_finite_samples() > 0 && m.state() == msg::SAFETY_FAILSAFE; },
-                   10s))
+  ASSERT_TRUE(pump(
+      [](const msg::SafetyStatus& m) { return m.non_finite_samples() > 0 && m.state() == msg::SAFETY_FAILSAFE; }, 10s))
       << monitor.stderr_text();
   EXPECT_NE(safety_sub.latest().violated_rules() & (1u << msg::SAFETY_RULE_NON_FINITE), 0u);
   nan_state = false;
@@ -168,15 +169,16 @@ TEST_F(SafetyMonitorProcess, CycloneMonitorDecidesOnFastDdsTopicsAndAFastDdsRead
   publish_state = false;
   ASSERT_TRUE(pump(in_state(msg::SAFETY_FAILSAFE), 3s)) << monitor.stderr_text();
   EXPECT_NE(safety_sub.latest().cause_rules() & (1u << msg::SAFETY_RULE_STALE_DATA), 0u);
-  EXPECT_NE(std::string(antiswing::bus::get_text(safety_sub.latest().reason())).find("vehicle/state DDS deadline missed"),
-            std::string::npos)
+  EXPECT_NE(
+      std::string(antiswing::bus::get_text(safety_sub.latest().reason())).find("vehicle/state DDS deadline missed"),
+      std::string::npos)
       << "vehicle_state_s is 5 s: within 3 s only the DDS deadline status can tell; " << monitor.stderr_text();
   EXPECT_NE(monitor.stderr_text().find("NOMINAL -> FAILSAFE"), std::string::npos) << "transitions are logged";
 
   // The only vehicle/state writer is deleted: DDS liveliness (alive writers 0) -> liveness.
   state_pub.reset();
-  ASSERT_TRUE(pump([](const msg::SafetyStatus& m) { return (m.violated_rules() & (1u << msg::SAFETY_RULE_LIVENESS)) != 0; },
-                   10s))
+  ASSERT_TRUE(pump(
+      [](const msg::SafetyStatus& m) { return (m.violated_rules() & (1u << msg::SAFETY_RULE_LIVENESS)) != 0; }, 10s))
       << monitor.stderr_text();
 
   // SIGTERM: exit 0, last heartbeat HEALTH_STOPPING.

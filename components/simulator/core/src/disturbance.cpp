@@ -14,14 +14,19 @@ void visit_config(config::Visitor& v, TimelineEvent& e) {
   using config::field;
   config::choice(v, "kind", e.kind, kEventKindNames,
                  "push/body_push: force for a duration; wind: steady + turbulence from t on; gust: (1-cos) gust; "
-           "clasp/unclasp: attach/release the payload");
+                 "clasp/unclasp: attach/release the payload");
   field(v, "t", e.t, {.unit = "s", .min = 0.0, .max = 1e5, .description = "start time"});
-  field(v, "duration", e.duration,
-        {.unit = "s", .min = 0.0, .max = 1e5, .description = "length of a push or gust"});
+  field(v, "duration", e.duration, {.unit = "s", .min = 0.0, .max = 1e5, .description = "length of a push or gust"});
   field(v, "force", e.force,
-        {.unit = "N", .min = -200.0, .max = 200.0, .description = "push force, world frame (push on the payload, body_push on the vehicle)"});
+        {.unit = "N",
+         .min = -200.0,
+         .max = 200.0,
+         .description = "push force, world frame (push on the payload, body_push on the vehicle)"});
   field(v, "wind", e.wind,
-        {.unit = "m/s", .min = -50.0, .max = 50.0, .description = "air velocity, world frame (wind: steady; gust: peak)"});
+        {.unit = "m/s",
+         .min = -50.0,
+         .max = 50.0,
+         .description = "air velocity, world frame (wind: steady; gust: peak)"});
   field(v, "turbulence_std", e.turbulence_std,
         {.unit = "m/s", .min = 0.0, .max = 20.0, .description = "turbulence standard deviation per axis (wind)"});
   field(v, "turbulence_time", e.turbulence_time,
@@ -46,8 +51,7 @@ Vector3d WindModel::step(double dt) {
   return current();
 }
 
-DisturbanceTimeline::DisturbanceTimeline(std::vector<TimelineEvent> events, std::uint64_t seed)
-    : wind_(seed) {
+DisturbanceTimeline::DisturbanceTimeline(std::vector<TimelineEvent> events, std::uint64_t seed) : wind_(seed) {
   std::stable_sort(events.begin(), events.end(),
                    [](const TimelineEvent& a, const TimelineEvent& b) { return a.t < b.t; });
   events_ = std::move(events);

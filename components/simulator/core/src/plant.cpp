@@ -40,7 +40,7 @@ Vector3d drag(const Vector3d& v_rel, double k_lin, double k_quad) {
 Matrix3d dW_dphi(double phi, double theta) {
   const double cf = std::cos(phi), sf = std::sin(phi), ct = std::cos(theta);
   Matrix3d D;
-  D << 0.0, 0.0, 0.0,  //
+  D << 0.0, 0.0, 0.0,     //
       0.0, -sf, cf * ct,  //
       0.0, -cf, -sf * ct;
   return D;
@@ -48,7 +48,7 @@ Matrix3d dW_dphi(double phi, double theta) {
 Matrix3d dW_dtheta(double phi, double theta) {
   const double cf = std::cos(phi), sf = std::sin(phi), ct = std::cos(theta), st = std::sin(theta);
   Matrix3d D;
-  D << 0.0, 0.0, -ct,  //
+  D << 0.0, 0.0, -ct,      //
       0.0, 0.0, -sf * st,  //
       0.0, 0.0, -cf * st;
   return D;
@@ -90,10 +90,10 @@ std::array<Matrix8d, 8> mass_matrix_partials(const Vector8d& q, double m, double
     const double cx = std::cos(ax), sx = std::sin(ax), cy = std::cos(ay), sy = std::sin(ay);
     Matrix32d dJx, dJy;
     dJx << -sx * cy, -cx * sy,  //
-        0.0, 0.0,              //
+        0.0, 0.0,               //
         cx * cy, -sx * sy;
     dJy << -cx * sy, -sx * cy,  //
-        0.0, -sy,              //
+        0.0, -sy,               //
         -sx * sy, cx * cy;
     dJx *= L;
     dJy *= L;
@@ -168,7 +168,7 @@ Eigen::Matrix<double, 3, 2> payload_offset_jacobian(double ax, double ay, double
   const double cx = std::cos(ax), sx = std::sin(ax), cy = std::cos(ay), sy = std::sin(ay);
   Eigen::Matrix<double, 3, 2> J;
   J << cx * cy, -sx * sy,  //
-      0.0, cy,            //
+      0.0, cy,             //
       sx * cy, cx * sy;
   return L * J;
 }
@@ -188,8 +188,8 @@ void Plant::reset(const State8& s, const Vector4d& rotor_speeds) {
     state_.q.tail<2>().setZero();
     state_.qd.tail<2>().setZero();
   }
-  rotor_ = rotor_speeds.allFinite() ? Vector4d(rotor_speeds.cwiseMax(0.0).cwiseMin(params_.omega_max))
-                                    : Vector4d::Zero();
+  rotor_ =
+      rotor_speeds.allFinite() ? Vector4d(rotor_speeds.cwiseMax(0.0).cwiseMin(params_.omega_max)) : Vector4d::Zero();
   last_cmd_ = rotor_;
   qdd_ = forward_dynamics(state_, rotor_, Disturbance{});
   tension_ = tension(state_, qdd_, Disturbance{});
@@ -324,8 +324,7 @@ StepReport Plant::step(double dt, const Vector4d& omega_cmd, const Disturbance& 
     k.rotor_dot = (cmd - w) / tau_m;
     return k;
   };
-  auto advance = [](const State8& s, const Vector4d& w, const Derivative& k, double h, State8& s_out,
-                    Vector4d& w_out) {
+  auto advance = [](const State8& s, const Vector4d& w, const Derivative& k, double h, State8& s_out, Vector4d& w_out) {
     s_out.q = s.q + h * k.qd;
     s_out.qd = s.qd + h * k.qdd;
     w_out = w + h * k.rotor_dot;

@@ -10,14 +10,10 @@ namespace antiswing::sim {
 namespace {
 
 /// First simulation time >= the k-th nominal sample time of a sensor at `rate`.
-bool due(double t, std::uint64_t next_index, double rate) {
-  return t + 1e-9 >= static_cast<double>(next_index) / rate;
-}
+bool due(double t, std::uint64_t next_index, double rate) { return t + 1e-9 >= static_cast<double>(next_index) / rate; }
 
 /// Skips sample indices that lie in the past (e.g. after a long step), keeps the next.
-std::uint64_t next_after(double t, double rate) {
-  return static_cast<std::uint64_t>(std::floor(t * rate + 1e-9)) + 1;
-}
+std::uint64_t next_after(double t, double rate) { return static_cast<std::uint64_t>(std::floor(t * rate + 1e-9)) + 1; }
 
 }  // namespace
 

@@ -51,7 +51,8 @@ void Simulation::reset() {
 
 void Simulation::step(const Vector4d& omega_cmd) {
   const double t_scenario = scenario_time();
-  for (const auto& e : timeline_.take_switch_events(t_scenario)) plant_.set_payload_attached(e.kind == EventKind::kClasp);
+  for (const auto& e : timeline_.take_switch_events(t_scenario))
+    plant_.set_payload_attached(e.kind == EventKind::kClasp);
   disturbance_ = timeline_.sample(t_scenario, dt_);
   if (scenario_.command_latency > 0.0) {
     commands_.emplace_back(time_, omega_cmd);

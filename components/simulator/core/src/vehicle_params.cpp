@@ -4,8 +4,8 @@
 #include <stdexcept>
 #include <string>
 
-#include <Eigen/LU>
 #include <fmt/format.h>
+#include <Eigen/LU>
 
 #include "antiswing/math/rotation.hpp"
 
@@ -23,9 +23,7 @@ math::RotorGeometry VehicleParams::rotor_geometry() const {
   return g;
 }
 
-Matrix3d VehicleParams::inertia_matrix() const {
-  return Vector3d(inertia[0], inertia[1], inertia[2]).asDiagonal();
-}
+Matrix3d VehicleParams::inertia_matrix() const { return Vector3d(inertia[0], inertia[1], inertia[2]).asDiagonal(); }
 
 void VehicleParams::check() const {
   auto fail = [](const char* key, double value, const std::string& expected) {
@@ -74,15 +72,20 @@ void visit_config(config::Visitor& v, VehicleParams& p) {
   field(v, "rotor_angle_deg", p.rotor_angle_deg,
         {.unit = "deg", .min = -360.0, .max = 360.0, .description = "rotor azimuths from +X_B, counter-clockwise"});
   field(v, "rotor_spin", p.rotor_spin,
-        {.unit = "-", .description = "sign (+1/-1) of each rotor's reaction torque about +Z_B", .allowed = config::kSigns});
+        {.unit = "-",
+         .description = "sign (+1/-1) of each rotor's reaction torque about +Z_B",
+         .allowed = config::kSigns});
   field(v, "rotor_time_constant", p.rotor_time_constant,
         {.unit = "s", .min = 1e-4, .max = 1.0, .description = "first-order rotor speed time constant"});
   field(v, "omega_min", p.omega_min, {.unit = "rad/s", .min = 0.0, .max = 5000.0, .description = "idle rotor speed"});
-  field(v, "omega_max", p.omega_max, {.unit = "rad/s", .min = 1.0, .max = 5000.0, .description = "maximum rotor speed"});
-  field(v, "mass_payload", p.mass_payload, {.unit = "kg", .min = 0.001, .max = 10.0, .description = "m_L, payload mass"});
+  field(v, "omega_max", p.omega_max,
+        {.unit = "rad/s", .min = 1.0, .max = 5000.0, .description = "maximum rotor speed"});
+  field(v, "mass_payload", p.mass_payload,
+        {.unit = "kg", .min = 0.001, .max = 10.0, .description = "m_L, payload mass"});
   field(v, "cable_length", p.cable_length, {.unit = "m", .min = 0.05, .max = 10.0, .description = "L, cable length"});
-  field(v, "drag_lin_vehicle", p.drag_lin_vehicle,
-        {.unit = "N s/m", .min = 0.0, .max = 10.0, .description = "linear drag of the vehicle on air-relative velocity"});
+  field(
+      v, "drag_lin_vehicle", p.drag_lin_vehicle,
+      {.unit = "N s/m", .min = 0.0, .max = 10.0, .description = "linear drag of the vehicle on air-relative velocity"});
   field(v, "drag_quad_vehicle", p.drag_quad_vehicle,
         {.unit = "N s^2/m^2", .min = 0.0, .max = 10.0, .description = "quadratic drag 0.5 rho C_d A of the vehicle"});
   field(v, "drag_quad_payload", p.drag_quad_payload,

@@ -181,7 +181,8 @@ TEST(Plant, EnergyConservedForLargeSwingUnderConstantVerticalThrust) {
   }
   EXPECT_LT(plant.state().q.segment<3>(3).norm(), 1e-12);  // stayed level
   // Relative to the energy that sloshes between swing, vehicle and gravity.
-  const double swing_energy = kinetic0 + p.mass_payload * kGravity * p.cable_length * (1.0 - std::cos(0.5) * std::cos(0.4));
+  const double swing_energy =
+      kinetic0 + p.mass_payload * kGravity * p.cable_length * (1.0 - std::cos(0.5) * std::cos(0.4));
   EXPECT_LT(worst / swing_energy, 1e-6) << "worst " << worst;
   EXPECT_GT(max_alpha, 0.45);
 }
@@ -242,8 +243,7 @@ double swing_frequency(int axis) {
 
 TEST(Plant, SmallAngleSwingFrequencyMatchesFreeFloatingPendulum) {
   const VehicleParams p;
-  const double expected =
-      std::sqrt(kGravity * (p.mass_vehicle + p.mass_payload) / (p.mass_vehicle * p.cable_length));
+  const double expected = std::sqrt(kGravity * (p.mass_vehicle + p.mass_payload) / (p.mass_vehicle * p.cable_length));
   const double wx = swing_frequency(idx::kAlphaX);
   const double wy = swing_frequency(idx::kAlphaY);
   EXPECT_NEAR(wx / expected, 1.0, 0.01) << wx << " vs " << expected;
@@ -349,8 +349,7 @@ TEST(Plant, ClaspConservesMomentumAndPayloadMovesWithVehicle) {
   other.set_payload_attached(false);
   other.reset(s);
   other.set_payload_attached(true);
-  EXPECT_LT((other.state().qd.head<3>() - s.qd.head<3>() * p.mass_vehicle / (p.mass_vehicle + p.mass_payload))
-                .norm(),
+  EXPECT_LT((other.state().qd.head<3>() - s.qd.head<3>() * p.mass_vehicle / (p.mass_vehicle + p.mass_payload)).norm(),
             1e-15);
   const Vector4d w = hover_rotor_speeds(p, true);
   for (int k = 0; k < 2000; ++k) ASSERT_TRUE(plant.step(1e-3, w, Disturbance{}).clean());

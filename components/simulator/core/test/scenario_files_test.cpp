@@ -110,8 +110,10 @@ std::string load_error(const std::string& text) {
 }
 
 TEST(ScenarioFiles, EveryVehicleRuleIsAStandardConfigError) {
-  EXPECT_EQ(load_error<VehicleParams>("rotor_spin: [1, 0.5, -1, 1]\n"), "key 'rotor_spin[1]': value '0.5': expected one of {-1, 1}");
-  EXPECT_EQ(load_error<VehicleParams>("rotor_spin: [1, 0, -1, 1]\n"), "key 'rotor_spin[1]': value '0': expected one of {-1, 1}");
+  EXPECT_EQ(load_error<VehicleParams>("rotor_spin: [1, 0.5, -1, 1]\n"),
+            "key 'rotor_spin[1]': value '0.5': expected one of {-1, 1}");
+  EXPECT_EQ(load_error<VehicleParams>("rotor_spin: [1, 0, -1, 1]\n"),
+            "key 'rotor_spin[1]': value '0': expected one of {-1, 1}");
   EXPECT_EQ(load_error<VehicleParams>("omega_min: 900\nomega_max: 800\n"),
             "key 'omega_min': value '900': expected >= 0 and < omega_max (800)");
   EXPECT_EQ(load_error<VehicleParams>("rotor_angle_deg: [45, 45, 45, 45]\n").rfind("key 'rotor_angle_deg'", 0), 0u);

@@ -152,7 +152,8 @@ TEST(SwingSensorModel, NoiseRateAndBodyFrame) {
   }
   EXPECT_EQ(bx.size(), 10000u);  // 200 Hz for 50 s
   EXPECT_NEAR(stats(bx).mean, 10.0 * math::kDegToRad, 0.03 * math::kDegToRad);
-  const double expected_std = std::sqrt(1.0 + m.quantum() * m.quantum() / 12.0 * std::pow(math::kRadToDeg, 2)) * math::kDegToRad;
+  const double expected_std =
+      std::sqrt(1.0 + m.quantum() * m.quantum() / 12.0 * std::pow(math::kRadToDeg, 2)) * math::kDegToRad;
   EXPECT_NEAR(stats(bx).std, expected_std, 0.05 * expected_std);
   // Level vehicle: the pot reads alpha; pitched vehicle with a vertical cable: it reads theta.
   Vector8d q = Vector8d::Zero();
@@ -211,8 +212,8 @@ TEST(MocapModel, DropoutBurstsLoseConsecutiveFrames) {
       run = 0;
     }
   }
-  EXPECT_GT(longest, 10);   // bursts, not isolated frames
-  EXPECT_LE(longest, 60);   // at most two bursts back to back
+  EXPECT_GT(longest, 10);  // bursts, not isolated frames
+  EXPECT_LE(longest, 60);  // at most two bursts back to back
   // Expected fraction lost: p L / (1 + p L) with mean length L = 15.5: 0.237.
   EXPECT_NEAR(static_cast<double>(lost) / frames, 0.237, 0.04);
   // Bursts off: the same stream as before (the existing dropout model unchanged).

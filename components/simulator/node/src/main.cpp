@@ -67,10 +67,12 @@ int main(int argc, char** argv) {
     rt::WallClock clock;
     rt::FixedRateLoop loop(clock, cfg.rate_hz);
     const std::int64_t t_start = clock.now_ns();
-    spdlog::info("scenario '{}' at {} Hz (loop {} Hz), NatNet {} server on {}:{} ({} to port {}, '{}' id {}, {}-up), "
-                 "domain {}", scenario.name, scenario.sim_rate_hz, cfg.rate_hz, cfg.natnet.version, cfg.natnet.host,
-                 cfg.natnet.command_port, cfg.natnet.transport, cfg.natnet.port, cfg.natnet.rigid_body_name,
-                 cfg.natnet.rigid_body_id, cfg.natnet.up_axis, args.domain);
+    spdlog::info(
+        "scenario '{}' at {} Hz (loop {} Hz), NatNet {} server on {}:{} ({} to port {}, '{}' id {}, {}-up), "
+        "domain {}",
+        scenario.name, scenario.sim_rate_hz, cfg.rate_hz, cfg.natnet.version, cfg.natnet.host, cfg.natnet.command_port,
+        cfg.natnet.transport, cfg.natnet.port, cfg.natnet.rigid_body_name, cfg.natnet.rigid_body_id, cfg.natnet.up_axis,
+        args.domain);
     std::printf("ready\n");
     std::fflush(stdout);
     loop.run([&](std::int64_t t_ns) { node.step(t_ns, loop.stats()); },
@@ -80,10 +82,11 @@ int main(int argc, char** argv) {
              });
     node.stop(clock.now_ns(), loop.stats());
     const auto& c = node.counters();
-    spdlog::info("stopped at t = {:.3f} s: {} ticks, {} overruns, {} motor commands ({} rejected), {} sim commands, "
-                 "{} NatNet frames, {} lag steps",
-                 node.simulation().time(), loop.stats().iterations, loop.stats().overruns, c.motor_commands,
-                 c.motor_rejected, c.sim_commands, c.natnet_frames, c.lag_steps);
+    spdlog::info(
+        "stopped at t = {:.3f} s: {} ticks, {} overruns, {} motor commands ({} rejected), {} sim commands, "
+        "{} NatNet frames, {} lag steps",
+        node.simulation().time(), loop.stats().iterations, loop.stats().overruns, c.motor_commands, c.motor_rejected,
+        c.sim_commands, c.natnet_frames, c.lag_steps);
     return rt::kExitOk;
   });
 }

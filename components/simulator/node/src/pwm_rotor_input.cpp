@@ -5,7 +5,8 @@
 namespace antiswing::sim {
 
 void visit_config(config::Visitor& v, PwmInConfig& c) {
-  config::field(v, "enabled", c.enabled, "read rotor commands from the PWM directory below instead of actuators/motors");
+  config::field(v, "enabled", c.enabled,
+                "read rotor commands from the PWM directory below instead of actuators/motors");
   config::field(v, "pwm", c.pwm, "the sysfs-shaped PWM directory the mixer writes");
 }
 

@@ -19,8 +19,8 @@ namespace antiswing::sim {
 
 /// `rotor_pwm` section of config/simulator.yaml.
 struct PwmInConfig {
-  bool enabled = false;      ///< read rotor commands from `pwm` instead of actuators/motors
-  pwm::SysfsPwmConfig pwm;   ///< the directory the mixer writes (same keys as the mixer's `pwm`)
+  bool enabled = false;     ///< read rotor commands from `pwm` instead of actuators/motors
+  pwm::SysfsPwmConfig pwm;  ///< the directory the mixer writes (same keys as the mixer's `pwm`)
 };
 void visit_config(config::Visitor& v, PwmInConfig& c);
 

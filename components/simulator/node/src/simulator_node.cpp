@@ -13,15 +13,19 @@ void visit_config(config::Visitor& v, NatNetOutConfig& c) {
   using config::field;
   field(v, "enabled", c.enabled, "send mocap frames as NatNet frame-of-data UDP datagrams");
   field(v, "host", c.host, "destination address; must be loopback (127.0.0.0/8)");
-  field(v, "port", c.port, {.unit = "", .min = 1, .max = 65535, .description = "destination UDP port (NatNet data port)"});
+  field(v, "port", c.port,
+        {.unit = "", .min = 1, .max = 65535, .description = "destination UDP port (NatNet data port)"});
   v.choice("up_axis", c.up_axis, {"y", "z"}, "Motive's up axis to emulate (Motive default: y)");
   field(v, "rigid_body_id", c.rigid_body_id,
         {.unit = "", .min = 0, .max = 2147483647, .description = "rigid-body id of the vehicle"});
-  field(v, "command_port", c.command_port,
-        {.unit = "", .min = 1, .max = 65535, .description = "command port the server answers on (NatNet default 1510)"});
-  v.choice("version", c.version, {"3.0", "3.1", "4.0", "4.1"}, "NatNet bitstream version of frames and model definitions");
-  v.choice("transport", c.transport, {"unicast", "multicast"},
-           "unicast: frames to every client that sent NAT_CONNECT (its address, port); multicast: to multicast_group:port");
+  field(
+      v, "command_port", c.command_port,
+      {.unit = "", .min = 1, .max = 65535, .description = "command port the server answers on (NatNet default 1510)"});
+  v.choice("version", c.version, {"3.0", "3.1", "4.0", "4.1"},
+           "NatNet bitstream version of frames and model definitions");
+  v.choice(
+      "transport", c.transport, {"unicast", "multicast"},
+      "unicast: frames to every client that sent NAT_CONNECT (its address, port); multicast: to multicast_group:port");
   field(v, "multicast_group", c.multicast_group, "multicast group of the data channel (Motive default 239.255.42.99)");
   field(v, "rigid_body_name", c.rigid_body_name, "the vehicle's rigid-body name in the model definitions");
 }
@@ -55,8 +59,8 @@ void check_loopback(const SimulatorConfig& c, const std::string& origin) {
     throw config::ConfigError(origin + ": key 'natnet.host': value '" + h +
                               "': expected a loopback IPv4 address 127.x.x.x");
   const std::string& g = c.natnet.multicast_group;
-  const bool group_ok = std::sscanf(g.c_str(), "%d.%d.%d.%d%c", &a, &b, &d, &e, &extra) == 4 && a >= 224 &&
-                        a <= 239 && octet(b) && octet(d) && octet(e);
+  const bool group_ok = std::sscanf(g.c_str(), "%d.%d.%d.%d%c", &a, &b, &d, &e, &extra) == 4 && a >= 224 && a <= 239 &&
+                        octet(b) && octet(d) && octet(e);
   if (!group_ok)
     throw config::ConfigError(origin + ": key 'natnet.multicast_group': value '" + g +
                               "': expected an IPv4 multicast address 224.0.0.0-239.255.255.255");
@@ -131,8 +135,7 @@ void SimulatorNode::handle_command(const msg::SimCommand& c) {
       armed_ = false;
       started_ = false;  // re-anchor t0 at the next step
       return;
-    default:
-      ++counters_.sim_commands_rejected;
+    default: ++counters_.sim_commands_rejected;
   }
 }
 
@@ -226,7 +229,8 @@ void SimulatorNode::publish_samples(std::int64_t now_ns) {
     out.adc_x(m->counts[0]);
     out.adc_y(m->counts[1]);
     swing_pub_.publish(out);
-    if (swing_sink_ != nullptr) swing_sink_->write(static_cast<std::int64_t>(stamp(m->t_sample)), m->counts[0], m->counts[1]);
+    if (swing_sink_ != nullptr)
+      swing_sink_->write(static_cast<std::int64_t>(stamp(m->t_sample)), m->counts[0], m->counts[1]);
   }
   if (const auto& m = sim_.mocap()) {
     const double mean_error = sim_.scenario().sensors.mocap.position_noise_std;

@@ -22,8 +22,8 @@
 #include "antiswing/runtime/heartbeat.hpp"
 #include "antiswing/runtime/loop.hpp"
 #include "antiswing/simulator/simulation.hpp"
-#include "swing_fifo.hpp"
 #include "pwm_rotor_input.hpp"
+#include "swing_fifo.hpp"
 
 namespace antiswing::sim {
 
@@ -33,27 +33,27 @@ struct NatNetOutConfig {
   std::int64_t port = 1511;        ///< NatNet's default data port (clients receive frames on it)
   std::string up_axis = "y";       ///< "y" (Motive default) or "z"
   std::int64_t rigid_body_id = 1;
-  std::int64_t command_port = 1510;        ///< the server's command port
-  std::string version = "3.1";             ///< bitstream version: 3.0, 3.1, 4.0, 4.1
-  std::string transport = "unicast";       ///< "unicast" (to connected clients) or "multicast"
+  std::int64_t command_port = 1510;   ///< the server's command port
+  std::string version = "3.1";        ///< bitstream version: 3.0, 3.1, 4.0, 4.1
+  std::string transport = "unicast";  ///< "unicast" (to connected clients) or "multicast"
   std::string multicast_group = "239.255.42.99";
-  std::string rigid_body_name = "quad";    ///< name in the model definitions
+  std::string rigid_body_name = "quad";  ///< name in the model definitions
 };
 void visit_config(config::Visitor& v, NatNetOutConfig& c);
 
 /// config/simulator.yaml
 struct SimulatorConfig {
   std::string scenario = "config/scenarios/hover_push_wind.yaml";  ///< scenario file
-  std::string base_dir = ".";     ///< relative paths (scenario, its vehicle file) start here
-  double rate_hz = 250.0;         ///< node loop rate, Hz (the plant steps at the scenario rate)
-  std::int64_t seed = 0;          ///< 0: the scenario's seed
+  std::string base_dir = ".";            ///< relative paths (scenario, its vehicle file) start here
+  double rate_hz = 250.0;                ///< node loop rate, Hz (the plant steps at the scenario rate)
+  std::int64_t seed = 0;                 ///< 0: the scenario's seed
   std::int64_t max_steps_per_tick = 40;  ///< RK4 steps per tick at most (catch-up limit)
-  double motor_timeout_s = 0.1;   ///< motor commands older than this count as stale, s
-  bool publish_mocap_pose = false;  ///< also publish mocap/pose on DDS
+  double motor_timeout_s = 0.1;          ///< motor commands older than this count as stale, s
+  bool publish_mocap_pose = false;       ///< also publish mocap/pose on DDS
   NatNetOutConfig natnet;
-  PwmInConfig rotor_pwm;          ///< optional PWM rotor input instead of actuators/motors
-  double status_period_s = 1.0;   ///< component/status period, s
-  SwingFifoConfig swing_fifo;     ///< pot readings as input_event frames into a FIFO (swing_fifo.hpp)
+  PwmInConfig rotor_pwm;         ///< optional PWM rotor input instead of actuators/motors
+  double status_period_s = 1.0;  ///< component/status period, s
+  SwingFifoConfig swing_fifo;    ///< pot readings as input_event frames into a FIFO (swing_fifo.hpp)
 };
 void visit_config(config::Visitor& v, SimulatorConfig& c);
 
@@ -74,12 +74,12 @@ class NatNetSink {
 /// Counters the node reports.
 struct SimulatorNodeCounters {
   std::uint64_t motor_commands = 0;
-  std::uint64_t motor_rejected = 0;     ///< non-finite omega
+  std::uint64_t motor_rejected = 0;  ///< non-finite omega
   std::uint64_t sim_commands = 0;
   std::uint64_t sim_commands_rejected = 0;  ///< unknown kind or non-finite fields
-  std::uint64_t lag_steps = 0;          ///< RK4 steps skipped by the catch-up limit
+  std::uint64_t lag_steps = 0;              ///< RK4 steps skipped by the catch-up limit
   std::uint64_t natnet_frames = 0;
-  std::uint64_t stale_ticks = 0;        ///< ticks running on a stale motor command
+  std::uint64_t stale_ticks = 0;  ///< ticks running on a stale motor command
 };
 
 class SimulatorNode {

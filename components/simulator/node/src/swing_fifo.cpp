@@ -15,8 +15,9 @@
 namespace antiswing::sim {
 
 void visit_config(config::Visitor& v, SwingFifoConfig& c) {
-  config::field(v, "path", c.path,
-                "FIFO the pot readings are also written to as input_event frames (evdev path in simulation); empty: off");
+  config::field(
+      v, "path", c.path,
+      "FIFO the pot readings are also written to as input_event frames (evdev path in simulation); empty: off");
 }
 
 SwingFifoWriter::SwingFifoWriter(std::string path) : path_(std::move(path)) {

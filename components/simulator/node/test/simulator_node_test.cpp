@@ -40,7 +40,9 @@ class SimulatorNodeTest : public ::testing::Test {
   /// Runs n ticks, optionally injecting the hover motor command before each.
   void run(int n, bool feed_motors = true) {
     for (int k = 0; k < n; ++k) {
-      if (feed_motors) bus_.inject(topics::kMotors, motors(hover_rotor_speeds(params_, node_->simulation().plant().payload_attached())));
+      if (feed_motors)
+        bus_.inject(topics::kMotors,
+                    motors(hover_rotor_speeds(params_, node_->simulation().plant().payload_attached())));
       node_->step(t_);
       t_ += kTick;
     }

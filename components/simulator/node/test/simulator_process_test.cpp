@@ -115,7 +115,8 @@ TEST_F(SimulatorProcess, RunsPacedConsumesCommandsPublishesTruthAndNatNet) {
   const auto end = std::chrono::steady_clock::now() + 20s;
   while (!released && std::chrono::steady_clock::now() < end) {
     motors.publish(hover());
-    if (truth.wait_for_sample(1s)) released = truth.latest().timestamp_sample() > first.timestamp_sample() + 200'000'000;
+    if (truth.wait_for_sample(1s))
+      released = truth.latest().timestamp_sample() > first.timestamp_sample() + 200'000'000;
   }
   ASSERT_TRUE(released) << sim.stderr_text();
   EXPECT_TRUE(truth.latest().payload_attached());

@@ -7,8 +7,11 @@ namespace antiswing::swing {
 
 void visit_config(config::Visitor& v, AxisCalibration& c) {
   using config::field;
-  field(v, "axis", c.axis, {.unit = "-", .min = 0, .max = 1,
-                            .description = "device axis of this angle: 0 = code_x / adc_x, 1 = code_y / adc_y"});
+  field(v, "axis", c.axis,
+        {.unit = "-",
+         .min = 0,
+         .max = 1,
+         .description = "device axis of this angle: 0 = code_x / adc_x, 1 = code_y / adc_y"});
   field(v, "centre_counts", c.centre_counts,
         {.unit = "counts", .min = -1e9, .max = 1e9, .description = "reading at zero angle (cable along -Z_B)"});
   field(v, "counts_per_rad", c.counts_per_rad,
@@ -61,7 +64,8 @@ std::array<double, 2> body_to_counts(const Vector2d& beta, const SwingCalibratio
   for (int i = 0; i < 2; ++i) {
     const AxisCalibration& a = *axes[i];
     const double sign = a.inverted ? -1.0 : 1.0;
-    counts[static_cast<std::size_t>(std::clamp<std::int64_t>(a.axis, 0, 1))] = a.centre_counts + sign * beta[i] * a.counts_per_rad;
+    counts[static_cast<std::size_t>(std::clamp<std::int64_t>(a.axis, 0, 1))] =
+        a.centre_counts + sign * beta[i] * a.counts_per_rad;
   }
   return counts;
 }

@@ -8,22 +8,30 @@ namespace antiswing::swing {
 void visit_config(config::Visitor& v, SwingFilterConfig& c) {
   using config::field;
   field(v, "accel_psd", c.accel_psd,
-        {.unit = "rad^2/s^3", .min = 1e-6, .max = 1e6,
+        {.unit = "rad^2/s^3",
+         .min = 1e-6,
+         .max = 1e6,
          .description = "q: power spectral density of the white angular acceleration (larger: faster, noisier)"});
   field(v, "measurement_std", c.measurement_std,
-        {.unit = "rad", .min = 1e-6, .max = 1.0,
+        {.unit = "rad",
+         .min = 1e-6,
+         .max = 1.0,
          .description = "sqrt(r): noise of one angle measurement incl. ADC quantisation and attitude noise"});
   field(v, "initial_rate_std", c.initial_rate_std,
         {.unit = "rad/s", .min = 1e-3, .max = 100.0, .description = "rate uncertainty at (re)initialisation"});
   field(v, "max_gap_s", c.max_gap_s,
-        {.unit = "s", .min = 1e-3, .max = 10.0, .description = "a longer gap between readings re-initialises the filter"});
+        {.unit = "s",
+         .min = 1e-3,
+         .max = 10.0,
+         .description = "a longer gap between readings re-initialises the filter"});
 }
 
 SwingFilter::SwingFilter(const SwingFilterConfig& c) : c_(c) {
   const bool ok = std::isfinite(c.accel_psd) && c.accel_psd > 0.0 && std::isfinite(c.measurement_std) &&
                   c.measurement_std > 0.0 && std::isfinite(c.initial_rate_std) && c.initial_rate_std > 0.0 &&
                   std::isfinite(c.max_gap_s) && c.max_gap_s > 0.0;
-  if (!ok) throw std::invalid_argument("SwingFilter: accel_psd, measurement_std, initial_rate_std, max_gap_s must be > 0");
+  if (!ok)
+    throw std::invalid_argument("SwingFilter: accel_psd, measurement_std, initial_rate_std, max_gap_s must be > 0");
 }
 
 void SwingFilter::init(std::int64_t t_ns, const Vector2d& z) {

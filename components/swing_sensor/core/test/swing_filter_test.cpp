@@ -66,10 +66,11 @@ TEST(SwingFilter, RateBeatsFiniteDifferencesAndAngleBeatsTheRawReading) {
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     const Rms e = run_swing(fc, seed);
     RecordProperty("rate_rms_filter_deg_s_seed" + std::to_string(seed), std::to_string(e.filt_rate / kDeg));
-    std::printf("seed %lu: angle RMS filter %.4f deg, raw %.4f deg; rate RMS filter %.3f deg/s, finite "
-                "difference %.3f deg/s\n",
-                static_cast<unsigned long>(seed), e.filt_angle / kDeg, e.raw_angle / kDeg, e.filt_rate / kDeg,
-                e.fd_rate / kDeg);
+    std::printf(
+        "seed %lu: angle RMS filter %.4f deg, raw %.4f deg; rate RMS filter %.3f deg/s, finite "
+        "difference %.3f deg/s\n",
+        static_cast<unsigned long>(seed), e.filt_angle / kDeg, e.raw_angle / kDeg, e.filt_rate / kDeg,
+        e.fd_rate / kDeg);
     EXPECT_LT(e.filt_rate, 0.15 * e.fd_rate) << "seed " << seed;
     EXPECT_LT(e.filt_rate, 4.0 * kDeg) << "seed " << seed;
     EXPECT_LT(e.filt_angle, e.raw_angle) << "seed " << seed;

@@ -39,10 +39,11 @@ int main(int argc, char** argv) {
     loop.run([&](std::int64_t t_ns) { node.step(t_ns, loop.stats()); }, [] { return !rt::shutdown_requested(); });
     node.stop(clock.now_ns(), loop.stats());
     const auto& s = node.stats();
-    spdlog::info("stopped after {} ticks: {} readings, {} accepted, {} published ({} invalid), {} rejected inputs, {} "
-                 "open failures, {} disconnects",
-                 loop.stats().iterations, s.readings, s.accepted, s.published, s.published_invalid,
-                 s.rejected_inputs(), s.open_failures, s.disconnects);
+    spdlog::info(
+        "stopped after {} ticks: {} readings, {} accepted, {} published ({} invalid), {} rejected inputs, {} "
+        "open failures, {} disconnects",
+        loop.stats().iterations, s.readings, s.accepted, s.published, s.published_invalid, s.rejected_inputs(),
+        s.open_failures, s.disconnects);
     return rt::kExitOk;
   });
 }

@@ -35,8 +35,10 @@ void visit_config(config::Visitor& v, SwingSensorNodeConfig& c) {
            "evdev: read device_path (evdev device or FIFO); swing_raw: payload/swing_raw from the simulator");
   field(v, "device_path", c.device_path, "evdev character device (/dev/input/eventN), FIFO or recording file");
   field(v, "rate_hz", c.rate_hz, {.unit = "Hz", .min = 10.0, .max = 2000.0, .description = "loop rate"});
-  field(v, "code_x", c.code_x, {.unit = "-", .min = 0, .max = 63, .description = "EV_ABS code of device axis 0 (ABS_X = 0)"});
-  field(v, "code_y", c.code_y, {.unit = "-", .min = 0, .max = 63, .description = "EV_ABS code of device axis 1 (ABS_Y = 1)"});
+  field(v, "code_x", c.code_x,
+        {.unit = "-", .min = 0, .max = 63, .description = "EV_ABS code of device axis 0 (ABS_X = 0)"});
+  field(v, "code_y", c.code_y,
+        {.unit = "-", .min = 0, .max = 63, .description = "EV_ABS code of device axis 1 (ABS_Y = 1)"});
   field(v, "use_device_range", c.use_device_range,
         "take the axis limits from the device (EVIOCGABS) when it has them; else range_*");
   field(v, "range_x_min", c.range_x_min,
@@ -50,7 +52,9 @@ void visit_config(config::Visitor& v, SwingSensorNodeConfig& c) {
   field(v, "use_event_time", c.use_event_time,
         "stamp readings with the input_event time (CLOCK_MONOTONIC) when plausible; else the receive time");
   field(v, "max_event_age_s", c.max_event_age_s,
-        {.unit = "s", .min = 0.001, .max = 10.0,
+        {.unit = "s",
+         .min = 0.001,
+         .max = 10.0,
          .description = "an event stamp older than this (or > 10 ms ahead) is implausible: receive time used"});
   field(v, "max_events_per_step", c.max_events_per_step,
         {.unit = "events", .min = 16, .max = 1000000, .description = "events read per step at most"});
@@ -59,13 +63,17 @@ void visit_config(config::Visitor& v, SwingSensorNodeConfig& c) {
   v.choice("attitude_source", c.attitude_source, attitude_sources(),
            "R_WB for the body-to-world step: mocap/pose, vehicle/state (pose_valid) or level (R = I, bench only)");
   field(v, "attitude_timeout_s", c.attitude_timeout_s,
-        {.unit = "s", .min = 0.001, .max = 10.0, .description = "an attitude older than this is not fresh (valid = false)"});
+        {.unit = "s",
+         .min = 0.001,
+         .max = 10.0,
+         .description = "an attitude older than this is not fresh (valid = false)"});
   field(v, "stale_timeout_s", c.stale_timeout_s,
         {.unit = "s", .min = 0.001, .max = 10.0, .description = "no accepted reading for this long: stale"});
   field(v, "reconnect_min_s", c.reconnect_min_s,
         {.unit = "s", .min = 0.001, .max = 60.0, .description = "first delay before reopening the device"});
-  field(v, "reconnect_max_s", c.reconnect_max_s,
-        {.unit = "s", .min = 0.001, .max = 600.0, .description = "largest reopen delay (the delay doubles per failure)"});
+  field(
+      v, "reconnect_max_s", c.reconnect_max_s,
+      {.unit = "s", .min = 0.001, .max = 600.0, .description = "largest reopen delay (the delay doubles per failure)"});
   field(v, "status_period_s", c.status_period_s,
         {.unit = "s", .min = 0.01, .max = 60.0, .description = "component/status heartbeat period"});
   field(v, "log_period_s", c.log_period_s,
@@ -118,7 +126,7 @@ bool SwingSensorNode::attitude_fresh() const {
 runtime::Health SwingSensorNode::health() const {
   const bool recent_reject = last_reject_ns_ && now_ns_ - *last_reject_ns_ < kRejectHoldNs;
   return (!connected() || stale_ || !attitude_fresh() || recent_reject) ? runtime::Health::kDegraded
-                                                                         : runtime::Health::kOk;
+                                                                        : runtime::Health::kOk;
 }
 
 void SwingSensorNode::warn(std::int64_t t_ns, int kind, const std::string& text) {
@@ -222,8 +230,9 @@ std::int64_t SwingSensorNode::reading_time(std::int64_t t_ns, std::int64_t event
   if (!cfg_.use_event_time || !stream_->monotonic_stamps()) return t_ns;
   if (event_ns > t_ns + kFutureSlackNs || event_ns < t_ns - to_ns(cfg_.max_event_age_s)) {
     ++stats_.clock_mismatch;
-    warn(t_ns, kClock, fmt::format("swing pot: event stamp {} ns is {:.3f} s from now: receive time used", event_ns,
-                                   static_cast<double>(t_ns - event_ns) * 1e-9));
+    warn(t_ns, kClock,
+         fmt::format("swing pot: event stamp {} ns is {:.3f} s from now: receive time used", event_ns,
+                     static_cast<double>(t_ns - event_ns) * 1e-9));
     return t_ns;
   }
   return event_ns;

@@ -46,9 +46,7 @@ SwingSensorNodeConfig level_cfg() {
 }
 
 /// Counts of a body angle with the default calibration (10 bit over +-45 deg).
-std::int32_t counts_of(double beta) {
-  return static_cast<std::int32_t>(std::lround(511.5 + beta * 651.27));
-}
+std::int32_t counts_of(double beta) { return static_cast<std::int32_t>(std::lround(511.5 + beta * 651.27)); }
 
 class SwingNodeTest : public ::testing::Test {
  protected:
@@ -129,7 +127,8 @@ TEST_F(SwingNodeTest, AttitudeFromMocapTurnsBodyAnglesIntoWorldAngles) {
 TEST_F(SwingNodeTest, NothingWithoutSynReportAndPartialReadsGiveTheSameFrames) {
   auto cfg = level_cfg();
   SwingSensorNode node(bus, cfg, &dev);
-  dev.push(std::vector<InputEvent>{{kT0 - kMs, kEvAbs, kAbsX, counts_of(0.1)}, {kT0 - kMs, kEvAbs, kAbsY, counts_of(0.1)}});
+  dev.push(
+      std::vector<InputEvent>{{kT0 - kMs, kEvAbs, kAbsX, counts_of(0.1)}, {kT0 - kMs, kEvAbs, kAbsY, counts_of(0.1)}});
   node.step(kT0);
   EXPECT_EQ(node.stats().readings, 0u) << "no SYN_REPORT, no frame";
   EXPECT_EQ(bus.publish_count(topics::kSwing.info.name), 0u);
@@ -169,8 +168,10 @@ TEST_F(SwingNodeTest, SynDroppedDiscardsTheFrameAndRereadsTheDevice) {
   const auto before = node.stats().accepted;
   // Overrun: a lost frame; the device now reports x = 0.25 (re-read by EVIOCGABS).
   dev.set_abs_info(kAbsX, {.value = counts_of(0.25), .minimum = 0, .maximum = 1023});
-  dev.push(std::vector<InputEvent>{{t - kMs, kEvAbs, kAbsX, counts_of(0.9)}, {t - kMs, kEvSyn, kSynDropped, 0},
-            {t - kMs, kEvAbs, kAbsX, counts_of(0.8)}, {t - kMs, kEvSyn, kSynReport, 0}});
+  dev.push(std::vector<InputEvent>{{t - kMs, kEvAbs, kAbsX, counts_of(0.9)},
+                                   {t - kMs, kEvSyn, kSynDropped, 0},
+                                   {t - kMs, kEvAbs, kAbsX, counts_of(0.8)},
+                                   {t - kMs, kEvSyn, kSynReport, 0}});
   node.step(t);
   EXPECT_EQ(node.stats().syn_dropped, 1u);
   EXPECT_GE(node.stats().rejected_inputs(), 1u);

@@ -31,8 +31,8 @@ std::int64_t now_ns() {
 
 std::vector<std::uint8_t> frame_bytes(std::int32_t x, std::int32_t y) {
   const std::int64_t t = now_ns();
-  const std::vector<ev::InputEvent> f{{t, ev::kEvAbs, ev::kAbsX, x}, {t, ev::kEvAbs, ev::kAbsY, y},
-                                      {t, ev::kEvSyn, ev::kSynReport, 0}};
+  const std::vector<ev::InputEvent> f{
+      {t, ev::kEvAbs, ev::kAbsX, x}, {t, ev::kEvAbs, ev::kAbsY, y}, {t, ev::kEvSyn, ev::kSynReport, 0}};
   return ev::encode_events(f);
 }
 

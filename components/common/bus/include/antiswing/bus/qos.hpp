@@ -17,10 +17,10 @@ enum class QosPreset : std::uint8_t {
 /// Every policy the bus sets, in vendor-neutral form.
 struct QosSpec {
   QosPreset preset = QosPreset::kCommand;
-  bool reliable = true;           ///< RELIABLE (true) or BEST_EFFORT
-  bool transient_local = false;   ///< TRANSIENT_LOCAL (true) or VOLATILE
-  std::int32_t depth = 1;         ///< KEEP_LAST history depth, samples
-  std::int64_t deadline_ns = 0;   ///< DEADLINE period offered and requested, ns; 0 = infinite
+  bool reliable = true;          ///< RELIABLE (true) or BEST_EFFORT
+  bool transient_local = false;  ///< TRANSIENT_LOCAL (true) or VOLATILE
+  std::int32_t depth = 1;        ///< KEEP_LAST history depth, samples
+  std::int64_t deadline_ns = 0;  ///< DEADLINE period offered and requested, ns; 0 = infinite
 };
 
 /// Sensor preset: best-effort keep-last-`depth`, deadline `deadline_ns` (same on both sides).

@@ -40,10 +40,9 @@ inline constexpr TopicInfo kMocapStatus{"mocap/status", "antiswing::msg::MocapSt
 
 /// Every topic of the graph (for tools, the safety monitor, docs and tests).
 inline constexpr std::array kAll{
-    kMocapPose,     kImu,          kSwingRaw,     kSwing,        kVehicleState,    kSetpoint,       kControlWrench,
-    kControlStatus, kMotors,       kSafetyStatus, kComponentStatus, kSimCommand,   kSimGroundTruth,
-    kAllocation,    kArming,       kMixerStatus,
-    kMocapStatus,
+    kMocapPose,      kImu,           kSwingRaw, kSwing,        kVehicleState,    kSetpoint,
+    kControlWrench,  kControlStatus, kMotors,   kSafetyStatus, kComponentStatus, kSimCommand,
+    kSimGroundTruth, kAllocation,    kArming,   kMixerStatus,  kMocapStatus,
 };
 }  // namespace topic_info
 

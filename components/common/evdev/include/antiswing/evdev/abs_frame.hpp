@@ -16,8 +16,8 @@ namespace antiswing::evdev {
 
 /// The state of both axes at a SYN_REPORT.
 struct AbsFrame {
-  std::int64_t time_ns = 0;          ///< stamp of the SYN_REPORT, ns
-  std::array<std::int32_t, 2> value{0, 0};  ///< counts of axis 0 and axis 1
+  std::int64_t time_ns = 0;                   ///< stamp of the SYN_REPORT, ns
+  std::array<std::int32_t, 2> value{0, 0};    ///< counts of axis 0 and axis 1
   std::array<bool, 2> changed{false, false};  ///< the frame carried a new value of the axis
 };
 

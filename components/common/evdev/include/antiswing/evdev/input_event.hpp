@@ -14,14 +14,14 @@
 
 namespace antiswing::evdev {
 
-inline constexpr std::uint16_t kEvSyn = 0x00;       ///< EV_SYN
-inline constexpr std::uint16_t kEvKey = 0x01;       ///< EV_KEY
-inline constexpr std::uint16_t kEvAbs = 0x03;       ///< EV_ABS
-inline constexpr std::uint16_t kSynReport = 0;      ///< SYN_REPORT: end of a frame
-inline constexpr std::uint16_t kSynDropped = 3;     ///< SYN_DROPPED: the kernel dropped events
-inline constexpr std::uint16_t kAbsX = 0x00;        ///< ABS_X
-inline constexpr std::uint16_t kAbsY = 0x01;        ///< ABS_Y
-inline constexpr std::uint16_t kAbsMax = 0x3f;      ///< ABS_MAX: highest absolute axis code
+inline constexpr std::uint16_t kEvSyn = 0x00;    ///< EV_SYN
+inline constexpr std::uint16_t kEvKey = 0x01;    ///< EV_KEY
+inline constexpr std::uint16_t kEvAbs = 0x03;    ///< EV_ABS
+inline constexpr std::uint16_t kSynReport = 0;   ///< SYN_REPORT: end of a frame
+inline constexpr std::uint16_t kSynDropped = 3;  ///< SYN_DROPPED: the kernel dropped events
+inline constexpr std::uint16_t kAbsX = 0x00;     ///< ABS_X
+inline constexpr std::uint16_t kAbsY = 0x01;     ///< ABS_Y
+inline constexpr std::uint16_t kAbsMax = 0x3f;   ///< ABS_MAX: highest absolute axis code
 
 /// One input event. time_ns = tv_sec * 1e9 + tv_usec * 1e3 of the record (ns; the clock is
 /// the device's: CLOCK_MONOTONIC when the reader set it with EVIOCSCLOCKID, or whatever the

@@ -25,7 +25,7 @@ inline Matrix3d euler_rate_to_body_rate(double phi, double theta) {
   const double cf = std::cos(phi), sf = std::sin(phi);
   const double ct = std::cos(theta), st = std::sin(theta);
   Matrix3d W;
-  W << 1.0, 0.0, -st,  //
+  W << 1.0, 0.0, -st,    //
       0.0, cf, sf * ct,  //
       0.0, -sf, cf * ct;
   return W;

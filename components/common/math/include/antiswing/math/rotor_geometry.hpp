@@ -22,11 +22,11 @@
 namespace antiswing::math {
 
 struct RotorGeometry {
-  double arm_length = 0.225;        ///< CoM to rotor axis, m
-  double thrust_coeff = 1.16e-5;    ///< C_T, N/(rad/s)^2
-  double moment_coeff = 0.016;      ///< C_M, m (yaw reaction torque per unit thrust)
-  std::array<double, 4> angle{};    ///< rotor azimuths, rad (see above)
-  std::array<double, 4> spin{};     ///< +1 / -1, sign of the reaction torque about +Z_B
+  double arm_length = 0.225;      ///< CoM to rotor axis, m
+  double thrust_coeff = 1.16e-5;  ///< C_T, N/(rad/s)^2
+  double moment_coeff = 0.016;    ///< C_M, m (yaw reaction torque per unit thrust)
+  std::array<double, 4> angle{};  ///< rotor azimuths, rad (see above)
+  std::array<double, 4> spin{};   ///< +1 / -1, sign of the reaction torque about +Z_B
 };
 
 /// B, the 4x4 effectiveness matrix mapping rotor speeds squared to [u1 tau_B].

@@ -47,8 +47,8 @@ struct Setpoint {
 
 /// What a controller commands: collective thrust along body z and body torques.
 struct Wrench {
-  double u1 = 0.0;                     ///< collective thrust along +Z_B, N (thesis U = [0 0 u1])
-  Vector3d tau_B = Vector3d::Zero();   ///< torques about the body axes X_B, Y_B, Z_B, N*m
+  double u1 = 0.0;                    ///< collective thrust along +Z_B, N (thesis U = [0 0 u1])
+  Vector3d tau_B = Vector3d::Zero();  ///< torques about the body axes X_B, Y_B, Z_B, N*m
 };
 
 }  // namespace antiswing

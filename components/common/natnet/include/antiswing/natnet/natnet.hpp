@@ -51,22 +51,22 @@
 namespace antiswing::natnet {
 
 // ---- message ids --------------------------------------------------------------------
-inline constexpr std::uint16_t kNatConnect = 0;             ///< client -> server: hello
-inline constexpr std::uint16_t kNatServerInfo = 1;          ///< server -> client: ServerInfo
-inline constexpr std::uint16_t kNatRequest = 2;             ///< client -> server: text command
-inline constexpr std::uint16_t kNatResponse = 3;            ///< server -> client: answer
-inline constexpr std::uint16_t kNatRequestModelDef = 4;     ///< client -> server
-inline constexpr std::uint16_t kNatModelDef = 5;            ///< server -> client: ModelDefinitions
-inline constexpr std::uint16_t kNatRequestFrameOfData = 6;  ///< client -> server
-inline constexpr std::uint16_t kNatFrameOfData = 7;         ///< server -> client(s): FrameOfData
-inline constexpr std::uint16_t kNatMessageString = 8;       ///< server -> client: text
-inline constexpr std::uint16_t kNatDisconnect = 9;          ///< client -> server
-inline constexpr std::uint16_t kNatKeepAlive = 10;          ///< client -> server (unicast)
+inline constexpr std::uint16_t kNatConnect = 0;                ///< client -> server: hello
+inline constexpr std::uint16_t kNatServerInfo = 1;             ///< server -> client: ServerInfo
+inline constexpr std::uint16_t kNatRequest = 2;                ///< client -> server: text command
+inline constexpr std::uint16_t kNatResponse = 3;               ///< server -> client: answer
+inline constexpr std::uint16_t kNatRequestModelDef = 4;        ///< client -> server
+inline constexpr std::uint16_t kNatModelDef = 5;               ///< server -> client: ModelDefinitions
+inline constexpr std::uint16_t kNatRequestFrameOfData = 6;     ///< client -> server
+inline constexpr std::uint16_t kNatFrameOfData = 7;            ///< server -> client(s): FrameOfData
+inline constexpr std::uint16_t kNatMessageString = 8;          ///< server -> client: text
+inline constexpr std::uint16_t kNatDisconnect = 9;             ///< client -> server
+inline constexpr std::uint16_t kNatKeepAlive = 10;             ///< client -> server (unicast)
 inline constexpr std::uint16_t kNatUnrecognizedRequest = 100;  ///< server -> client
 
 inline constexpr std::size_t kHeaderBytes = 4;
 inline constexpr std::size_t kMaxPacketBytes = kHeaderBytes + 65535;
-inline constexpr std::size_t kNameBytes = 256;  ///< fixed name field of connect / server info
+inline constexpr std::size_t kNameBytes = 256;                  ///< fixed name field of connect / server info
 inline constexpr std::uint16_t kRigidBodyTrackingValid = 0x01;  ///< RigidBody::params bit
 inline constexpr std::uint16_t kFrameRecording = 0x01;          ///< FrameOfData::params bit
 inline constexpr std::uint16_t kFrameModelsChanged = 0x02;      ///< FrameOfData::params bit
@@ -122,9 +122,9 @@ struct MarkerSet {
 
 struct RigidBody {
   std::int32_t id = 0;
-  Vec3f position{0.0f, 0.0f, 0.0f};                  ///< m, Motive frame
+  Vec3f position{0.0f, 0.0f, 0.0f};                          ///< m, Motive frame
   std::array<float, 4> orientation{0.0f, 0.0f, 0.0f, 1.0f};  ///< qx, qy, qz, qw, Motive frame
-  float mean_error = 0.0f;                            ///< mean marker residual, m
+  float mean_error = 0.0f;                                   ///< mean marker residual, m
   std::uint16_t params = kRigidBodyTrackingValid;
   bool tracking_valid() const { return (params & kRigidBodyTrackingValid) != 0; }
   bool operator==(const RigidBody&) const = default;
@@ -139,7 +139,7 @@ struct Skeleton {
 struct LabeledMarker {
   std::int32_t id = 0;  ///< (model id << 16) | marker id
   Vec3f position{0.0f, 0.0f, 0.0f};
-  float size = 0.0f;      ///< m
+  float size = 0.0f;  ///< m
   std::uint16_t params = 0;
   float residual = 0.0f;  ///< mm/ray
   bool operator==(const LabeledMarker&) const = default;
@@ -164,12 +164,12 @@ struct FrameOfData {
   std::vector<AnalogDevice> devices;
   std::uint32_t timecode = 0;
   std::uint32_t timecode_sub = 0;
-  double timestamp = 0.0;                         ///< s since Motive started
-  std::uint64_t camera_mid_exposure_ticks = 0;    ///< high-resolution clock ticks
+  double timestamp = 0.0;                       ///< s since Motive started
+  std::uint64_t camera_mid_exposure_ticks = 0;  ///< high-resolution clock ticks
   std::uint64_t camera_data_received_ticks = 0;
   std::uint64_t transmit_ticks = 0;
-  std::uint32_t precision_timestamp_s = 0;        ///< 4.1: PTP/eSync seconds
-  std::uint32_t precision_timestamp_frac = 0;     ///< 4.1: fraction of a second (units of 2^-32 s)
+  std::uint32_t precision_timestamp_s = 0;     ///< 4.1: PTP/eSync seconds
+  std::uint32_t precision_timestamp_frac = 0;  ///< 4.1: fraction of a second (units of 2^-32 s)
   std::uint16_t params = 0;
   std::uint32_t sections_skipped = 0;  ///< forward mode: sections skipped by byte count (decode only)
   bool operator==(const FrameOfData&) const = default;
@@ -230,7 +230,7 @@ struct ServerInfo {
   std::string application = "Motive";
   std::array<std::uint8_t, 4> app_version{3, 1, 0, 0};
   std::array<std::uint8_t, 4> natnet_version{4, 1, 0, 0};
-  bool has_connection_info = true;    ///< the 3.0+ fields were present
+  bool has_connection_info = true;       ///< the 3.0+ fields were present
   std::uint64_t clock_frequency_hz = 0;  ///< ticks per second of the frame timestamps
   std::uint16_t data_port = 1511;
   bool multicast = true;
@@ -255,7 +255,7 @@ struct MarkerSetDescription {
 struct RigidBodyMarkerDescription {
   Vec3f offset{0.0f, 0.0f, 0.0f};  ///< m, in the body frame
   std::int32_t active_label = 0;
-  std::string name;                ///< 4.0+ only (empty before)
+  std::string name;  ///< 4.0+ only (empty before)
   bool operator==(const RigidBodyMarkerDescription&) const = default;
 };
 

@@ -18,10 +18,10 @@
 namespace antiswing::pwm {
 
 struct EscCurve {
-  double pwm_min_us = 1000.0;       ///< pulse for u = 0 (armed, zero thrust), us
-  double pwm_max_us = 2000.0;       ///< pulse for u = 1 (full thrust, omega_max), us
-  double pwm_disarmed_us = 900.0;   ///< pulse of a stopped rotor (disarmed, killed), us
-  double thrust_model_factor = 0.3; ///< a of T = a u^2 + (1 - a) u, PX4 THR_MDL_FAC, 1
+  double pwm_min_us = 1000.0;        ///< pulse for u = 0 (armed, zero thrust), us
+  double pwm_max_us = 2000.0;        ///< pulse for u = 1 (full thrust, omega_max), us
+  double pwm_disarmed_us = 900.0;    ///< pulse of a stopped rotor (disarmed, killed), us
+  double thrust_model_factor = 0.3;  ///< a of T = a u^2 + (1 - a) u, PX4 THR_MDL_FAC, 1
   /// Throws std::invalid_argument unless 0 < disarmed < min < max and a in [0, 1].
   void check() const;
 };

@@ -13,10 +13,10 @@ namespace antiswing::pwm {
 
 /// Where the four ESC channels are.
 struct SysfsPwmConfig {
-  std::string root = "/sys/class/pwm";        ///< directory holding pwmchipN
-  std::int64_t chip = 0;                      ///< N of pwmchipN
+  std::string root = "/sys/class/pwm";                         ///< directory holding pwmchipN
+  std::int64_t chip = 0;                                       ///< N of pwmchipN
   std::array<double, kChannels> channels{0.0, 1.0, 2.0, 3.0};  ///< M of pwmM per rotor 1..4
-  bool create_dirs = false;                   ///< create pwmchipN/pwmM if export does not (not sysfs)
+  bool create_dirs = false;                                    ///< create pwmchipN/pwmM if export does not (not sysfs)
   /// Throws std::invalid_argument unless the channels are distinct integers in [0, 63].
   void check() const;
   /// <root>/pwmchip<chip>

@@ -33,9 +33,9 @@ class Heartbeat {
  private:
   bus::Publisher<msg::ComponentStatus> pub_;
   std::string name_;
-  double rate_hz_;           // Hz
-  std::int64_t period_ns_;   // ns
-  std::int64_t last_ns_ = 0; // ns
+  double rate_hz_;            // Hz
+  std::int64_t period_ns_;    // ns
+  std::int64_t last_ns_ = 0;  // ns
   bool sent_ = false;
 };
 

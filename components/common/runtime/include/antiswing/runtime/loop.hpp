@@ -60,8 +60,8 @@ class FixedRateLoop {
 
  private:
   Clock& clock_;
-  double rate_hz_;          // Hz
-  std::int64_t period_ns_;  // ns
+  double rate_hz_;            // Hz
+  std::int64_t period_ns_;    // ns
   std::int64_t next_ns_ = 0;  // ns, scheduled start of the next tick
   bool started_ = false;
   PeriodStatistics stats_;

@@ -33,9 +33,9 @@ inline constexpr int kExitBadInput = 2;  ///< bad command line or bad configurat
 
 /// Values of the common flags.
 struct CommonArgs {
-  std::string config;               ///< --config FILE; empty: the struct's defaults
-  int domain = 0;                   ///< --domain N, DDS domain id (0..232)
-  std::string log_level = "info";   ///< --log-level trace|debug|info|warn|error|critical|off
+  std::string config;              ///< --config FILE; empty: the struct's defaults
+  int domain = 0;                  ///< --domain N, DDS domain id (0..232)
+  std::string log_level = "info";  ///< --log-level trace|debug|info|warn|error|critical|off
 };
 
 /// Adds --config, --domain, --log-level to `app`.

@@ -52,12 +52,12 @@ struct UdpOptions {
   /// Address to bind: a loopback (or interface) address, or the multicast group itself to
   /// receive only that group's datagrams. Never 0.0.0.0 in this project's configurations.
   std::string bind_address = "127.0.0.1";
-  std::uint16_t port = 0;               ///< 0: an ephemeral port
-  std::string multicast_group;          ///< join this group on `multicast_interface` (empty: none)
+  std::uint16_t port = 0;                         ///< 0: an ephemeral port
+  std::string multicast_group;                    ///< join this group on `multicast_interface` (empty: none)
   std::string multicast_interface = "127.0.0.1";  ///< interface address to join on and send multicast from
-  int multicast_ttl = 0;                ///< hops of sent multicast (0: this host only)
-  bool reuse_address = false;           ///< SO_REUSEADDR (several receivers of one group and port)
-  std::size_t max_datagram_bytes = 65536;  ///< receive buffer; longer datagrams are flagged truncated
+  int multicast_ttl = 0;                          ///< hops of sent multicast (0: this host only)
+  bool reuse_address = false;                     ///< SO_REUSEADDR (several receivers of one group and port)
+  std::size_t max_datagram_bytes = 65536;         ///< receive buffer; longer datagrams are flagged truncated
 };
 
 /// A non-blocking UDP socket. Throws std::runtime_error ("udp: <what> <address>:<port>: <errno

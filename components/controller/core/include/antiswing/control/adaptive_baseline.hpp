@@ -23,15 +23,15 @@
 namespace antiswing::control {
 
 struct AdaptiveBaselineParams {
-  std::array<double, 3> kp{3.0, 3.0, 8.0};    ///< N/m
-  std::array<double, 3> kd{3.0, 3.0, 5.0};    ///< N s/m
-  double lambda_s = 0.0;                      ///< swing coupling weight, -
-  double cable_length = 0.6;                  ///< L_hat, m
-  double theta_hat0 = 15.0;                   ///< initial estimate of (M_q + m_L) g, N
-  double k_theta = 4.0;                       ///< adaptation gain, N/m
-  double c_theta = 1.0;                       ///< 1/s
-  double theta_min = 0.0;                     ///< N
-  double theta_max = 40.0;                    ///< N
+  std::array<double, 3> kp{3.0, 3.0, 8.0};  ///< N/m
+  std::array<double, 3> kd{3.0, 3.0, 5.0};  ///< N s/m
+  double lambda_s = 0.0;                    ///< swing coupling weight, -
+  double cable_length = 0.6;                ///< L_hat, m
+  double theta_hat0 = 15.0;                 ///< initial estimate of (M_q + m_L) g, N
+  double k_theta = 4.0;                     ///< adaptation gain, N/m
+  double c_theta = 1.0;                     ///< 1/s
+  double theta_min = 0.0;                   ///< N
+  double theta_max = 40.0;                  ///< N
   CascadeParams cascade;
   AttitudePdParams attitude;
 };

@@ -75,33 +75,33 @@ inline constexpr std::array<config::EnumName<BHatReading>, 2> kBHatReadingNames{
     {{BHatReading::kInverse, "inverse"}, {BHatReading::kNominalInertia, "nominal_inertia"}}};
 
 struct AntiSwingParams {
-  std::array<double, 6> upsilon_a{1, 1, 3, 2, 2, 2};   ///< Ya, diag, s (rate weight of r)
-  std::array<double, 6> gamma_a{1, 1, 2, 4, 4, 4};     ///< Ga, diag
-  std::array<double, 2> upsilon_u{0.02, 0.02};          ///< Yu(x, alpha_x), Yu(y, alpha_y)
-  std::array<double, 2> gamma_u{0.05, 0.05};            ///< Gu = 2.5 Yu (thesis 3.0.2)
-  std::array<double, 6> lambda{1.0, 1.0, 1.2, 0.5, 0.5, 0.2};  ///< Lambda, diag, 1/s
+  std::array<double, 6> upsilon_a{1, 1, 3, 2, 2, 2};             ///< Ya, diag, s (rate weight of r)
+  std::array<double, 6> gamma_a{1, 1, 2, 4, 4, 4};               ///< Ga, diag
+  std::array<double, 2> upsilon_u{0.02, 0.02};                   ///< Yu(x, alpha_x), Yu(y, alpha_y)
+  std::array<double, 2> gamma_u{0.05, 0.05};                     ///< Gu = 2.5 Yu (thesis 3.0.2)
+  std::array<double, 6> lambda{1.0, 1.0, 1.2, 0.5, 0.5, 0.2};    ///< Lambda, diag, 1/s
   std::array<double, 6> b_hat{1.5, 1.5, 1.5, 0.02, 0.02, 0.04};  ///< b_hat values of 3.0.2
-  BHatReading b_hat_reading = BHatReading::kInverse;  ///< inverse (verbatim) or nominal_inertia
-  double E = 0.3;                         ///< (2.9) bound, < 1
-  double beta = 3.0;                      ///< (2.20a) leakage gain
-  double gamma_1 = 1.0;                   ///< (2.20b)
-  double nu = 0.001;                      ///< (2.20b)
-  double eps = 0.1;                       ///< Remark 3 smoothing
-  std::array<double, 3> kappa_hat0{0.01, 0.01, 0.01};  ///< kh_i(0)
-  double gamma0 = 0.1;                    ///< gamma(0)
-  bool use_gamma = true;                  ///< false: gamma held at 0 (thesis ablation)
-  double swing_scale = 1.0;               ///< s_u magnitude: 1 = swing in rad in r, 57.2958 = in deg
-  double swing_sign = 1.0;                ///< +1 or -1: sign convention of alpha in r
-  double gravity_ff_mass = 0.0;           ///< m_ff: nominal (M_q + m_L) of the feed-forward, kg (0 = none)
-  double kappa_max = 1000.0;              ///< safety clamp of kh_i
-  bool freeze_on_saturation = true;       ///< anti-windup of (2.20)
-  double sigma = 0.0;                     ///< sigma-modification leakage of kh_i, 1/s (2.20a'); 0 = printed law
-  double r_dead_zone = 0.0;               ///< dead zone on ||r|| in (2.20a'), units of r; 0 = none
-  double mass_adapt_gain = 0.0;           ///< k_m of (2.8'), kg/(m^2/s); 0 = fixed feed-forward
-  double mass_leak = 0.0;                 ///< sigma_m of (2.8'): leakage of m_hat toward m_nom, 1/s
-  double mass_min = 0.0;                  ///< projection bounds of m_hat, kg
-  double mass_max = 5.0;                  ///< kg
-  bool robust_adaptive = true;            ///< false: Delta_tau = 0, no adaptation (anti_swing_linear)
+  BHatReading b_hat_reading = BHatReading::kInverse;             ///< inverse (verbatim) or nominal_inertia
+  double E = 0.3;                                                ///< (2.9) bound, < 1
+  double beta = 3.0;                                             ///< (2.20a) leakage gain
+  double gamma_1 = 1.0;                                          ///< (2.20b)
+  double nu = 0.001;                                             ///< (2.20b)
+  double eps = 0.1;                                              ///< Remark 3 smoothing
+  std::array<double, 3> kappa_hat0{0.01, 0.01, 0.01};            ///< kh_i(0)
+  double gamma0 = 0.1;                                           ///< gamma(0)
+  bool use_gamma = true;                                         ///< false: gamma held at 0 (thesis ablation)
+  double swing_scale = 1.0;          ///< s_u magnitude: 1 = swing in rad in r, 57.2958 = in deg
+  double swing_sign = 1.0;           ///< +1 or -1: sign convention of alpha in r
+  double gravity_ff_mass = 0.0;      ///< m_ff: nominal (M_q + m_L) of the feed-forward, kg (0 = none)
+  double kappa_max = 1000.0;         ///< safety clamp of kh_i
+  bool freeze_on_saturation = true;  ///< anti-windup of (2.20)
+  double sigma = 0.0;                ///< sigma-modification leakage of kh_i, 1/s (2.20a'); 0 = printed law
+  double r_dead_zone = 0.0;          ///< dead zone on ||r|| in (2.20a'), units of r; 0 = none
+  double mass_adapt_gain = 0.0;      ///< k_m of (2.8'), kg/(m^2/s); 0 = fixed feed-forward
+  double mass_leak = 0.0;            ///< sigma_m of (2.8'): leakage of m_hat toward m_nom, 1/s
+  double mass_min = 0.0;             ///< projection bounds of m_hat, kg
+  double mass_max = 5.0;             ///< kg
+  bool robust_adaptive = true;       ///< false: Delta_tau = 0, no adaptation (anti_swing_linear)
   CascadeParams cascade;
   UnusedThesisGains unused;
 };
@@ -132,8 +132,8 @@ class AntiSwingController final : public Controller {
 
   /// Exact step of (2.20) over dt for frozen signals (static for tests).
   static double gamma_step(double gamma, double xi_norm, double gamma_1, double nu, double dt);
-  static double kappa_step(double kappa, int i, double r_norm, double chi_norm, double xi_norm, double beta,
-                           double dt, double sigma = 0.0);
+  static double kappa_step(double kappa, int i, double r_norm, double chi_norm, double xi_norm, double beta, double dt,
+                           double sigma = 0.0);
 
   [[nodiscard]] const std::array<double, 3>& kappa_hat() const { return kappa_hat_; }
   [[nodiscard]] double gamma() const { return gamma_; }

@@ -10,8 +10,8 @@
 namespace antiswing::control {
 
 struct AttitudePdParams {
-  std::array<double, 3> kp{200.0, 200.0, 60.0};  ///< 1/s^2
-  std::array<double, 3> kd{28.0, 28.0, 15.0};    ///< 1/s
+  std::array<double, 3> kp{200.0, 200.0, 60.0};          ///< 1/s^2
+  std::array<double, 3> kd{28.0, 28.0, 15.0};            ///< 1/s
   std::array<double, 3> inertia{0.0125, 0.0125, 0.023};  ///< nominal J diagonal, kg m^2
 };
 void visit_config(config::Visitor& v, AttitudePdParams& c);

@@ -22,16 +22,16 @@ inline constexpr std::array<config::EnumName<ThrustProjection>, 2> kThrustProjec
     {{ThrustProjection::kBodyZ, "body_z"}, {ThrustProjection::kNorm, "norm"}}};
 
 struct CascadeParams {
-  double max_tilt_deg = 35.0;            ///< limit of the desired tilt, deg
+  double max_tilt_deg = 35.0;  ///< limit of the desired tilt, deg
   ThrustProjection thrust_projection = ThrustProjection::kBodyZ;
-  double u1_max = 40.0;                  ///< N
+  double u1_max = 40.0;  ///< N
 };
 void visit_config(config::Visitor& v, CascadeParams& c);
 
 struct CascadeOutput {
-  double u1 = 0.0;      ///< N
-  double phi_d = 0.0;   ///< rad
-  double theta_d = 0.0; ///< rad
+  double u1 = 0.0;       ///< N
+  double phi_d = 0.0;    ///< rad
+  double theta_d = 0.0;  ///< rad
 };
 
 /// Steps 1-3 above. `R_WB` is the current attitude.

@@ -27,16 +27,16 @@ struct SaturationFeedback {
 
 /// Observable internals of a controller (for control/status and the eval).
 struct ControllerStatus {
-  std::uint64_t steps = 0;            ///< accepted updates
-  std::uint64_t rejected_inputs = 0;  ///< updates refused for a non-finite state, set-point or dt
-  bool adaptation_frozen = false;     ///< adaptation/integration held at the last step (saturation)
-  Vector3d attitude_desired = Vector3d::Zero();  ///< [phi_d theta_d psi_d] of the cascade, rad
+  std::uint64_t steps = 0;                         ///< accepted updates
+  std::uint64_t rejected_inputs = 0;               ///< updates refused for a non-finite state, set-point or dt
+  bool adaptation_frozen = false;                  ///< adaptation/integration held at the last step (saturation)
+  Vector3d attitude_desired = Vector3d::Zero();    ///< [phi_d theta_d psi_d] of the cascade, rad
   std::array<double, 3> kappa_hat{0.0, 0.0, 0.0};  ///< anti-swing: kappa_hat_0..2 (2.20a)
-  double gamma = 0.0;                 ///< anti-swing: gamma (2.20b)
-  double rho = 0.0;                   ///< anti-swing: rho (2.19)
-  double r_norm = 0.0;                ///< anti-swing: ||r|| (2.6)
-  double xi_norm = 0.0;               ///< anti-swing: ||xi||
-  double gravity_estimate = 0.0;      ///< adaptive baseline: estimate of (M_q + m_L) g, N
+  double gamma = 0.0;                              ///< anti-swing: gamma (2.20b)
+  double rho = 0.0;                                ///< anti-swing: rho (2.19)
+  double r_norm = 0.0;                             ///< anti-swing: ||r|| (2.6)
+  double xi_norm = 0.0;                            ///< anti-swing: ||xi||
+  double gravity_estimate = 0.0;                   ///< adaptive baseline: estimate of (M_q + m_L) g, N
 };
 
 class Controller {

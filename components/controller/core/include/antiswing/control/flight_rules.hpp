@@ -42,12 +42,12 @@ const char* to_string(FlightMode m);
 
 /// The plausibility gate on vehicle/state: |value| <= limit for each group.
 struct StateLimits {
-  double position_m = 100.0;      ///< |x|, |y|, |z|, m
-  double tilt_rad = 1.5;          ///< |phi|, |theta|, rad
-  double yaw_rad = 100.0;         ///< |psi|, rad (an estimator may unwrap yaw)
-  double swing_rad = 1.6;         ///< |alpha_x|, |alpha_y|, rad
-  double velocity_mps = 30.0;     ///< |xd|, |yd|, |zd|, m/s
-  double rate_radps = 50.0;       ///< |phid|, |thetad|, |psid|, |alphad|, rad/s
+  double position_m = 100.0;   ///< |x|, |y|, |z|, m
+  double tilt_rad = 1.5;       ///< |phi|, |theta|, rad
+  double yaw_rad = 100.0;      ///< |psi|, rad (an estimator may unwrap yaw)
+  double swing_rad = 1.6;      ///< |alpha_x|, |alpha_y|, rad
+  double velocity_mps = 30.0;  ///< |xd|, |yd|, |zd|, m/s
+  double rate_radps = 50.0;    ///< |phid|, |thetad|, |psid|, |alphad|, rad/s
 };
 void visit_config(config::Visitor& v, StateLimits& l);
 /// True if every entry of x is finite and within `l`.
@@ -55,8 +55,8 @@ bool plausible(const State8& x, const StateLimits& l);
 
 /// What the law may output before the node refuses to publish it.
 struct OutputLimits {
-  double thrust_n = 200.0;   ///< |u1|, N
-  double torque_nm = 20.0;   ///< |tau_i|, N m
+  double thrust_n = 200.0;  ///< |u1|, N
+  double torque_nm = 20.0;  ///< |tau_i|, N m
 };
 /// True if w is finite and within `l`.
 bool plausible(const Wrench& w, const OutputLimits& l);
@@ -64,21 +64,29 @@ bool plausible(const Wrench& w, const OutputLimits& l);
 bool finite(const ControllerStatus& s);
 
 struct FlightRulesParams {
-  double rate_hz = 250.0;               ///< dt of the first state = 1/rate_hz, Hz
-  double state_timeout_s = 0.1;         ///< stale after this long without an accepted state, s
-  double min_dt_s = 0.0005;             ///< states closer than this to the last accepted are skipped, s
-  double max_dt_s = 0.02;               ///< upper bound of dt, s
-  double max_future_s = 0.05;           ///< ts more than this ahead of the node clock: rejected, s
-  double max_age_s = 0.5;               ///< ts more than this behind the node clock: rejected, s
-  double failsafe_descent_rate = 0.3;   ///< m/s
-  double failsafe_landing_height = 0.1; ///< m (world z, up)
+  double rate_hz = 250.0;                ///< dt of the first state = 1/rate_hz, Hz
+  double state_timeout_s = 0.1;          ///< stale after this long without an accepted state, s
+  double min_dt_s = 0.0005;              ///< states closer than this to the last accepted are skipped, s
+  double max_dt_s = 0.02;                ///< upper bound of dt, s
+  double max_future_s = 0.05;            ///< ts more than this ahead of the node clock: rejected, s
+  double max_age_s = 0.5;                ///< ts more than this behind the node clock: rejected, s
+  double failsafe_descent_rate = 0.3;    ///< m/s
+  double failsafe_landing_height = 0.1;  ///< m (world z, up)
   StateLimits limits;
   OutputLimits outputs;
 };
 
 /// The fate of one vehicle/state.
 enum class StateVerdict : std::uint8_t {
-  kAccepted, kDuplicate, kTooSoon, kNonFinite, kInvalid, kImplausible, kFuture, kTooOld, kOutOfOrder
+  kAccepted,
+  kDuplicate,
+  kTooSoon,
+  kNonFinite,
+  kInvalid,
+  kImplausible,
+  kFuture,
+  kTooOld,
+  kOutOfOrder
 };
 const char* to_string(StateVerdict v);
 /// True for the verdicts that count as a rejected input.
@@ -87,12 +95,12 @@ bool is_rejection(StateVerdict v);
 /// What to do with an accepted state.
 struct StateDecision {
   StateVerdict verdict = StateVerdict::kAccepted;
-  double dt = 0.0;             ///< s, for the core (accepted only)
-  bool dt_clamped = false;     ///< dt was limited to max_dt_s
-  bool step_core = false;      ///< accepted and not in KILL
-  bool fresh_again = false;    ///< this state ended a stale episode
+  double dt = 0.0;                ///< s, for the core (accepted only)
+  bool dt_clamped = false;        ///< dt was limited to max_dt_s
+  bool step_core = false;         ///< accepted and not in KILL
+  bool fresh_again = false;       ///< this state ended a stale episode
   bool failsafe_latched = false;  ///< this state latched the FAILSAFE hold
-  Setpoint setpoint;           ///< for the core (step_core only)
+  Setpoint setpoint;              ///< for the core (step_core only)
 };
 
 class FlightRules {
@@ -123,11 +131,11 @@ class FlightRules {
 
   FlightRulesParams params_;
   FlightMode mode_ = FlightMode::kTrack;
-  std::optional<Setpoint> hold_;      // FAILSAFE latch
-  std::uint64_t hold_ts_ = 0;         // ns, stamp of the latching state
+  std::optional<Setpoint> hold_;  // FAILSAFE latch
+  std::uint64_t hold_ts_ = 0;     // ns, stamp of the latching state
   bool have_state_ = false;
-  std::uint64_t last_ts_ = 0;         // ns
-  std::int64_t last_accept_t_ns_ = 0; // ns, node time
+  std::uint64_t last_ts_ = 0;          // ns
+  std::int64_t last_accept_t_ns_ = 0;  // ns, node time
   std::optional<std::int64_t> start_t_ns_;
   bool stale_ = false;
 };

@@ -31,26 +31,26 @@ namespace antiswing::control {
 
 struct LqrParams {
   // Nominal model (config values; the plant's own are unknown to the controller).
-  double mass_vehicle = 1.5;                         ///< M_q nominal, kg
-  double mass_payload = 0.2;                         ///< m_L nominal, kg
-  double cable_length = 0.6;                         ///< L nominal, m
+  double mass_vehicle = 1.5;                              ///< M_q nominal, kg
+  double mass_payload = 0.2;                              ///< m_L nominal, kg
+  double cable_length = 0.6;                              ///< L nominal, m
   std::array<double, 3> inertia{0.0125, 0.0125, 0.0244};  ///< J nominal diagonal, kg m^2
-  double rotor_time_constant = 0.03;                 ///< T_m nominal, s
-  double rate_hz = 250.0;                            ///< design rate (the factory sets it from rate_hz), Hz
+  double rotor_time_constant = 0.03;                      ///< T_m nominal, s
+  double rate_hz = 250.0;                                 ///< design rate (the factory sets it from rate_hz), Hz
   // Weights of Q (per state group) and R.
-  double q_pos_xy = 10.0, q_pos_z = 20.0;            ///< 1/m^2
-  double q_att_rp = 1.0, q_yaw = 1.0;                ///< 1/rad^2
-  double q_swing = 2.0;                              ///< 1/rad^2
-  double q_vel_xy = 1.0, q_vel_z = 2.0;              ///< s^2/m^2
-  double q_rate_rp = 0.05, q_rate_yaw = 0.05;        ///< s^2/rad^2
-  double q_swing_rate = 0.2;                         ///< s^2/rad^2
-  double q_int_xy = 2.0, q_int_z = 4.0;              ///< 1/(m s)^2
-  double q_wrench = 1e-6;                            ///< on the lag states (regularisation)
-  double r_thrust = 0.05;                            ///< 1/N^2
-  double r_torque_rp = 50.0, r_torque_yaw = 50.0;    ///< 1/(N m)^2
-  double max_position_error = 1.0;                   ///< m
-  double integral_limit = 1.0;                       ///< m s
-  double u1_max = 40.0;                              ///< N
+  double q_pos_xy = 10.0, q_pos_z = 20.0;          ///< 1/m^2
+  double q_att_rp = 1.0, q_yaw = 1.0;              ///< 1/rad^2
+  double q_swing = 2.0;                            ///< 1/rad^2
+  double q_vel_xy = 1.0, q_vel_z = 2.0;            ///< s^2/m^2
+  double q_rate_rp = 0.05, q_rate_yaw = 0.05;      ///< s^2/rad^2
+  double q_swing_rate = 0.2;                       ///< s^2/rad^2
+  double q_int_xy = 2.0, q_int_z = 4.0;            ///< 1/(m s)^2
+  double q_wrench = 1e-6;                          ///< on the lag states (regularisation)
+  double r_thrust = 0.05;                          ///< 1/N^2
+  double r_torque_rp = 50.0, r_torque_yaw = 50.0;  ///< 1/(N m)^2
+  double max_position_error = 1.0;                 ///< m
+  double integral_limit = 1.0;                     ///< m s
+  double u1_max = 40.0;                            ///< N
 };
 void visit_config(config::Visitor& v, LqrParams& c);
 
@@ -91,9 +91,9 @@ class LqrController final : public Controller {
  private:
   LqrParams p_;
   LqrGain K_;
-  double design_dt_ = 0.0;                     // s
+  double design_dt_ = 0.0;                             // s
   Eigen::Vector4d w_model_ = Eigen::Vector4d::Zero();  // delivered wrench deviation (model), N / N m
-  Vector3d integral_ = Vector3d::Zero();       // m s
+  Vector3d integral_ = Vector3d::Zero();               // m s
   ControllerStatus status_;
 };
 

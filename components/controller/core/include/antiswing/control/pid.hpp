@@ -18,22 +18,22 @@
 namespace antiswing::control {
 
 struct PidParams {
-  std::array<double, 3> pos_p{1.0, 1.0, 1.5};    ///< 1/s
-  std::array<double, 3> vel_p{2.0, 2.0, 4.0};    ///< 1/s
-  std::array<double, 3> vel_i{0.4, 0.4, 2.0};    ///< 1/s^2
-  std::array<double, 3> vel_d{0.0, 0.0, 0.0};    ///< -
-  double vel_max = 2.0;                          ///< m/s
-  double vel_i_limit = 3.0;                      ///< m/s^2 limit of the integral term
-  double d_filter = 0.02;                        ///< s
-  std::array<double, 3> att_p{8.0, 8.0, 4.0};    ///< 1/s
-  double rate_max = 4.0;                         ///< rad/s
-  std::array<double, 3> rate_p{25.0, 25.0, 12.0};  ///< 1/s
-  std::array<double, 3> rate_i{2.0, 2.0, 1.0};     ///< 1/s^2
-  double rate_i_limit = 5.0;                     ///< rad/s^2
-  double mass = 1.7;                             ///< m_hat = M_q + m_L nominal, kg
+  std::array<double, 3> pos_p{1.0, 1.0, 1.5};            ///< 1/s
+  std::array<double, 3> vel_p{2.0, 2.0, 4.0};            ///< 1/s
+  std::array<double, 3> vel_i{0.4, 0.4, 2.0};            ///< 1/s^2
+  std::array<double, 3> vel_d{0.0, 0.0, 0.0};            ///< -
+  double vel_max = 2.0;                                  ///< m/s
+  double vel_i_limit = 3.0;                              ///< m/s^2 limit of the integral term
+  double d_filter = 0.02;                                ///< s
+  std::array<double, 3> att_p{8.0, 8.0, 4.0};            ///< 1/s
+  double rate_max = 4.0;                                 ///< rad/s
+  std::array<double, 3> rate_p{25.0, 25.0, 12.0};        ///< 1/s
+  std::array<double, 3> rate_i{2.0, 2.0, 1.0};           ///< 1/s^2
+  double rate_i_limit = 5.0;                             ///< rad/s^2
+  double mass = 1.7;                                     ///< m_hat = M_q + m_L nominal, kg
   std::array<double, 3> inertia{0.0125, 0.0125, 0.023};  ///< J_hat diagonal, kg m^2
-  double swing_rate_gain = 0.0;                  ///< k_swing, m/(s rad); 0 = no swing feedback
-  double swing_sign = 1.0;                       ///< sign s_sign (+1 damps with the plant's alpha convention)
+  double swing_rate_gain = 0.0;                          ///< k_swing, m/(s rad); 0 = no swing feedback
+  double swing_sign = 1.0;                               ///< sign s_sign (+1 damps with the plant's alpha convention)
   CascadeParams cascade;
 };
 void visit_config(config::Visitor& v, PidParams& c);

@@ -46,22 +46,22 @@ struct ControllerNodeConfig {
   /// Gains file (ControllerConfig). Relative: to the node config file's directory, then to the
   /// repository root the runtime uses (see resolve_controller_file()).
   std::string controller_file = "config/controller/anti_swing.yaml";
-  double rate_hz = control::kProductRateHz;  ///< loop rate, Hz
-  double state_timeout_s = 0.1;           ///< no accepted vehicle/state for this long = stale, s
-  double min_dt_s = 0.0005;               ///< states closer than this to the last accepted are skipped, s
-  double max_dt_s = 0.02;                 ///< upper clamp of the control dt, s
-  double max_future_s = 0.05;             ///< timestamp_sample further ahead of the node clock: rejected, s
-  double max_age_s = 0.5;                 ///< timestamp_sample further behind the node clock: rejected, s
-  double failsafe_descent_rate = 0.3;     ///< FAILSAFE set-point ramp in z, m/s
-  double failsafe_landing_height = 0.1;   ///< FAILSAFE ramp ends at this z (world, up), m
+  double rate_hz = control::kProductRateHz;         ///< loop rate, Hz
+  double state_timeout_s = 0.1;                     ///< no accepted vehicle/state for this long = stale, s
+  double min_dt_s = 0.0005;                         ///< states closer than this to the last accepted are skipped, s
+  double max_dt_s = 0.02;                           ///< upper clamp of the control dt, s
+  double max_future_s = 0.05;                       ///< timestamp_sample further ahead of the node clock: rejected, s
+  double max_age_s = 0.5;                           ///< timestamp_sample further behind the node clock: rejected, s
+  double failsafe_descent_rate = 0.3;               ///< FAILSAFE set-point ramp in z, m/s
+  double failsafe_landing_height = 0.1;             ///< FAILSAFE ramp ends at this z (world, up), m
   std::array<double, 3> hover_p_WB{0.0, 0.0, 1.0};  ///< set-point until one arrives, m (W)
-  double hover_psi = 0.0;                 ///< yaw set-point until one arrives, rad
-  bool use_allocation_status = true;      ///< anti-windup from actuators/allocation (per axis)
-  control::StateLimits plausibility;      ///< the gate on vehicle/state
-  double max_thrust_n = 200.0;            ///< |u1| of the law's output above this: not published, N
-  double max_torque_nm = 20.0;            ///< |tau_i| of the law's output above this: not published, N m
-  double status_period_s = 1.0;           ///< component/status period, s
-  double log_period_s = 1.0;              ///< at most one rejection warning per period, s
+  double hover_psi = 0.0;                           ///< yaw set-point until one arrives, rad
+  bool use_allocation_status = true;                ///< anti-windup from actuators/allocation (per axis)
+  control::StateLimits plausibility;                ///< the gate on vehicle/state
+  double max_thrust_n = 200.0;                      ///< |u1| of the law's output above this: not published, N
+  double max_torque_nm = 20.0;                      ///< |tau_i| of the law's output above this: not published, N m
+  double status_period_s = 1.0;                     ///< component/status period, s
+  double log_period_s = 1.0;                        ///< at most one rejection warning per period, s
 };
 void visit_config(config::Visitor& v, ControllerNodeConfig& c);
 
@@ -87,19 +87,19 @@ control::FlightRulesParams flight_rules_params(const ControllerNodeConfig& cfg);
 
 /// Counters of the node.
 struct ControllerNodeStats {
-  std::uint64_t states_received = 0;   ///< vehicle/state samples taken
-  std::uint64_t states_accepted = 0;   ///< states given to the core
-  std::uint64_t duplicates = 0;        ///< repeated timestamp_sample, ignored
-  std::uint64_t rejected_states = 0;   ///< non-finite, invalid, implausible, badly stamped or out-of-order
+  std::uint64_t states_received = 0;     ///< vehicle/state samples taken
+  std::uint64_t states_accepted = 0;     ///< states given to the core
+  std::uint64_t duplicates = 0;          ///< repeated timestamp_sample, ignored
+  std::uint64_t rejected_states = 0;     ///< non-finite, invalid, implausible, badly stamped or out-of-order
   std::uint64_t implausible_states = 0;  ///< of which outside the plausibility gate
-  std::uint64_t stamp_rejections = 0;  ///< of which stamped too far from the node clock
-  std::uint64_t too_soon = 0;          ///< closer than min_dt_s to the last accepted, skipped
-  std::uint64_t rejected_outputs = 0;  ///< wrenches or statuses not published (non-finite or absurd)
+  std::uint64_t stamp_rejections = 0;    ///< of which stamped too far from the node clock
+  std::uint64_t too_soon = 0;            ///< closer than min_dt_s to the last accepted, skipped
+  std::uint64_t rejected_outputs = 0;    ///< wrenches or statuses not published (non-finite or absurd)
   std::uint64_t rejected_setpoints = 0;  ///< non-finite set-points
-  std::uint64_t core_rejections = 0;   ///< updates the core refused
-  std::uint64_t stale_episodes = 0;    ///< times the state went stale
-  std::uint64_t wrenches = 0;          ///< control/wrench samples published
-  std::uint64_t dt_clamped = 0;        ///< dt limited to max_dt_s
+  std::uint64_t core_rejections = 0;     ///< updates the core refused
+  std::uint64_t stale_episodes = 0;      ///< times the state went stale
+  std::uint64_t wrenches = 0;            ///< control/wrench samples published
+  std::uint64_t dt_clamped = 0;          ///< dt limited to max_dt_s
   /// What rejected_inputs of control/status and component/status reports.
   [[nodiscard]] std::uint64_t rejected_inputs() const {
     return rejected_states + rejected_setpoints + core_rejections + stale_episodes + rejected_outputs;
@@ -147,15 +147,15 @@ class ControllerNode {
   bus::Publisher<msg::ControllerStatus> status_pub_;
   runtime::Heartbeat heartbeat_;
 
-  Setpoint setpoint_;                      // tracked set-point (hover default, then the topic)
-  Setpoint core_sp_;                       // what the core got last
+  Setpoint setpoint_;  // tracked set-point (hover default, then the topic)
+  Setpoint core_sp_;   // what the core got last
   control::SaturationFeedback sat_;
-  std::int64_t sat_t_ns_ = 0;              // ns, when the allocation status arrived
+  std::int64_t sat_t_ns_ = 0;  // ns, when the allocation status arrived
   std::optional<std::int64_t> last_reject_t_ns_;
   std::optional<std::int64_t> last_log_t_ns_;
   std::uint64_t suppressed_logs_ = 0;
-  double last_dt_ = 0.0;                   // s
-  std::int64_t now_ns_ = 0;                // ns, time of the current / last step
+  double last_dt_ = 0.0;     // s
+  std::int64_t now_ns_ = 0;  // ns, time of the current / last step
   ControllerNodeStats stats_;
 };
 

@@ -47,74 +47,74 @@ using Vector15d = Eigen::Matrix<double, 15, 1>;
 /// Tuning and limits of the estimator (config/estimator.yaml, section `filter`).
 struct EstimatorParams {
   // IMU noise model (continuous-time densities).
-  double gyro_noise_density = 3e-4;    ///< rad/s/sqrt(Hz)
-  double accel_noise_density = 3e-3;   ///< m/s^2/sqrt(Hz)
-  double gyro_bias_walk = 2e-4;        ///< rad/s/sqrt(s)
-  double accel_bias_walk = 2e-3;       ///< m/s^2/sqrt(s)
+  double gyro_noise_density = 3e-4;   ///< rad/s/sqrt(Hz)
+  double accel_noise_density = 3e-3;  ///< m/s^2/sqrt(Hz)
+  double gyro_bias_walk = 2e-4;       ///< rad/s/sqrt(s)
+  double accel_bias_walk = 2e-3;      ///< m/s^2/sqrt(s)
   // Motion capture noise.
-  double mocap_position_std = 0.001;      ///< m per axis
-  double mocap_attitude_std_deg = 0.2;    ///< deg per axis
+  double mocap_position_std = 0.001;    ///< m per axis
+  double mocap_attitude_std_deg = 0.2;  ///< deg per axis
   // Initial uncertainty (position and attitude start from the first pose).
-  double init_velocity_std = 0.5;      ///< m/s
-  double init_gyro_bias_std = 0.01;    ///< rad/s
-  double init_accel_bias_std = 0.1;    ///< m/s^2
+  double init_velocity_std = 0.5;    ///< m/s
+  double init_gyro_bias_std = 0.01;  ///< rad/s
+  double init_accel_bias_std = 0.1;  ///< m/s^2
   // Swing filter.
-  double cable_length = 0.6;                  ///< m, attachment point to payload
-  double swing_angle_std_deg = 0.2;           ///< deg, measured swing angle noise (W)
-  double swing_accel_noise_density = 0.5;     ///< rad/s^2/sqrt(Hz), unmodelled swing acceleration
-  double init_swing_rate_std = 1.0;           ///< rad/s
-  bool use_swing_rate = false;                ///< also fuse the measured swing rates
-  double swing_rate_std = 0.1;                ///< rad/s, measured swing rate noise (if used)
+  double cable_length = 0.6;               ///< m, attachment point to payload
+  double swing_angle_std_deg = 0.2;        ///< deg, measured swing angle noise (W)
+  double swing_accel_noise_density = 0.5;  ///< rad/s^2/sqrt(Hz), unmodelled swing acceleration
+  double init_swing_rate_std = 1.0;        ///< rad/s
+  bool use_swing_rate = false;             ///< also fuse the measured swing rates
+  double swing_rate_std = 0.1;             ///< rad/s, measured swing rate noise (if used)
   // Gating (chi-square thresholds of the squared Mahalanobis distance).
   double pose_gate_chi2 = 30.0;     ///< 6 DoF; 22.5 is p = 0.999
   double swing_gate_chi2 = 25.0;    ///< 2 DoF (4 with rates); 13.8 is p = 0.999 for 2
   int reset_after_rejections = 10;  ///< consecutive gated measurements of one kind: re-initialise from it
   // Timing.
-  double history_s = 0.3;         ///< s, how far back a late measurement is still fused
-  double pose_timeout_s = 0.2;    ///< s, no pose for this long: pose not valid (predicts until then)
-  double imu_timeout_s = 0.05;    ///< s, no IMU sample for this long: pose not valid
-  double swing_timeout_s = 0.1;   ///< s, no swing measurement for this long: swing not valid
-  double max_imu_gap_s = 0.1;     ///< s, a longer gap between IMU samples: navigation re-initialised
-  bool require_swing = true;      ///< valid needs swing_valid as well as pose_valid
+  double history_s = 0.3;        ///< s, how far back a late measurement is still fused
+  double pose_timeout_s = 0.2;   ///< s, no pose for this long: pose not valid (predicts until then)
+  double imu_timeout_s = 0.05;   ///< s, no IMU sample for this long: pose not valid
+  double swing_timeout_s = 0.1;  ///< s, no swing measurement for this long: swing not valid
+  double max_imu_gap_s = 0.1;    ///< s, a longer gap between IMU samples: navigation re-initialised
+  bool require_swing = true;     ///< valid needs swing_valid as well as pose_valid
   // Plausibility limits (absurd inputs are rejected).
-  double max_gyro = 35.0;          ///< rad/s
-  double max_accel = 160.0;        ///< m/s^2
-  double max_position = 100.0;     ///< m, |p| in W
-  double max_swing_deg = 85.0;     ///< deg, |alpha| per axis
-  double max_swing_rate = 20.0;    ///< rad/s
+  double max_gyro = 35.0;        ///< rad/s
+  double max_accel = 160.0;      ///< m/s^2
+  double max_position = 100.0;   ///< m, |p| in W
+  double max_swing_deg = 85.0;   ///< deg, |alpha| per axis
+  double max_swing_rate = 20.0;  ///< rad/s
 };
 void visit_config(config::Visitor& v, EstimatorParams& p);
 
 /// One IMU sample (body frame B).
 struct ImuMeasurement {
-  std::int64_t t_ns = 0;                 ///< sample time, ns
-  Vector3d gyro_B = Vector3d::Zero();    ///< angular rate of B in W, in B, rad/s
-  Vector3d accel_B = Vector3d::Zero();   ///< specific force in B, m/s^2
+  std::int64_t t_ns = 0;                ///< sample time, ns
+  Vector3d gyro_B = Vector3d::Zero();   ///< angular rate of B in W, in B, rad/s
+  Vector3d accel_B = Vector3d::Zero();  ///< specific force in B, m/s^2
 };
 
 /// One motion-capture pose of B in W.
 struct PoseMeasurement {
-  std::int64_t t_ns = 0;                 ///< exposure time, ns
-  Vector3d p_WB = Vector3d::Zero();      ///< m
+  std::int64_t t_ns = 0;                                     ///< exposure time, ns
+  Vector3d p_WB = Vector3d::Zero();                          ///< m
   Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();  ///< unit (normalised if |q| in [0.9, 1.1])
 };
 
 /// Swing angles in the convention of docs/model.md, world frame.
 struct SwingMeasurement {
-  std::int64_t t_ns = 0;                       ///< sample time, ns
-  Vector2d alpha = Vector2d::Zero();           ///< [alpha_x alpha_y], rad
-  std::optional<Vector2d> alpha_rate;          ///< rad/s, fused only if use_swing_rate
+  std::int64_t t_ns = 0;               ///< sample time, ns
+  Vector2d alpha = Vector2d::Zero();   ///< [alpha_x alpha_y], rad
+  std::optional<Vector2d> alpha_rate;  ///< rad/s, fused only if use_swing_rate
 };
 
 /// Why an input was not fused.
 enum class InputResult : std::uint8_t {
   kAccepted = 0,
-  kNonFinite,    ///< NaN or inf in a field
-  kOutOfOrder,   ///< not newer than the last input of its kind
-  kTooOld,       ///< older than the history (or than the filter's start)
-  kAbsurd,       ///< outside the plausibility limits
-  kGated,        ///< Mahalanobis outlier
-  kNotReady,     ///< needs the navigation filter (no pose yet)
+  kNonFinite,   ///< NaN or inf in a field
+  kOutOfOrder,  ///< not newer than the last input of its kind
+  kTooOld,      ///< older than the history (or than the filter's start)
+  kAbsurd,      ///< outside the plausibility limits
+  kGated,       ///< Mahalanobis outlier
+  kNotReady,    ///< needs the navigation filter (no pose yet)
 };
 const char* to_string(InputResult r);
 
@@ -123,24 +123,24 @@ struct EstimatorStats {
   std::uint64_t imu_accepted = 0, pose_accepted = 0, swing_accepted = 0;
   std::uint64_t non_finite = 0, out_of_order = 0, too_old = 0, absurd = 0;
   std::uint64_t pose_gated = 0, swing_gated = 0;
-  std::uint64_t not_ready = 0;          ///< swing before the first pose, IMU before the first pose
-  std::uint64_t nav_resets = 0;         ///< navigation re-initialised (gap, divergence, rejections)
+  std::uint64_t not_ready = 0;   ///< swing before the first pose, IMU before the first pose
+  std::uint64_t nav_resets = 0;  ///< navigation re-initialised (gap, divergence, rejections)
   std::uint64_t swing_resets = 0;
-  std::uint64_t pose_dropouts = 0;      ///< untracked frames reported with note_pose_dropout()
-  std::uint64_t repropagated_nodes = 0; ///< nodes re-propagated for late measurements
+  std::uint64_t pose_dropouts = 0;       ///< untracked frames reported with note_pose_dropout()
+  std::uint64_t repropagated_nodes = 0;  ///< nodes re-propagated for late measurements
   /// Inputs that were refused (not the gated ones).
   [[nodiscard]] std::uint64_t rejected() const { return non_finite + out_of_order + too_old + absurd; }
 };
 
 /// What the estimator publishes.
 struct Estimate {
-  std::int64_t t_ns = 0;     ///< time the state refers to (newest IMU sample), ns
-  State8 x;                  ///< q and q' (thesis eq. 2.1a)
+  std::int64_t t_ns = 0;               ///< time the state refers to (newest IMU sample), ns
+  State8 x;                            ///< q and q' (thesis eq. 2.1a)
   Vector8d q_std = Vector8d::Zero();   ///< 1-sigma of q from the filter covariance [m m m rad ...]
   Vector8d qd_std = Vector8d::Zero();  ///< 1-sigma of q' [m/s ... rad/s]
-  bool pose_valid = false;   ///< q[0..5], q'[0..5] backed by fresh pose and IMU data
-  bool swing_valid = false;  ///< q[6..7], q'[6..7] backed by fresh swing data
-  bool valid = false;        ///< pose_valid and (swing_valid or !require_swing)
+  bool pose_valid = false;             ///< q[0..5], q'[0..5] backed by fresh pose and IMU data
+  bool swing_valid = false;            ///< q[6..7], q'[6..7] backed by fresh swing data
+  bool valid = false;                  ///< pose_valid and (swing_valid or !require_swing)
 };
 
 class Estimator {
@@ -202,9 +202,9 @@ class Estimator {
   struct Node {
     std::int64_t t_ns = 0;
     Vector3d gyro = Vector3d::Zero(), accel = Vector3d::Zero();  // IMU input at t (interpolated at measurements)
-    std::optional<Applied<PoseMeasurement>> pose;    // fused pose, re-applied on re-propagation
-    std::optional<Applied<SwingMeasurement>> swing;  // fused swing (W), re-applied on re-propagation
-    Nav nav;  // after the updates at t
+    std::optional<Applied<PoseMeasurement>> pose;                // fused pose, re-applied on re-propagation
+    std::optional<Applied<SwingMeasurement>> swing;              // fused swing (W), re-applied on re-propagation
+    Nav nav;                                                     // after the updates at t
     Swing sw;
   };
 
@@ -227,12 +227,12 @@ class Estimator {
   [[nodiscard]] bool finite(const Node& n) const;
 
   EstimatorParams p_;
-  std::deque<Node> history_;   // oldest first; back() is the current state (newest IMU time)
-  std::deque<Pending> pending_;  // sorted by time
+  std::deque<Node> history_;                              // oldest first; back() is the current state (newest IMU time)
+  std::deque<Pending> pending_;                           // sorted by time
   std::optional<ImuMeasurement> pending_imu_, last_imu_;  // newest IMU sample (before the first pose / ever)
   std::optional<std::int64_t> last_imu_t_, last_pose_t_, last_swing_t_;  // ns, newest input of each kind
   std::optional<std::int64_t> last_pose_fused_t_, last_swing_fused_t_;   // ns, newest fused sample time
-  int pose_rejections_ = 0, swing_rejections_ = 0;  // consecutive gated
+  int pose_rejections_ = 0, swing_rejections_ = 0;                       // consecutive gated
   EstimatorStats stats_;
 };
 

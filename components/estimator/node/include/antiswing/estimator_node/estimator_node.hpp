@@ -33,9 +33,9 @@ namespace antiswing::estimator_node {
 
 /// config/estimator.yaml.
 struct EstimatorNodeConfig {
-  double rate_hz = 250.0;          ///< publication rate of vehicle/state (the control rate), Hz
-  double status_period_s = 1.0;    ///< component/status period, s
-  double log_period_s = 1.0;       ///< at most one rejection warning per period, s
+  double rate_hz = 250.0;             ///< publication rate of vehicle/state (the control rate), Hz
+  double status_period_s = 1.0;       ///< component/status period, s
+  double log_period_s = 1.0;          ///< at most one rejection warning per period, s
   estimator::EstimatorParams filter;  ///< the core's tuning and limits
 };
 void visit_config(config::Visitor& v, EstimatorNodeConfig& c);
@@ -43,10 +43,10 @@ void visit_config(config::Visitor& v, EstimatorNodeConfig& c);
 /// Counters of the node (the core's are in core().stats()).
 struct EstimatorNodeStats {
   std::uint64_t imu_received = 0, poses_received = 0, swings_received = 0;
-  std::uint64_t sensor_invalid = 0;   ///< IMU / swing samples flagged invalid by their sensor
-  std::uint64_t bad_timestamps = 0;   ///< timestamp_sample not representable as int64 ns
-  std::uint64_t published = 0;        ///< vehicle/state samples
-  std::uint64_t not_published = 0;    ///< steps without an estimate
+  std::uint64_t sensor_invalid = 0;  ///< IMU / swing samples flagged invalid by their sensor
+  std::uint64_t bad_timestamps = 0;  ///< timestamp_sample not representable as int64 ns
+  std::uint64_t published = 0;       ///< vehicle/state samples
+  std::uint64_t not_published = 0;   ///< steps without an estimate
 };
 
 class EstimatorNode {
@@ -77,7 +77,7 @@ class EstimatorNode {
   bus::Publisher<msg::VehicleState> state_pub_;
   runtime::Heartbeat heartbeat_;
   EstimatorNodeStats stats_;
-  std::int64_t now_ns_ = 0;                 // ns, current step
+  std::int64_t now_ns_ = 0;  // ns, current step
   bool last_valid_ = false;
   std::optional<std::int64_t> last_reject_t_ns_, last_log_t_ns_;
   std::uint64_t suppressed_logs_ = 0;

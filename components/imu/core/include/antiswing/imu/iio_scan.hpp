@@ -53,7 +53,7 @@ struct ScanLayout {
     std::size_t offset = 0;  ///< bytes from the record start
     ScanType type;
   };
-  std::vector<Slot> slots;   ///< in index order
+  std::vector<Slot> slots;      ///< in index order
   std::size_t record_size = 0;  ///< bytes
   /// The slot of channel `name`, or nullptr.
   [[nodiscard]] const Slot* find(std::string_view name) const;

@@ -26,11 +26,11 @@ struct IioRawSample {
 
 /// What open() learnt about the device.
 struct IioDeviceInfo {
-  std::string name;                 ///< the device's `name` file
-  std::string path;                 ///< sysfs directory
-  imu::ImuScales scales;            ///< per channel (`_scale`/`_offset`, shared forms resolved)
+  std::string name;                    ///< the device's `name` file
+  std::string path;                    ///< sysfs directory
+  imu::ImuScales scales;               ///< per channel (`_scale`/`_offset`, shared forms resolved)
   double sampling_frequency_hz = 0.0;  ///< read back, 0 if the device has no such file
-  imu::ScanLayout layout;           ///< buffered mode
+  imu::ScanLayout layout;              ///< buffered mode
   bool buffered = false;
 };
 
@@ -57,10 +57,10 @@ class IioSource {
 struct SysfsIioConfig {
   std::string sysfs_root = "/sys/bus/iio/devices";
   std::string dev_root = "/dev";
-  std::string device;       ///< directory name, e.g. "iio:device0" (empty: find by device_name)
-  std::string device_name;  ///< the `name` file to look for when `device` is empty
-  bool buffered = true;     ///< buffered character device; false: poll the _raw files
-  bool configure = true;    ///< write scan_elements/*_en, buffer/length, buffer/enable, clock, frequency
+  std::string device;                  ///< directory name, e.g. "iio:device0" (empty: find by device_name)
+  std::string device_name;             ///< the `name` file to look for when `device` is empty
+  bool buffered = true;                ///< buffered character device; false: poll the _raw files
+  bool configure = true;               ///< write scan_elements/*_en, buffer/length, buffer/enable, clock, frequency
   double sampling_frequency_hz = 0.0;  ///< written to sampling_frequency when > 0
   std::int64_t buffer_length = 64;     ///< samples, buffer/length
 };
@@ -85,7 +85,7 @@ class SysfsIioSource final : public IioSource {
   IioResult read_buffer(std::vector<IioRawSample>& out);
   SysfsIioConfig c_;
   IioDeviceInfo info_;
-  std::string dir_;   // sysfs device directory
+  std::string dir_;  // sysfs device directory
   bool open_ = false;
   int fd_ = -1;
   std::vector<std::uint8_t> tail_;

@@ -30,27 +30,27 @@ namespace antiswing::imu_node {
 
 /// config/imu.yaml.
 struct ImuNodeConfig {
-  std::string mode = "buffered";            ///< "buffered" (/dev/iio:deviceN) or "sysfs" (poll _raw files)
+  std::string mode = "buffered";  ///< "buffered" (/dev/iio:deviceN) or "sysfs" (poll _raw files)
   std::string sysfs_root = "/sys/bus/iio/devices";
   std::string dev_root = "/dev";
-  std::string device = "iio:device0";       ///< directory under sysfs_root (empty: find by device_name)
-  std::string device_name;                  ///< the device's `name`, used when device is empty
-  bool configure = true;                    ///< enable scan elements, buffer, monotonic clock, frequency
-  double sampling_frequency_hz = 500.0;     ///< written to sampling_frequency (0: leave), Hz
-  std::int64_t buffer_length = 64;          ///< buffer/length, samples
-  std::string body_x = "+x";                ///< sensor axis along X_B
-  std::string body_y = "+y";                ///< sensor axis along Y_B
-  std::string body_z = "+z";                ///< sensor axis along Z_B
-  double rate_hz = 500.0;                   ///< loop rate, Hz
-  bool use_sample_time = true;              ///< stamp with the IIO timestamp channel when plausible
-  double max_sample_age_s = 0.5;            ///< older (or > 10 ms ahead): receive time, s
-  double max_gyro = 35.0;                   ///< rad/s, larger is rejected (2000 deg/s)
-  double max_accel = 160.0;                 ///< m/s^2, larger is rejected (16 g)
-  double stale_timeout_s = 0.05;            ///< no sample for this long: stale, s
-  double reconnect_min_s = 0.1;             ///< s
-  double reconnect_max_s = 2.0;             ///< s
-  double status_period_s = 1.0;             ///< s
-  double log_period_s = 1.0;                ///< s
+  std::string device = "iio:device0";    ///< directory under sysfs_root (empty: find by device_name)
+  std::string device_name;               ///< the device's `name`, used when device is empty
+  bool configure = true;                 ///< enable scan elements, buffer, monotonic clock, frequency
+  double sampling_frequency_hz = 500.0;  ///< written to sampling_frequency (0: leave), Hz
+  std::int64_t buffer_length = 64;       ///< buffer/length, samples
+  std::string body_x = "+x";             ///< sensor axis along X_B
+  std::string body_y = "+y";             ///< sensor axis along Y_B
+  std::string body_z = "+z";             ///< sensor axis along Z_B
+  double rate_hz = 500.0;                ///< loop rate, Hz
+  bool use_sample_time = true;           ///< stamp with the IIO timestamp channel when plausible
+  double max_sample_age_s = 0.5;         ///< older (or > 10 ms ahead): receive time, s
+  double max_gyro = 35.0;                ///< rad/s, larger is rejected (2000 deg/s)
+  double max_accel = 160.0;              ///< m/s^2, larger is rejected (16 g)
+  double stale_timeout_s = 0.05;         ///< no sample for this long: stale, s
+  double reconnect_min_s = 0.1;          ///< s
+  double reconnect_max_s = 2.0;          ///< s
+  double status_period_s = 1.0;          ///< s
+  double log_period_s = 1.0;             ///< s
 };
 void visit_config(config::Visitor& v, ImuNodeConfig& c);
 
@@ -66,7 +66,7 @@ struct ImuNodeStats {
   std::uint64_t published = 0;
   std::uint64_t rejected_values = 0;  ///< non-finite or beyond max_gyro / max_accel
   std::uint64_t out_of_order = 0;
-  std::uint64_t clock_mismatch = 0;   ///< timestamp channel implausible: receive time used
+  std::uint64_t clock_mismatch = 0;  ///< timestamp channel implausible: receive time used
   std::uint64_t open_attempts = 0;
   std::uint64_t open_failures = 0;
   std::uint64_t disconnects = 0;

@@ -43,14 +43,14 @@ void visit_config(config::Visitor& v, RealtimeSpec& r);
 
 /// One process of the graph.
 struct ComponentSpec {
-  std::string name;                  ///< unique in the graph, e.g. "controller"
-  std::string kind;                  ///< one of component_kinds(): decides its topics
-  std::string binary;                ///< executable name (looked up in the bin directory) or path
-  std::string config;                ///< --config file, relative to the repository root; "" = defaults
-  std::vector<std::string> args;     ///< extra command-line arguments
-  std::string vendor = "fastdds";    ///< "fastdds" or "cyclone": the DDS implementation it uses
-  std::vector<std::string> after;    ///< components that must be up before this one starts
-  double ready_timeout_s = 15.0;     ///< time to wait for its first component/status, s
+  std::string name;                ///< unique in the graph, e.g. "controller"
+  std::string kind;                ///< one of component_kinds(): decides its topics
+  std::string binary;              ///< executable name (looked up in the bin directory) or path
+  std::string config;              ///< --config file, relative to the repository root; "" = defaults
+  std::vector<std::string> args;   ///< extra command-line arguments
+  std::string vendor = "fastdds";  ///< "fastdds" or "cyclone": the DDS implementation it uses
+  std::vector<std::string> after;  ///< components that must be up before this one starts
+  double ready_timeout_s = 15.0;   ///< time to wait for its first component/status, s
   RestartPolicy restart;
   RealtimeSpec realtime;
 };
@@ -68,11 +68,11 @@ void visit_config(config::Visitor& v, GraphSpec& g);
 /// the DDS vendor it is built on.
 struct KindInfo {
   std::string_view kind;
-  std::string_view vendor;                    ///< "fastdds" or "cyclone"
+  std::string_view vendor;  ///< "fastdds" or "cyclone"
   std::vector<std::string_view> publishes = {};
-  std::vector<std::string_view> subscribes = {};   ///< required: some component must publish each
-  std::vector<std::string_view> optional = {};     ///< subscribed, but may come from outside the graph
-  bool safety_critical = false;               ///< must use restart policy "stop_graph"
+  std::vector<std::string_view> subscribes = {};  ///< required: some component must publish each
+  std::vector<std::string_view> optional = {};    ///< subscribed, but may come from outside the graph
+  bool safety_critical = false;                   ///< must use restart policy "stop_graph"
 };
 
 /// Every known component kind.

@@ -32,10 +32,10 @@ const char* to_string(ArmingState s);
 const char* to_string(SafetyLevel s);
 
 struct ArmingParams {
-  double command_timeout_s = 0.1;   ///< ARMED without a fresh wrench this long -> FAILSAFE, s
-  double monitor_timeout_s = 0.5;   ///< ARMED without safety/status this long -> FAILSAFE, s
-  bool require_monitor = true;      ///< arming needs a fresh safety/status; silence is FAILSAFE
-  bool arm_on_warning = false;      ///< WARNING allows arming (NOMINAL always does)
+  double command_timeout_s = 0.1;  ///< ARMED without a fresh wrench this long -> FAILSAFE, s
+  double monitor_timeout_s = 0.5;  ///< ARMED without safety/status this long -> FAILSAFE, s
+  bool require_monitor = true;     ///< arming needs a fresh safety/status; silence is FAILSAFE
+  bool arm_on_warning = false;     ///< WARNING allows arming (NOMINAL always does)
 };
 
 /// A transition (refused = false) or a refused command (refused = true, from == to).
@@ -94,10 +94,10 @@ class ArmingStateMachine {
   std::int64_t monitor_timeout_ns_;  // ns
   ArmingState state_ = ArmingState::kDisarmed;
   ArmingState previous_ = ArmingState::kDisarmed;
-  std::int64_t entered_ns_ = 0;                // ns
+  std::int64_t entered_ns_ = 0;  // ns
   SafetyLevel safety_ = SafetyLevel::kNominal;
-  std::optional<std::int64_t> safety_ns_;      // ns, newest safety/status
-  std::optional<std::int64_t> wrench_ns_;      // ns, newest valid wrench
+  std::optional<std::int64_t> safety_ns_;  // ns, newest safety/status
+  std::optional<std::int64_t> wrench_ns_;  // ns, newest valid wrench
   std::uint64_t transitions_ = 0;
   std::uint64_t refusals_ = 0;
   ArmingEvent last_;

@@ -61,10 +61,10 @@ struct Saturation {
 
 /// One allocation.
 struct Allocation {
-  Vector4d omega_sq = Vector4d::Zero();   ///< rotor speeds squared, (rad/s)^2
-  Vector4d omega = Vector4d::Zero();      ///< rotor speeds, rad/s
-  Wrench requested;                       ///< the input
-  Wrench achieved;                        ///< B * omega_sq
+  Vector4d omega_sq = Vector4d::Zero();  ///< rotor speeds squared, (rad/s)^2
+  Vector4d omega = Vector4d::Zero();     ///< rotor speeds, rad/s
+  Wrench requested;                      ///< the input
+  Wrench achieved;                       ///< B * omega_sq
   Saturation saturation;
 };
 

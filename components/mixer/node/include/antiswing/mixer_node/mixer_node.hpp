@@ -40,21 +40,21 @@ struct MixerNodeConfig {
   /// Vehicle file (rotor geometry, limits, masses, ESC curve). Relative: to this config file's
   /// directory, then to the repository root.
   std::string vehicle_file = "config/vehicle/q450.yaml";
-  double rate_hz = 250.0;                 ///< loop rate, Hz
-  double command_timeout_s = 0.1;         ///< ARMED without a valid control/wrench this long -> FAILSAFE, s
-  double monitor_timeout_s = 0.5;         ///< ARMED without safety/status this long -> FAILSAFE, s
-  bool require_safety_monitor = true;     ///< arming needs a fresh safety/status; its silence is FAILSAFE
-  bool arm_on_warning = false;            ///< safety WARNING allows arming
-  double failsafe_thrust_fraction = 0.95; ///< FAILSAFE hold thrust / hover thrust, 1
-  double failsafe_hold_s = 2.0;           ///< FAILSAFE: time at the hold thrust, s
-  double failsafe_ramp_s = 1.0;           ///< FAILSAFE: linear ramp to zero, then stop, s
-  double max_thrust_n = 100.0;            ///< |u1| above this: implausible wrench, rejected, N
-  double max_torque_nm = 10.0;            ///< |tau_i| above this: implausible wrench, rejected, N m
-  std::string output = "dds";             ///< dds | pwm | both
-  double pwm_period_us = 2500.0;          ///< PWM period (400 Hz), us
-  pwm::SysfsPwmConfig pwm;                ///< where the ESC channels are
-  double status_period_s = 1.0;           ///< actuators/status and component/status period, s
-  double log_period_s = 1.0;              ///< at most one rejected-wrench warning per period, s
+  double rate_hz = 250.0;                  ///< loop rate, Hz
+  double command_timeout_s = 0.1;          ///< ARMED without a valid control/wrench this long -> FAILSAFE, s
+  double monitor_timeout_s = 0.5;          ///< ARMED without safety/status this long -> FAILSAFE, s
+  bool require_safety_monitor = true;      ///< arming needs a fresh safety/status; its silence is FAILSAFE
+  bool arm_on_warning = false;             ///< safety WARNING allows arming
+  double failsafe_thrust_fraction = 0.95;  ///< FAILSAFE hold thrust / hover thrust, 1
+  double failsafe_hold_s = 2.0;            ///< FAILSAFE: time at the hold thrust, s
+  double failsafe_ramp_s = 1.0;            ///< FAILSAFE: linear ramp to zero, then stop, s
+  double max_thrust_n = 100.0;             ///< |u1| above this: implausible wrench, rejected, N
+  double max_torque_nm = 10.0;             ///< |tau_i| above this: implausible wrench, rejected, N m
+  std::string output = "dds";              ///< dds | pwm | both
+  double pwm_period_us = 2500.0;           ///< PWM period (400 Hz), us
+  pwm::SysfsPwmConfig pwm;                 ///< where the ESC channels are
+  double status_period_s = 1.0;            ///< actuators/status and component/status period, s
+  double log_period_s = 1.0;               ///< at most one rejected-wrench warning per period, s
 };
 void visit_config(config::Visitor& v, MixerNodeConfig& c);
 
@@ -124,13 +124,13 @@ class MixerNode {
   bus::Publisher<msg::AllocationStatus> alloc_pub_;
   bus::Publisher<msg::MixerStatus> status_pub_;
   runtime::Heartbeat heartbeat_;
-  std::optional<Wrench> wrench_;           // last valid wrench
-  std::uint64_t wrench_ts_ = 0;            // ns, its timestamp_sample
+  std::optional<Wrench> wrench_;  // last valid wrench
+  std::uint64_t wrench_ts_ = 0;   // ns, its timestamp_sample
   std::optional<std::int64_t> last_status_ns_;
   std::optional<std::int64_t> last_reject_ns_;
   std::optional<std::int64_t> last_log_ns_;
   std::uint64_t suppressed_logs_ = 0;
-  std::int64_t now_ns_ = 0;                // ns, time of the current step
+  std::int64_t now_ns_ = 0;  // ns, time of the current step
   MixerNodeStats stats_;
 };
 

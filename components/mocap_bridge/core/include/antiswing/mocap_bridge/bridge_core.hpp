@@ -44,41 +44,41 @@ enum class State : std::uint8_t {
 const char* state_name(State s);
 
 struct CoreConfig {
-  std::string body_name;            ///< non-empty: the body is chosen by name (model definitions)
-  std::int32_t body_id = 1;         ///< used when body_name is empty
+  std::string body_name;     ///< non-empty: the body is chosen by name (model definitions)
+  std::int32_t body_id = 1;  ///< used when body_name is empty
   natnet::UpAxis up = natnet::UpAxis::kY;
-  bool multicast = false;           ///< the data channel the node listens on
+  bool multicast = false;  ///< the data channel the node listens on
   std::string multicast_group = "239.255.42.99";
   std::uint16_t data_port = 1511;
   std::string interface_address = "127.0.0.1";  ///< for the diagnoses
   std::optional<natnet::Version> version;       ///< forced bitstream version; nullopt: the server's
-  double connect_timeout_s = 2.0;   ///< s without NAT_SERVERINFO -> kNoServer
-  double frame_timeout_s = 2.0;     ///< s after the server answered without a frame -> kNoFrames / kDecodeErrors
-  double stale_timeout_s = 0.1;     ///< s without a frame after frames -> kStale
-  double max_latency_s = 0.5;       ///< larger stamp differences are not trusted, s
+  double connect_timeout_s = 2.0;               ///< s without NAT_SERVERINFO -> kNoServer
+  double frame_timeout_s = 2.0;  ///< s after the server answered without a frame -> kNoFrames / kDecodeErrors
+  double stale_timeout_s = 0.1;  ///< s without a frame after frames -> kStale
+  double max_latency_s = 0.5;    ///< larger stamp differences are not trusted, s
 };
 
 /// A pose of the configured body in W.
 struct Pose {
-  std::int64_t t_sample_ns = 0;   ///< camera exposure, node clock
+  std::int64_t t_sample_ns = 0;  ///< camera exposure, node clock
   std::int32_t frame_number = 0;
   std::int32_t body_id = 0;
-  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();                  ///< m
-  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();        ///< unit
-  double mean_error = 0.0;        ///< m
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();            ///< m
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();  ///< unit
+  double mean_error = 0.0;                                   ///< m
   bool tracking_valid = false;
-  double latency_s = 0.0;         ///< s
+  double latency_s = 0.0;  ///< s
 };
 
 struct Counters {
-  std::uint64_t datagrams = 0;       ///< data-channel datagrams
-  std::uint64_t frames = 0;          ///< frames decoded
-  std::uint64_t decode_errors = 0;   ///< malformed/truncated/oversized/undecodable, dropped
-  std::uint64_t out_of_order = 0;    ///< dropped
-  std::uint64_t frames_missed = 0;   ///< frame-number gaps
+  std::uint64_t datagrams = 0;      ///< data-channel datagrams
+  std::uint64_t frames = 0;         ///< frames decoded
+  std::uint64_t decode_errors = 0;  ///< malformed/truncated/oversized/undecodable, dropped
+  std::uint64_t out_of_order = 0;   ///< dropped
+  std::uint64_t frames_missed = 0;  ///< frame-number gaps
   std::uint64_t body_missing = 0;
   std::uint64_t untracked = 0;
-  std::uint64_t rejected = 0;        ///< non-finite or non-unit poses, dropped
+  std::uint64_t rejected = 0;  ///< non-finite or non-unit poses, dropped
   std::uint64_t stale_episodes = 0;
   std::uint64_t poses = 0;           ///< poses returned by on_data
   std::uint64_t command_errors = 0;  ///< command-channel answers that did not decode
@@ -131,7 +131,7 @@ class BridgeCore {
   std::optional<std::int64_t> last_frame_ns_;
   std::optional<std::int64_t> last_error_ns_;
   std::string last_error_;
-  std::vector<std::int32_t> last_ids_;   // rigid-body ids of the last frame (first 8)
+  std::vector<std::int32_t> last_ids_;  // rigid-body ids of the last frame (first 8)
   bool last_had_body_ = false;
   bool last_tracked_ = false;
   std::optional<std::int64_t> last_tracked_ns_;  // ns, last frame with the body tracked

@@ -30,25 +30,25 @@ namespace antiswing::mocap_bridge_node {
 
 /// config/mocap_bridge.yaml
 struct MocapBridgeConfig {
-  std::string server_address = "127.0.0.1";  ///< the NatNet server (Motive, or the simulator)
-  std::int64_t command_port = 1510;          ///< server's command port
-  std::string local_address = "127.0.0.1";   ///< this host's interface: sockets bind here, multicast joins here
-  std::string transport = "unicast";         ///< "unicast" or "multicast" (must match the server's setting)
+  std::string server_address = "127.0.0.1";       ///< the NatNet server (Motive, or the simulator)
+  std::int64_t command_port = 1510;               ///< server's command port
+  std::string local_address = "127.0.0.1";        ///< this host's interface: sockets bind here, multicast joins here
+  std::string transport = "unicast";              ///< "unicast" or "multicast" (must match the server's setting)
   std::string multicast_group = "239.255.42.99";  ///< Motive's default group
-  std::int64_t data_port = 1511;             ///< where frames arrive
-  std::string natnet_version = "auto";       ///< "auto" (the server's answer) or 3.0, 3.1, 4.0, 4.1
-  std::string rigid_body_name = "quad";      ///< body by name (model definitions); empty: by rigid_body_id
-  std::int64_t rigid_body_id = 1;            ///< body id when rigid_body_name is empty
-  std::string up_axis = "y";                 ///< Motive's streaming up axis: "y" (default) or "z"
-  double rate_hz = 500.0;                    ///< loop rate (socket polling), Hz
-  double request_period_s = 1.0;             ///< retry period of NAT_CONNECT / NAT_REQUEST_MODELDEF, s
-  double keepalive_period_s = 1.0;           ///< unicast NAT_KEEPALIVE period, s
-  double connect_timeout_s = 2.0;            ///< no server answer for this long: NO_SERVER, s
-  double frame_timeout_s = 2.0;              ///< server answered, no frame for this long: NO_FRAMES, s
-  double stale_timeout_s = 0.1;              ///< no frame for this long after frames: STALE, s
-  double max_latency_s = 0.5;                ///< larger exposure-to-transmit latencies are not trusted, s
-  std::int64_t max_datagrams_per_step = 256; ///< data datagrams handled per step at most
-  double status_period_s = 1.0;              ///< mocap/status and component/status period, s
+  std::int64_t data_port = 1511;                  ///< where frames arrive
+  std::string natnet_version = "auto";            ///< "auto" (the server's answer) or 3.0, 3.1, 4.0, 4.1
+  std::string rigid_body_name = "quad";           ///< body by name (model definitions); empty: by rigid_body_id
+  std::int64_t rigid_body_id = 1;                 ///< body id when rigid_body_name is empty
+  std::string up_axis = "y";                      ///< Motive's streaming up axis: "y" (default) or "z"
+  double rate_hz = 500.0;                         ///< loop rate (socket polling), Hz
+  double request_period_s = 1.0;                  ///< retry period of NAT_CONNECT / NAT_REQUEST_MODELDEF, s
+  double keepalive_period_s = 1.0;                ///< unicast NAT_KEEPALIVE period, s
+  double connect_timeout_s = 2.0;                 ///< no server answer for this long: NO_SERVER, s
+  double frame_timeout_s = 2.0;                   ///< server answered, no frame for this long: NO_FRAMES, s
+  double stale_timeout_s = 0.1;                   ///< no frame for this long after frames: STALE, s
+  double max_latency_s = 0.5;                     ///< larger exposure-to-transmit latencies are not trusted, s
+  std::int64_t max_datagrams_per_step = 256;      ///< data datagrams handled per step at most
+  double status_period_s = 1.0;                   ///< mocap/status and component/status period, s
 };
 void visit_config(config::Visitor& v, MocapBridgeConfig& c);
 

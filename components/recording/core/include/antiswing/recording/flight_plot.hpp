@@ -15,14 +15,14 @@
 namespace antiswing::recording {
 
 struct FlightRow {
-  double t;                         // s
-  double e_p[3];                    // m
+  double t;       // s
+  double e_p[3];  // m
   double phi_deg, theta_deg, psi_err_deg;
   double alpha_x_deg, alpha_y_deg;
 };
 
 struct SafetyRow {
-  double t;  // s, same time base as FlightRow
+  double t;   // s, same time base as FlightRow
   int state;  // SAFETY_NOMINAL 0 .. SAFETY_KILL 3
   std::string reason;
 };

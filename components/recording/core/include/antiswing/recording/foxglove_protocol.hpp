@@ -53,10 +53,10 @@ struct FoxgloveServerOptions {
 };
 
 struct FoxgloveCounters {
-  std::uint64_t messages_sent = 0;       // binary message frames
-  std::uint64_t malformed = 0;           // client messages answered with an error status
-  std::uint64_t client_publishes = 0;    // accepted client publishes
-  std::uint64_t refused_publishes = 0;   // refused advertise or publish
+  std::uint64_t messages_sent = 0;      // binary message frames
+  std::uint64_t malformed = 0;          // client messages answered with an error status
+  std::uint64_t client_publishes = 0;   // accepted client publishes
+  std::uint64_t refused_publishes = 0;  // refused advertise or publish
 };
 
 class FoxgloveServer final : public WsEvents {

@@ -39,7 +39,20 @@ std::string resolve_idl_includes(const std::string& root, const IdlLoader& load)
 /// The IDL file name of a project type: "antiswing::msg::VehicleState" -> "vehicle_state.idl".
 std::string idl_file_for_type(const std::string& type_name);
 
-enum class IdlPrim { kBool, kOctet, kChar, kInt16, kUint16, kInt32, kUint32, kInt64, kUint64, kFloat, kDouble, kStruct };
+enum class IdlPrim {
+  kBool,
+  kOctet,
+  kChar,
+  kInt16,
+  kUint16,
+  kInt32,
+  kUint32,
+  kInt64,
+  kUint64,
+  kFloat,
+  kDouble,
+  kStruct
+};
 
 struct IdlField {
   std::string name;

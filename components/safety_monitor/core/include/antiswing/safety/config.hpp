@@ -72,15 +72,15 @@ struct SwingRateRule {
 /// sample since. 0 = the topic is not watched for staleness.
 struct StaleDataRule {
   RuleCommon common{.severity = "failsafe", .clear_time_s = 0.5};
-  double mocap_pose_s = 0.1;       ///< s
-  double imu_s = 0.0;              ///< s
-  double swing_s = 0.1;            ///< s
-  double vehicle_state_s = 0.1;    ///< s
-  double control_wrench_s = 0.1;   ///< s
-  double motors_s = 0.0;           ///< s
-  double allocation_s = 0.0;       ///< s
-  bool check_sample_age = true;    ///< also compare timestamp_sample with the monitor clock (one host)
-  bool use_deadline_missed = true; ///< a DDS requested-deadline-missed with no sample since is stale
+  double mocap_pose_s = 0.1;        ///< s
+  double imu_s = 0.0;               ///< s
+  double swing_s = 0.1;             ///< s
+  double vehicle_state_s = 0.1;     ///< s
+  double control_wrench_s = 0.1;    ///< s
+  double motors_s = 0.0;            ///< s
+  double allocation_s = 0.0;        ///< s
+  bool check_sample_age = true;     ///< also compare timestamp_sample with the monitor clock (one host)
+  bool use_deadline_missed = true;  ///< a DDS requested-deadline-missed with no sample since is stale
 };
 
 /// One component whose component/status heartbeat is required.
@@ -94,8 +94,8 @@ void visit_config(config::Visitor& v, WatchedComponent& c);
 /// lost (liveliness alive_count back to 0 after it was > 0).
 struct LivenessRule {
   RuleCommon common{.severity = "failsafe", .clear_time_s = 1.0};
-  std::vector<WatchedComponent> components{{"controller", 3.0}, {"mixer", 3.0}, {"estimator", 3.0},
-                                           {"mocap_bridge", 3.0}, {"swing_sensor", 3.0}};
+  std::vector<WatchedComponent> components{
+      {"controller", 3.0}, {"mixer", 3.0}, {"estimator", 3.0}, {"mocap_bridge", 3.0}, {"swing_sensor", 3.0}};
   bool use_dds_liveliness = true;  ///< a topic with no alive writer (after it had one) violates
 };
 

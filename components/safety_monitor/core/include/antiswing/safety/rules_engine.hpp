@@ -106,8 +106,8 @@ struct SetpointSample {
 };
 /// actuators/allocation.
 struct AllocationSample {
-  std::uint64_t timestamp_sample = 0;  ///< ns
-  std::array<double, 4> unallocated{}; ///< [N*m N*m N*m N]
+  std::uint64_t timestamp_sample = 0;   ///< ns
+  std::array<double, 4> unallocated{};  ///< [N*m N*m N*m N]
   bool saturated = false;
 };
 /// component/status.
@@ -137,10 +137,10 @@ struct ReaderStatus {
 
 /// What one rule reports.
 struct RuleStatus {
-  bool active = false;     ///< the rule asks for its severity now
-  double value = 0.0;      ///< latest measured value (unit of the rule; 1/0 for flags)
-  double limit = 0.0;      ///< its limit, same unit
-  std::string detail;      ///< what was violated, e.g. "vehicle/state 0.31 s > 0.10 s"
+  bool active = false;            ///< the rule asks for its severity now
+  double value = 0.0;             ///< latest measured value (unit of the rule; 1/0 for flags)
+  double limit = 0.0;             ///< its limit, same unit
+  std::string detail;             ///< what was violated, e.g. "vehicle/state 0.31 s > 0.10 s"
   std::uint64_t activations = 0;  ///< times the rule became active
 };
 
@@ -154,9 +154,9 @@ struct Decision {
   std::uint8_t worst_rule = kNoRule;             ///< the rule that decided the state
   double worst_value = 0.0;
   double worst_limit = 0.0;
-  std::uint32_t transitions = 0;                 ///< since start
-  std::uint64_t non_finite_samples = 0;          ///< since start
-  std::string reason;                            ///< "" when nominal
+  std::uint32_t transitions = 0;         ///< since start
+  std::uint64_t non_finite_samples = 0;  ///< since start
+  std::string reason;                    ///< "" when nominal
 };
 
 class RulesEngine {
@@ -184,15 +184,17 @@ class RulesEngine {
   [[nodiscard]] const RuleStatus& rule(SafetyRule r) const { return rules_[static_cast<std::size_t>(r)].status; }
   [[nodiscard]] SafetyState state() const { return state_; }
   /// Samples with NaN/inf counted per topic.
-  [[nodiscard]] std::uint64_t non_finite(WatchedTopic t) const { return topics_[static_cast<std::size_t>(t)].non_finite; }
+  [[nodiscard]] std::uint64_t non_finite(WatchedTopic t) const {
+    return topics_[static_cast<std::size_t>(t)].non_finite;
+  }
   /// True while the mixer reports ARMED or FAILSAFE.
   [[nodiscard]] bool armed() const;
 
  private:
   struct TopicTrack {
-    std::optional<std::int64_t> last_rx_ns;      // monitor time of the newest new sample
-    std::uint64_t last_ts = 0;                   // its timestamp_sample
-    std::uint32_t deadline_total = 0;            // last seen deadline_missed_total
+    std::optional<std::int64_t> last_rx_ns;        // monitor time of the newest new sample
+    std::uint64_t last_ts = 0;                     // its timestamp_sample
+    std::uint32_t deadline_total = 0;              // last seen deadline_missed_total
     std::optional<std::int64_t> deadline_miss_ns;  // when a miss was first seen since the last sample
     std::uint32_t alive_writers = 0;
     bool ever_alive = false;
@@ -204,8 +206,8 @@ class RulesEngine {
   };
   /// One evaluation of a rule's condition.
   struct Eval {
-    bool over = false;   // value beyond the limit (violation)
-    bool clear = true;   // value at or below the clear threshold
+    bool over = false;  // value beyond the limit (violation)
+    bool clear = true;  // value at or below the clear threshold
     double value = 0.0;
     double limit = 0.0;
     std::string detail;
@@ -246,7 +248,7 @@ class RulesEngine {
   std::optional<MixerSample> mixer_;
   SafetyState state_ = SafetyState::kNominal;
   SafetyState previous_ = SafetyState::kNominal;
-  std::int64_t entered_ns_ = 0;   // when the current state was entered
+  std::int64_t entered_ns_ = 0;  // when the current state was entered
   std::uint32_t transitions_ = 0;
   std::uint64_t non_finite_total_ = 0;
   std::uint32_t pending_non_finite_ = 0;  // topics with a NaN/inf sample since the last update (bit per WatchedTopic)

@@ -29,10 +29,10 @@ namespace antiswing::safety_monitor {
 
 /// config/safety_monitor.yaml: the loop and publication keys, then every rule's section.
 struct SafetyMonitorConfig {
-  double rate_hz = 100.0;            ///< loop rate, Hz
-  double publish_period_s = 0.02;    ///< safety/status at least this often, s
-  double status_period_s = 1.0;      ///< component/status heartbeat period, s
-  safety::SafetyConfig rules{};      ///< thresholds and severities
+  double rate_hz = 100.0;          ///< loop rate, Hz
+  double publish_period_s = 0.02;  ///< safety/status at least this often, s
+  double status_period_s = 1.0;    ///< component/status heartbeat period, s
+  safety::SafetyConfig rules{};    ///< thresholds and severities
 };
 void visit_config(config::Visitor& v, SafetyMonitorConfig& c);
 
@@ -54,11 +54,11 @@ struct MonitorInputs {
 
 /// The monitor's own heartbeat (component/status).
 struct MonitorHeartbeat {
-  std::int64_t t_ns = 0;                ///< ns
+  std::int64_t t_ns = 0;  ///< ns
   runtime::LoopStats loop{};
-  double rate_hz = 0.0;                 ///< Hz
-  std::uint8_t health = 0;              ///< msg::HEALTH_* (0 OK, 3 STOPPING)
-  std::uint64_t rejected_inputs = 0;    ///< non-finite samples counted
+  double rate_hz = 0.0;               ///< Hz
+  std::uint8_t health = 0;            ///< msg::HEALTH_* (0 OK, 3 STOPPING)
+  std::uint64_t rejected_inputs = 0;  ///< non-finite samples counted
 };
 
 /// What the node reads from and writes to.

@@ -32,20 +32,20 @@ struct Disturbance {
 /// The kind of a timeline event (above), by its name in the file.
 enum class EventKind { kPush, kBodyPush, kWind, kGust, kClasp, kUnclasp };
 inline constexpr std::array<config::EnumName<EventKind>, 6> kEventKindNames{{{EventKind::kPush, "push"},
-                                                                           {EventKind::kBodyPush, "body_push"},
-                                                                           {EventKind::kWind, "wind"},
-                                                                           {EventKind::kGust, "gust"},
-                                                                           {EventKind::kClasp, "clasp"},
-                                                                           {EventKind::kUnclasp, "unclasp"}}};
+                                                                             {EventKind::kBodyPush, "body_push"},
+                                                                             {EventKind::kWind, "wind"},
+                                                                             {EventKind::kGust, "gust"},
+                                                                             {EventKind::kClasp, "clasp"},
+                                                                             {EventKind::kUnclasp, "unclasp"}}};
 
 struct TimelineEvent {
   EventKind kind = EventKind::kPush;
-  double t = 0.0;                             ///< start, s
-  double duration = 0.1;                      ///< s (push, body_push, gust)
+  double t = 0.0;                              ///< start, s
+  double duration = 0.1;                       ///< s (push, body_push, gust)
   std::array<double, 3> force{0.0, 0.0, 0.0};  ///< N, world (push, body_push)
   std::array<double, 3> wind{0.0, 0.0, 0.0};   ///< m/s, world (wind: steady; gust: peak)
-  double turbulence_std = 0.0;                ///< m/s per axis (wind)
-  double turbulence_time = 0.5;               ///< s, first-order correlation time (wind)
+  double turbulence_std = 0.0;                 ///< m/s per axis (wind)
+  double turbulence_time = 0.5;                ///< s, first-order correlation time (wind)
 };
 
 void visit_config(config::Visitor& v, TimelineEvent& e);

@@ -51,9 +51,9 @@ struct PlantCounters {
 class Plant {
  public:
   /// Limits applied to disturbances (magnitudes above are clamped).
-  static constexpr double kMaxForce = 200.0;   ///< N
-  static constexpr double kMaxTorque = 20.0;   ///< N m
-  static constexpr double kMaxWind = 50.0;     ///< m/s
+  static constexpr double kMaxForce = 200.0;  ///< N
+  static constexpr double kMaxTorque = 20.0;  ///< N m
+  static constexpr double kMaxWind = 50.0;    ///< m/s
 
   /// Throws std::invalid_argument if `params.check()` fails. Starts at rest at the
   /// origin with the payload attached and the rotors at hover speed.
@@ -104,8 +104,7 @@ class Plant {
   Vector8d coriolis_times_qd(const Vector8d& q, const Vector8d& qd) const;
   Vector8d gravity(const Vector8d& q) const;
   /// Generalised force of rotors at speeds omega (rad/s), drag and disturbance d.
-  Vector8d generalized_force(const Vector8d& q, const Vector8d& qd, const Vector4d& omega,
-                             const Disturbance& d) const;
+  Vector8d generalized_force(const Vector8d& q, const Vector8d& qd, const Vector4d& omega, const Disturbance& d) const;
   /// q'' = M^-1 (Q - C q' - G) for state s, rotor speeds omega, disturbance d.
   Vector8d forward_dynamics(const State8& s, const Vector4d& omega, const Disturbance& d) const;
 
@@ -120,11 +119,11 @@ class Plant {
   Vector3d payload_force(const State8& s, const Disturbance& d) const;
 
   VehicleParams params_;
-  Matrix4d effectiveness_;     // [u1 tau_B] per omega^2
-  Matrix3d inertia_;           // kg m^2
+  Matrix4d effectiveness_;  // [u1 tau_B] per omega^2
+  Matrix3d inertia_;        // kg m^2
   State8 state_;
-  Vector4d rotor_ = Vector4d::Zero();      // rad/s
-  Vector4d last_cmd_ = Vector4d::Zero();   // rad/s, last accepted command
+  Vector4d rotor_ = Vector4d::Zero();     // rad/s
+  Vector4d last_cmd_ = Vector4d::Zero();  // rad/s, last accepted command
   Vector8d qdd_ = Vector8d::Zero();
   double tension_ = 0.0;  // N
   bool attached_ = true;

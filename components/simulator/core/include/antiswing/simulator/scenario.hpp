@@ -15,11 +15,11 @@
 namespace antiswing::sim {
 
 struct InitialState {
-  std::array<double, 3> p_WB{0.0, 0.0, 1.0};      ///< m, world
-  std::array<double, 3> v_WB{0.0, 0.0, 0.0};      ///< m/s, world
-  std::array<double, 3> euler_deg{0.0, 0.0, 0.0}; ///< phi, theta, psi, deg
-  std::array<double, 2> alpha_deg{0.0, 0.0};      ///< alpha_x, alpha_y, deg
-  std::array<double, 2> alpha_rate_deg{0.0, 0.0}; ///< deg/s
+  std::array<double, 3> p_WB{0.0, 0.0, 1.0};       ///< m, world
+  std::array<double, 3> v_WB{0.0, 0.0, 0.0};       ///< m/s, world
+  std::array<double, 3> euler_deg{0.0, 0.0, 0.0};  ///< phi, theta, psi, deg
+  std::array<double, 2> alpha_deg{0.0, 0.0};       ///< alpha_x, alpha_y, deg
+  std::array<double, 2> alpha_rate_deg{0.0, 0.0};  ///< deg/s
 };
 void visit_config(config::Visitor& v, InitialState& s);
 
@@ -35,10 +35,10 @@ struct Scenario {
   /// true: an evaluation scenario; false: for tuning only (never report results on it).
   bool evaluation = true;
   std::string vehicle = "config/vehicle/q450.yaml";  ///< relative to the repository root
-  double duration = 20.0;        ///< s
-  double sim_rate_hz = 1000.0;   ///< RK4 rate, Hz
-  std::uint64_t seed = 1;        ///< default seed (runs may override it)
-  bool payload_attached = true;  ///< payload on the cable at t = 0
+  double duration = 20.0;                            ///< s
+  double sim_rate_hz = 1000.0;                       ///< RK4 rate, Hz
+  std::uint64_t seed = 1;                            ///< default seed (runs may override it)
+  bool payload_attached = true;                      ///< payload on the cable at t = 0
   InitialState initial;
   ScenarioSetpoint setpoint;
   std::vector<TimelineEvent> events;

@@ -25,25 +25,25 @@ namespace antiswing::sim {
 
 struct MocapConfig {
   bool enabled = true;
-  double rate_hz = 120.0;             ///< Hz (thesis 3.0.1)
-  double latency = 0.008;             ///< s, capture to delivery
-  double position_noise_std = 0.0005; ///< m per axis
+  double rate_hz = 120.0;               ///< Hz (thesis 3.0.1)
+  double latency = 0.008;               ///< s, capture to delivery
+  double position_noise_std = 0.0005;   ///< m per axis
   double attitude_noise_std_deg = 0.1;  ///< deg, small rotation per axis
-  double dropout_probability = 0.01;  ///< per frame: rigid body not tracked
+  double dropout_probability = 0.01;    ///< per frame: rigid body not tracked
   /// Per frame: probability that a burst of lost frames starts (occlusion); 0 = none.
   double burst_probability = 0.0;
-  int burst_frames = 0;               ///< burst length, frames: uniform in [1, burst_frames]
+  int burst_frames = 0;  ///< burst length, frames: uniform in [1, burst_frames]
 };
 struct ImuConfig {
   bool enabled = true;
-  double rate_hz = 500.0;              ///< Hz
-  double latency = 0.001;              ///< s
-  double gyro_noise_std = 0.005;       ///< rad/s per sample
-  double gyro_bias_init_std = 0.005;   ///< rad/s
-  double gyro_bias_walk = 1e-4;        ///< rad/s/sqrt(s)
-  double accel_noise_std = 0.05;       ///< m/s^2 per sample
-  double accel_bias_init_std = 0.05;   ///< m/s^2
-  double accel_bias_walk = 1e-3;       ///< m/s^2/sqrt(s)
+  double rate_hz = 500.0;             ///< Hz
+  double latency = 0.001;             ///< s
+  double gyro_noise_std = 0.005;      ///< rad/s per sample
+  double gyro_bias_init_std = 0.005;  ///< rad/s
+  double gyro_bias_walk = 1e-4;       ///< rad/s/sqrt(s)
+  double accel_noise_std = 0.05;      ///< m/s^2 per sample
+  double accel_bias_init_std = 0.05;  ///< m/s^2
+  double accel_bias_walk = 1e-3;      ///< m/s^2/sqrt(s)
 };
 struct SwingSensorConfig {
   bool enabled = true;
@@ -66,11 +66,11 @@ void visit_config(config::Visitor& v, SensorConfig& c);
 
 /// One motion-capture frame of the vehicle's rigid body.
 struct MocapSample {
-  double t_sample = 0.0;     ///< s, when the pose was captured
-  double t_delivery = 0.0;   ///< s, when it became visible
-  std::uint64_t frame = 0;   ///< frame number, +1 per capture (also for dropouts)
-  bool tracking_valid = true;  ///< false: dropout, pose fields are zero / identity
-  Vector3d p_WB = Vector3d::Zero();                     ///< m, world
+  double t_sample = 0.0;                                     ///< s, when the pose was captured
+  double t_delivery = 0.0;                                   ///< s, when it became visible
+  std::uint64_t frame = 0;                                   ///< frame number, +1 per capture (also for dropouts)
+  bool tracking_valid = true;                                ///< false: dropout, pose fields are zero / identity
+  Vector3d p_WB = Vector3d::Zero();                          ///< m, world
   Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();  ///< attitude of B in W
 };
 struct ImuSample {
@@ -82,15 +82,15 @@ struct ImuSample {
 struct SwingSample {
   double t_sample = 0.0;
   double t_delivery = 0.0;
-  std::array<int, 2> counts{0, 0};       ///< raw ADC counts of the two pot axes
-  Vector2d angle_B = Vector2d::Zero();   ///< counts decoded with the calibration, rad (body frame)
+  std::array<int, 2> counts{0, 0};      ///< raw ADC counts of the two pot axes
+  Vector2d angle_B = Vector2d::Zero();  ///< counts decoded with the calibration, rad (body frame)
 };
 
 /// What the sensors see at one instant.
 struct SensorTruth {
-  double t = 0.0;                  ///< s
-  State8 state;                    ///< true 8-DoF state
-  Vector8d qdd = Vector8d::Zero(); ///< true q''
+  double t = 0.0;                   ///< s
+  State8 state;                     ///< true 8-DoF state
+  Vector8d qdd = Vector8d::Zero();  ///< true q''
   bool payload_attached = true;
 };
 
@@ -150,7 +150,7 @@ class ImuModel {
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   std::uint64_t next_index_ = 0;
-  double last_sample_t_ = 0.0;  // s
+  double last_sample_t_ = 0.0;              // s
   Vector3d gyro_bias_ = Vector3d::Zero();   // rad/s
   Vector3d accel_bias_ = Vector3d::Zero();  // m/s^2
   DelayLine<ImuSample> line_;

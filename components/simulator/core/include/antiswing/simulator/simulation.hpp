@@ -38,7 +38,7 @@ class Simulation {
   double time() const { return time_; }  ///< s since start (held time included)
   /// Simulated time of the scenario (held time excluded): the time of the timeline, s.
   double scenario_time() const { return static_cast<double>(step_count_) * dt_; }
-  double dt() const { return dt_; }      ///< s
+  double dt() const { return dt_; }  ///< s
   bool done() const { return step_count_ >= total_steps_; }
   const State8& truth() const { return plant_.state(); }
   const Plant& plant() const { return plant_; }
@@ -61,8 +61,8 @@ class Simulation {
   VehicleParams params_;
   Scenario scenario_;
   std::uint64_t seed_;
-  double dt_;                // s
-  double time_ = 0.0;        // s
+  double dt_;                     // s
+  double time_ = 0.0;             // s
   std::uint64_t step_count_ = 0;  // plant steps
   std::uint64_t held_steps_ = 0;  // steps with the plant held
   std::uint64_t total_steps_;

@@ -22,10 +22,10 @@ namespace antiswing::swing {
 
 /// One angle of the pot.
 struct AxisCalibration {
-  std::int64_t axis = 0;          ///< device axis giving this angle: 0 (x / adc_x) or 1 (y / adc_y)
-  double centre_counts = 511.5;   ///< counts at beta = 0 (cable along -Z_B)
-  double counts_per_rad = 651.27; ///< counts per rad (10-bit ADC over +-45 deg: 1023 / (pi/2))
-  bool inverted = false;          ///< true: counts grow toward negative beta
+  std::int64_t axis = 0;           ///< device axis giving this angle: 0 (x / adc_x) or 1 (y / adc_y)
+  double centre_counts = 511.5;    ///< counts at beta = 0 (cable along -Z_B)
+  double counts_per_rad = 651.27;  ///< counts per rad (10-bit ADC over +-45 deg: 1023 / (pi/2))
+  bool inverted = false;           ///< true: counts grow toward negative beta
 };
 void visit_config(config::Visitor& v, AxisCalibration& c);
 

@@ -28,9 +28,9 @@ void visit_config(config::Visitor& v, SwingFilterConfig& c);
 
 /// Filtered swing of both axes.
 struct SwingEstimate {
-  std::int64_t t_ns = 0;             ///< time of the last measurement, ns
-  Vector2d alpha = Vector2d::Zero(); ///< rad
-  Vector2d rate = Vector2d::Zero();  ///< rad/s
+  std::int64_t t_ns = 0;                  ///< time of the last measurement, ns
+  Vector2d alpha = Vector2d::Zero();      ///< rad
+  Vector2d rate = Vector2d::Zero();       ///< rad/s
   Vector2d alpha_std = Vector2d::Zero();  ///< sqrt(P00) per axis, rad
   Vector2d rate_std = Vector2d::Zero();   ///< sqrt(P11) per axis, rad/s
 };
@@ -55,7 +55,7 @@ class SwingFilter {
   void init(std::int64_t t_ns, const Vector2d& z);
   SwingFilterConfig c_;
   bool initialised_ = false;
-  std::int64_t t_ns_ = 0;   // ns
+  std::int64_t t_ns_ = 0;           // ns
   Vector2d x0_ = Vector2d::Zero();  // rad
   Vector2d x1_ = Vector2d::Zero();  // rad/s
   Vector2d p00_ = Vector2d::Zero(), p01_ = Vector2d::Zero(), p11_ = Vector2d::Zero();

@@ -49,28 +49,28 @@ namespace antiswing::swing_node {
 
 /// config/swing_sensor.yaml.
 struct SwingSensorNodeConfig {
-  std::string source = "evdev";                  ///< "evdev" (device or FIFO) or "swing_raw" (simulator topic)
+  std::string source = "evdev";                   ///< "evdev" (device or FIFO) or "swing_raw" (simulator topic)
   std::string device_path = "/dev/input/event0";  ///< evdev device, FIFO or recording
-  double rate_hz = 250.0;                        ///< loop rate, Hz
-  std::int64_t code_x = 0;                       ///< EV_ABS code of device axis 0 (ABS_X)
-  std::int64_t code_y = 1;                       ///< EV_ABS code of device axis 1 (ABS_Y)
-  bool use_device_range = true;                  ///< EVIOCGABS limits when the device has them
-  std::int64_t range_x_min = 0;                  ///< counts, axis 0 (when the device cannot tell)
+  double rate_hz = 250.0;                         ///< loop rate, Hz
+  std::int64_t code_x = 0;                        ///< EV_ABS code of device axis 0 (ABS_X)
+  std::int64_t code_y = 1;                        ///< EV_ABS code of device axis 1 (ABS_Y)
+  bool use_device_range = true;                   ///< EVIOCGABS limits when the device has them
+  std::int64_t range_x_min = 0;                   ///< counts, axis 0 (when the device cannot tell)
   std::int64_t range_x_max = 1023;
-  std::int64_t range_y_min = 0;                  ///< counts, axis 1
+  std::int64_t range_y_min = 0;  ///< counts, axis 1
   std::int64_t range_y_max = 1023;
-  bool use_event_time = true;                    ///< stamp readings with the event time (CLOCK_MONOTONIC)
-  double max_event_age_s = 0.5;                  ///< older (or > 10 ms in the future): receive time instead, s
-  std::int64_t max_events_per_step = 4096;       ///< read at most this many events per step
+  bool use_event_time = true;               ///< stamp readings with the event time (CLOCK_MONOTONIC)
+  double max_event_age_s = 0.5;             ///< older (or > 10 ms in the future): receive time instead, s
+  std::int64_t max_events_per_step = 4096;  ///< read at most this many events per step
   swing::SwingCalibration calibration;
   swing::SwingFilterConfig filter;
-  std::string attitude_source = "mocap_pose";    ///< "mocap_pose", "vehicle_state" or "level"
-  double attitude_timeout_s = 0.1;               ///< attitude older than this is not fresh, s
-  double stale_timeout_s = 0.05;                 ///< no accepted reading for this long: stale, s
-  double reconnect_min_s = 0.1;                  ///< first reopen delay, s
-  double reconnect_max_s = 2.0;                  ///< largest reopen delay (doubling backoff), s
-  double status_period_s = 1.0;                  ///< component/status period, s
-  double log_period_s = 1.0;                     ///< at most one warning of a kind per period, s
+  std::string attitude_source = "mocap_pose";  ///< "mocap_pose", "vehicle_state" or "level"
+  double attitude_timeout_s = 0.1;             ///< attitude older than this is not fresh, s
+  double stale_timeout_s = 0.05;               ///< no accepted reading for this long: stale, s
+  double reconnect_min_s = 0.1;                ///< first reopen delay, s
+  double reconnect_max_s = 2.0;                ///< largest reopen delay (doubling backoff), s
+  double status_period_s = 1.0;                ///< component/status period, s
+  double log_period_s = 1.0;                   ///< at most one warning of a kind per period, s
 };
 void visit_config(config::Visitor& v, SwingSensorNodeConfig& c);
 
@@ -80,18 +80,18 @@ void visit_config(config::Visitor& v, SwingSensorNodeConfig& c);
 void check_config(const SwingSensorNodeConfig& c, const std::string& origin);
 
 struct SwingSensorNodeStats {
-  std::uint64_t readings = 0;         ///< frames / swing_raw samples taken
-  std::uint64_t accepted = 0;         ///< readings given to the filter
-  std::uint64_t out_of_range = 0;     ///< counts outside the range
-  std::uint64_t too_large = 0;        ///< |beta| above max_angle
-  std::uint64_t out_of_order = 0;     ///< reading time not after the previous one
-  std::uint64_t clock_mismatch = 0;   ///< event stamp implausible: receive time used
-  std::uint64_t held_repeats = 0;     ///< held values of a quiet evdev device re-used
+  std::uint64_t readings = 0;        ///< frames / swing_raw samples taken
+  std::uint64_t accepted = 0;        ///< readings given to the filter
+  std::uint64_t out_of_range = 0;    ///< counts outside the range
+  std::uint64_t too_large = 0;       ///< |beta| above max_angle
+  std::uint64_t out_of_order = 0;    ///< reading time not after the previous one
+  std::uint64_t clock_mismatch = 0;  ///< event stamp implausible: receive time used
+  std::uint64_t held_repeats = 0;    ///< held values of a quiet evdev device re-used
   std::uint64_t open_attempts = 0;
-  std::uint64_t open_failures = 0;    ///< device missing or not openable
-  std::uint64_t disconnects = 0;      ///< device went away while open (incl. read errors)
-  std::uint64_t syn_dropped = 0;      ///< SYN_DROPPED from the kernel
-  std::uint64_t ignored_events = 0;   ///< other event types / codes
+  std::uint64_t open_failures = 0;   ///< device missing or not openable
+  std::uint64_t disconnects = 0;     ///< device went away while open (incl. read errors)
+  std::uint64_t syn_dropped = 0;     ///< SYN_DROPPED from the kernel
+  std::uint64_t ignored_events = 0;  ///< other event types / codes
   std::uint64_t stale_episodes = 0;
   std::uint64_t attitude_rejected = 0;  ///< non-finite or non-unit attitudes
   std::uint64_t no_attitude = 0;        ///< readings converted without a fresh attitude
@@ -154,18 +154,18 @@ class SwingSensorNode {
   std::vector<evdev::InputEvent> events_;
 
   Matrix3d R_WB_ = Matrix3d::Identity();
-  std::optional<std::int64_t> attitude_ns_;     // ns, receive time of the attitude in use
-  std::optional<std::int64_t> start_ns_;        // ns, first step
-  std::int64_t now_ns_ = 0;                     // ns
-  std::int64_t next_open_ns_ = 0;               // ns
-  double backoff_s_ = 0.0;                      // s
-  bool device_has_abs_ = false;                 // the open device answers EVIOCGABS
-  bool have_writer_ = false;                    // a real device, or a FIFO whose writer sends
-  std::optional<std::int64_t> last_frame_ns_;   // ns, receive time of the last device frame
+  std::optional<std::int64_t> attitude_ns_;          // ns, receive time of the attitude in use
+  std::optional<std::int64_t> start_ns_;             // ns, first step
+  std::int64_t now_ns_ = 0;                          // ns
+  std::int64_t next_open_ns_ = 0;                    // ns
+  double backoff_s_ = 0.0;                           // s
+  bool device_has_abs_ = false;                      // the open device answers EVIOCGABS
+  bool have_writer_ = false;                         // a real device, or a FIFO whose writer sends
+  std::optional<std::int64_t> last_frame_ns_;        // ns, receive time of the last device frame
   std::optional<std::array<std::int64_t, 2>> held_;  // counts of the last device frame
-  std::optional<std::int64_t> last_accept_ns_;  // ns, receive time of the last accepted reading
-  std::optional<std::int64_t> last_reading_t_;  // ns, time stamp of the last accepted reading
-  std::uint64_t last_raw_ts_ = 0;               // ns, last swing_raw timestamp_sample taken
+  std::optional<std::int64_t> last_accept_ns_;       // ns, receive time of the last accepted reading
+  std::optional<std::int64_t> last_reading_t_;       // ns, time stamp of the last accepted reading
+  std::uint64_t last_raw_ts_ = 0;                    // ns, last swing_raw timestamp_sample taken
   bool stale_ = false;
   std::optional<std::int64_t> last_reject_ns_;
   std::array<std::optional<std::int64_t>, 8> last_log_ns_{};
