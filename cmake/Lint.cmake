@@ -1,11 +1,16 @@
 # Lint as CTest tests (label lint), so `deploy/test.sh` runs them: clang-format (style of
 # .clang-format) and clang-tidy (checks of .clang-tidy, with this build's
-# compile_commands.json) over ANTISWING_LINT_DIRS. The list holds the directories that are
-# clean today; widen it as directories are formatted (`deploy/lint.sh fix DIR`). clang-tidy
-# over these takes about a minute on 2 cores; over the whole tree it would take much longer,
-# which is why it runs on selected directories.
-set(ANTISWING_LINT_DIRS "components/tools;components/common/config"
+# compile_commands.json) over ANTISWING_LINT_DIRS, the whole tree (components/ and tests/).
+# clang-tidy runs one process per translation unit, two at a time, and keeps a result cache
+# (deploy/lint_tidy.py): only units whose source, headers, flags or checks changed since a
+# clean run are checked again. A cold run over the whole tree takes long on 2 cores (figures
+# in docs/build.md, "Lint"), hence the timeout.
+set(ANTISWING_LINT_DIRS "components;tests"
   CACHE STRING "directories (relative to the source root) checked by the lint tests")
+# A build directory configured before the lint covered the whole tree caches the old default.
+if(ANTISWING_LINT_DIRS STREQUAL "components/tools;components/common/config")
+  set_property(CACHE ANTISWING_LINT_DIRS PROPERTY VALUE "components;tests")
+endif()
 find_program(ANTISWING_CLANG_FORMAT clang-format)
 find_program(ANTISWING_CLANG_TIDY clang-tidy)
 if(ANTISWING_CLANG_FORMAT)
@@ -17,7 +22,7 @@ endif()
 if(ANTISWING_CLANG_TIDY)
   add_test(NAME lint_clang_tidy
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deploy/lint.sh tidy ${CMAKE_BINARY_DIR} ${ANTISWING_LINT_DIRS})
-  set_tests_properties(lint_clang_tidy PROPERTIES LABELS lint TIMEOUT 600)
+  set_tests_properties(lint_clang_tidy PROPERTIES LABELS lint TIMEOUT 3600)
 else()
   message(STATUS "clang-tidy not found: no lint_clang_tidy test (deploy/setup.sh installs it)")
 endif()

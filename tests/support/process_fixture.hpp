@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -14,6 +15,13 @@
 #include "child_process.hpp"
 
 namespace antiswing::testing {
+
+/// Steady-clock time in ns: the stamps of the messages a process test publishes.
+inline std::uint64_t steady_now_ns() {
+  return static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+          .count());
+}
 
 class ProcessFixture : public ::testing::Test {
  protected:
@@ -49,6 +57,17 @@ class ProcessFixture : public ::testing::Test {
   }
 
   std::filesystem::path dir_;
+};
+
+/// A ProcessFixture bound to one executable: expect_bad_input(args, parts) runs `kBin`.
+///   constexpr char kBin[] = CONTROLLER_BIN;  // the path CMake defines for the test
+///   using ControllerProcess = antiswing::testing::ProcessFixtureFor<kBin>;
+template <const char* kBin>
+class ProcessFixtureFor : public ProcessFixture {
+ protected:
+  static void expect_bad_input(const std::vector<std::string>& args, const std::vector<std::string>& parts) {
+    ProcessFixture::expect_bad_input(kBin, args, parts);
+  }
 };
 
 }  // namespace antiswing::testing

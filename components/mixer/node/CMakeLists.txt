@@ -1,11 +1,11 @@
 # antiswing-mixer: the mixer process (thin adapter around antiswing::mixer_core). See docs/mixer.md.
-# The vehicle file is read through the simulator core's VehicleParams schema (the one schema of
+# The vehicle file is read through antiswing::vehicle's VehicleParams schema (the one schema of
 # config/vehicle/*.yaml).
 add_library(antiswing_mixer_node STATIC src/mixer_node.cpp)
 add_library(antiswing::mixer_node ALIAS antiswing_mixer_node)
 target_include_directories(antiswing_mixer_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(antiswing_mixer_node PUBLIC antiswing::mixer_core antiswing::pwm antiswing::bus antiswing::runtime
-  PRIVATE antiswing::simulator_core)
+  PRIVATE antiswing::vehicle)
 antiswing_target_defaults(antiswing_mixer_node)
 
 add_executable(antiswing_mixer src/main.cpp)

@@ -1,5 +1,4 @@
 add_library(antiswing_simulator_core STATIC
-  src/vehicle_params.cpp
   src/plant.cpp
   src/disturbance.cpp
   src/sensors.cpp
@@ -7,7 +6,7 @@ add_library(antiswing_simulator_core STATIC
   src/simulation.cpp)
 add_library(antiswing::simulator_core ALIAS antiswing_simulator_core)
 target_include_directories(antiswing_simulator_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(antiswing_simulator_core PUBLIC antiswing::math antiswing::config antiswing::pwm_curve)
+target_link_libraries(antiswing_simulator_core PUBLIC antiswing::vehicle antiswing::math antiswing::config antiswing::pwm_curve)
 antiswing_target_defaults(antiswing_simulator_core)
 
 antiswing_add_gtest(antiswing_simulator_core_test

@@ -43,6 +43,14 @@ std::filesystem::path dds_config_dir() {
   throw std::runtime_error("DDS profiles: fastdds_loopback.xml / cyclonedds_loopback.xml not found in " + tried);
 }
 
+std::filesystem::path config_root() {
+  try {
+    return dds_config_dir().parent_path().parent_path();
+  } catch (const std::runtime_error&) {
+    return {};
+  }
+}
+
 DdsProfiles apply_default_dds_profiles() {
   DdsProfiles out;
   const char* fast = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");

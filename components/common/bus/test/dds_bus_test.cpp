@@ -4,6 +4,8 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "antiswing/bus/cyclone.hpp"
@@ -41,6 +43,21 @@ TEST(DdsProfiles, LeaveAnExplicitChoiceAlone) {
   EXPECT_EQ(p.cyclonedds_uri, "file:///dev/null/chosen.xml");
   ::unsetenv("FASTRTPS_DEFAULT_PROFILES_FILE");
   ::unsetenv("CYCLONEDDS_URI");
+}
+
+TEST(DdsProfiles, ConfigRootIsTheParentOfTheProfilesConfigDir) {
+  ::unsetenv("ANTISWING_DDS_CONFIG_DIR");
+  EXPECT_EQ(config_root(), std::filesystem::canonical(ANTISWING_SOURCE_DIR));
+  // An explicit profile directory moves the root with it: <root>/config/dds -> <root>.
+  const auto root = std::filesystem::path(::testing::TempDir()) / "antiswing_config_root";
+  std::filesystem::create_directories(root / "config" / "dds");
+  for (const char* f : {"fastdds_loopback.xml", "cyclonedds_loopback.xml"}) {
+    std::ofstream(root / "config" / "dds" / f) << "<profiles/>\n";
+  }
+  ::setenv("ANTISWING_DDS_CONFIG_DIR", (root / "config" / "dds").c_str(), 1);
+  EXPECT_EQ(config_root(), std::filesystem::canonical(root));
+  ::unsetenv("ANTISWING_DDS_CONFIG_DIR");
+  std::filesystem::remove_all(root);
 }
 
 TEST(FastDdsBus, PublishesAndReceivesOnOneParticipant) {

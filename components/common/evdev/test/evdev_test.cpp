@@ -29,7 +29,7 @@ std::vector<InputEvent> frame(std::int64_t t, std::int32_t x, std::int32_t y) {
 }
 
 fs::path temp_dir() {
-  const auto d = fs::path(::testing::TempDir()) / ("antiswing_evdev_" + std::to_string(::getpid()));
+  auto d = fs::path(::testing::TempDir()) / ("antiswing_evdev_" + std::to_string(::getpid()));
   fs::create_directories(d);
   return d;
 }

@@ -5,7 +5,6 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <stdexcept>
 #include <string>
 
 #include "antiswing/bus/dds_profiles.hpp"
@@ -16,20 +15,6 @@
 #include "antiswing/runtime/node_args.hpp"
 #include "antiswing/runtime/shutdown.hpp"
 
-namespace {
-
-/// The repository (or install) root the runtime uses: the parent of the config/ directory
-/// that holds the DDS profiles (<root>/config/dds). Empty if none was found.
-std::string config_root() {
-  try {
-    return antiswing::bus::dds_config_dir().parent_path().parent_path().string();
-  } catch (const std::runtime_error&) {
-    return {};
-  }
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   namespace rt = antiswing::runtime;
   namespace cn = antiswing::controller_node;
@@ -39,7 +24,8 @@ int main(int argc, char** argv) {
   rt::add_config_docs_flag<cn::ControllerNodeConfig>(app);
   return rt::run_main("controller", app, argc, argv, [&] {
     const auto cfg = rt::load_config<cn::ControllerNodeConfig>(args);
-    const std::string gains_file = cn::resolve_controller_file(cfg.controller_file, args.config, config_root());
+    const std::string gains_file =
+        cn::resolve_controller_file(cfg.controller_file, args.config, antiswing::bus::config_root().string());
     const auto gains = cn::load_gains(cfg, gains_file);
     // The gains were chosen for the file's rate; a slower loop (or slower states) may not be stable with
     // them (docs/controller_node.md, "Loop rate").

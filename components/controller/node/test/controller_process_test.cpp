@@ -15,39 +15,18 @@
 #include "antiswing/bus/fastdds_bus.hpp"
 #include "child_process.hpp"
 #include "process_fixture.hpp"
+#include "vehicle_state_sample.hpp"
 
 namespace {
 using antiswing::testing::ChildProcess;
+using antiswing::testing::hover_state;
+using antiswing::testing::steady_now_ns;
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 namespace topics = antiswing::bus::topics;
 
-std::uint64_t now_ns() {
-  return static_cast<std::uint64_t>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
-          .count());
-}
-
-antiswing::msg::VehicleState hover_state(std::uint64_t ts) {
-  antiswing::msg::VehicleState s;
-  s.timestamp_sample(ts);
-  s.timestamp(ts);
-  std::array<double, 8> q{};
-  q[2] = 1.0;
-  s.q(q);
-  s.qd(std::array<double, 8>{});
-  s.pose_valid(true);
-  s.swing_valid(true);
-  s.valid(true);
-  return s;
-}
-
-class ControllerProcess : public antiswing::testing::ProcessFixture {
- protected:
-  static void expect_bad_input(const std::vector<std::string>& args, const std::vector<std::string>& parts) {
-    ProcessFixture::expect_bad_input(CONTROLLER_BIN, args, parts);
-  }
-};
+constexpr char kBin[] = CONTROLLER_BIN;
+using ControllerProcess = antiswing::testing::ProcessFixtureFor<kBin>;
 
 TEST_F(ControllerProcess, OutOfRangeKeyExitsWith2) {
   const std::string f = write_file("range.yaml", "failsafe_descent_rate: 9\n");
@@ -86,7 +65,7 @@ TEST_F(ControllerProcess, StateInWrenchOutRejectionsReportedAndSigtermStopsClean
   bool got = false;
   const auto end = std::chrono::steady_clock::now() + 20s;
   while (!got && std::chrono::steady_clock::now() < end) {
-    const std::uint64_t ts = now_ns();
+    const std::uint64_t ts = steady_now_ns();
     if (first_ts == 0) first_ts = ts;
     state_pub.publish(hover_state(ts));
     if (wrench_sub.wait_for_sample(20ms)) got = wrench_sub.latest().timestamp_sample() >= first_ts;
@@ -101,7 +80,7 @@ TEST_F(ControllerProcess, StateInWrenchOutRejectionsReportedAndSigtermStopsClean
   ASSERT_TRUE(status_sub.has_sample() || status_sub.wait_for_sample(10s));
   status_sub.poll();
   const std::uint32_t before = status_sub.latest().rejected_inputs();
-  auto bad = hover_state(now_ns());
+  auto bad = hover_state(steady_now_ns());
   auto q = bad.q();
   q[0] = std::numeric_limits<double>::quiet_NaN();
   const std::uint64_t bad_ts = bad.timestamp_sample();

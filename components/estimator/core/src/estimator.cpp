@@ -66,6 +66,24 @@ void check(bool ok, const std::string& what) {
 
 std::int64_t to_ns(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
 
+/// The gate shared by the pose and the swing update: `update(a, true)` corrects with the
+/// innovation gate; a rejection is counted in `gated`, and after `limit` consecutive ones the
+/// filter is re-initialised from the measurement (`a.reinit`, counted in `resets`). Returns
+/// false if the measurement was rejected (and not used for a re-initialisation).
+template <class A, class Update>
+bool gated_update(A& a, int limit, int& rejections, std::uint64_t& gated, std::uint64_t& resets, const Update& update) {
+  if (update(a, true)) {
+    rejections = 0;
+    return true;
+  }
+  ++gated;
+  if (++rejections < limit) return false;
+  rejections = 0;
+  ++resets;
+  a.reinit = true;
+  (void)update(a, false);
+  return true;
+}
 }  // namespace
 
 const char* to_string(InputResult r) {
@@ -454,15 +472,9 @@ void Estimator::check_finite() {
 bool Estimator::fuse_pose(std::size_t i, const PoseMeasurement& m) {
   Node& n = history_[i];
   Applied<PoseMeasurement> a{m, false};
-  if (update_pose(n, a, true)) {
-    pose_rejections_ = 0;
-  } else {
-    ++stats_.pose_gated;
-    if (++pose_rejections_ < p_.reset_after_rejections) return false;
-    pose_rejections_ = 0;
-    ++stats_.nav_resets;
-    a.reinit = true;
-    (void)update_pose(n, a, false);
+  const auto update = [&](const Applied<PoseMeasurement>& x, bool gate) { return update_pose(n, x, gate); };
+  if (!gated_update(a, p_.reset_after_rejections, pose_rejections_, stats_.pose_gated, stats_.nav_resets, update)) {
+    return false;
   }
   n.pose = a;
   ++stats_.pose_accepted;
@@ -473,15 +485,9 @@ bool Estimator::fuse_pose(std::size_t i, const PoseMeasurement& m) {
 bool Estimator::fuse_swing(std::size_t i, const SwingMeasurement& m) {
   Node& n = history_[i];
   Applied<SwingMeasurement> a{m, false};
-  if (update_swing(n, a, true)) {
-    swing_rejections_ = 0;
-  } else {
-    ++stats_.swing_gated;
-    if (++swing_rejections_ < p_.reset_after_rejections) return false;
-    swing_rejections_ = 0;
-    ++stats_.swing_resets;
-    a.reinit = true;
-    (void)update_swing(n, a, false);
+  const auto update = [&](const Applied<SwingMeasurement>& x, bool gate) { return update_swing(n, x, gate); };
+  if (!gated_update(a, p_.reset_after_rejections, swing_rejections_, stats_.swing_gated, stats_.swing_resets, update)) {
+    return false;
   }
   n.swing = a;
   ++stats_.swing_accepted;

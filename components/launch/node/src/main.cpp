@@ -43,11 +43,8 @@ std::string self_dir() {
 
 /// The repository (or install) root: the parent of the config/ directory holding the DDS profiles.
 std::string default_root() {
-  try {
-    return antiswing::bus::dds_config_dir().parent_path().parent_path().string();
-  } catch (const std::runtime_error&) {
-    return fs::current_path().string();
-  }
+  const fs::path root = antiswing::bus::config_root();
+  return root.empty() ? fs::current_path().string() : root.string();
 }
 
 std::string control_socket(const std::string& run_dir) { return (fs::path(run_dir) / "control.sock").string(); }

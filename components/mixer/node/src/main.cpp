@@ -5,7 +5,6 @@
 
 #include <cstdio>
 #include <memory>
-#include <stdexcept>
 #include <string>
 
 #include "antiswing/bus/dds_profiles.hpp"
@@ -17,20 +16,6 @@
 #include "antiswing/runtime/node_args.hpp"
 #include "antiswing/runtime/shutdown.hpp"
 
-namespace {
-
-/// The repository (or install) root: the parent of the config/ directory holding the DDS
-/// profiles (<root>/config/dds). Empty if none was found.
-std::string config_root() {
-  try {
-    return antiswing::bus::dds_config_dir().parent_path().parent_path().string();
-  } catch (const std::runtime_error&) {
-    return {};
-  }
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   namespace rt = antiswing::runtime;
   namespace mn = antiswing::mixer_node;
@@ -41,7 +26,8 @@ int main(int argc, char** argv) {
   return rt::run_main("mixer", app, argc, argv, [&] {
     const auto cfg = rt::load_config<mn::MixerNodeConfig>(args);
     const std::string origin = args.config.empty() ? std::string("<defaults>") : args.config;
-    const std::string vehicle_file = mn::resolve_vehicle_file(cfg.vehicle_file, args.config, config_root());
+    const std::string vehicle_file =
+        mn::resolve_vehicle_file(cfg.vehicle_file, args.config, antiswing::bus::config_root().string());
     const auto vehicle = mn::load_vehicle(vehicle_file);
     mn::check_config(cfg, vehicle, origin);
     std::unique_ptr<antiswing::pwm::SysfsPwmOutput> pwm;

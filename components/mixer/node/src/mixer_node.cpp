@@ -10,7 +10,7 @@
 
 #include "antiswing/bus/text.hpp"
 #include "antiswing/config/yaml_loader.hpp"
-#include "antiswing/simulator/vehicle_params.hpp"
+#include "antiswing/vehicle/vehicle_params.hpp"
 
 namespace antiswing::mixer_node {
 namespace {
@@ -96,7 +96,7 @@ std::string resolve_vehicle_file(const std::string& file, const std::string& nod
 }
 
 MixerVehicle load_vehicle(const std::string& resolved_file) {
-  const auto p = config::load_file<sim::VehicleParams>(resolved_file);
+  const auto p = config::load_file<vehicle::VehicleParams>(resolved_file);
   try {
     p.check();
   } catch (const std::invalid_argument& e) {

@@ -66,10 +66,9 @@ std::filesystem::path find_idl_dir(const std::string& flag) {
     if (!fs::is_directory(flag)) throw std::runtime_error("--idl-dir " + flag + " is not a directory");
     return flag;
   }
-  try {
-    const fs::path repo = bus::dds_config_dir().parent_path().parent_path();
-    if (fs::exists(repo / "idl" / "vehicle_state.idl")) return repo / "idl";
-  } catch (const std::runtime_error&) {}
+  if (const fs::path repo = bus::config_root(); !repo.empty() && fs::exists(repo / "idl" / "vehicle_state.idl")) {
+    return repo / "idl";
+  }
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {

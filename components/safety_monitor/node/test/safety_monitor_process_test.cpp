@@ -17,39 +17,18 @@
 #include "antiswing/bus/fastdds_bus.hpp"
 #include "child_process.hpp"
 #include "process_fixture.hpp"
+#include "vehicle_state_sample.hpp"
 
 namespace {
 using antiswing::testing::ChildProcess;
+using antiswing::testing::hover_state;
+using antiswing::testing::steady_now_ns;
 using namespace std::chrono_literals;
 namespace topics = antiswing::bus::topics;
 namespace msg = antiswing::msg;
 
-std::uint64_t now_ns() {
-  return static_cast<std::uint64_t>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
-          .count());
-}
-
-msg::VehicleState hover_state(std::uint64_t ts) {
-  msg::VehicleState s;
-  s.timestamp_sample(ts);
-  s.timestamp(ts);
-  std::array<double, 8> q{};
-  q[2] = 1.0;
-  s.q(q);
-  s.qd(std::array<double, 8>{});
-  s.pose_valid(true);
-  s.swing_valid(true);
-  s.valid(true);
-  return s;
-}
-
-class SafetyMonitorProcess : public antiswing::testing::ProcessFixture {
- protected:
-  static void expect_bad_input(const std::vector<std::string>& args, const std::vector<std::string>& parts) {
-    ProcessFixture::expect_bad_input(SAFETY_MONITOR_BIN, args, parts);
-  }
-};
+constexpr char kBin[] = SAFETY_MONITOR_BIN;
+using SafetyMonitorProcess = antiswing::testing::ProcessFixtureFor<kBin>;
 
 TEST_F(SafetyMonitorProcess, OutOfRangeKeyExitsWith2) {
   const std::string f = write_file("range.yaml", "swing_angle:\n  limit_deg: 200\n");
@@ -98,7 +77,7 @@ TEST_F(SafetyMonitorProcess, CycloneMonitorDecidesOnFastDdsTopicsAndAFastDdsRead
     const auto end = std::chrono::steady_clock::now() + timeout;
     int tick = 0;
     while (std::chrono::steady_clock::now() < end) {
-      const std::uint64_t ts = now_ns();
+      const std::uint64_t ts = steady_now_ns();
       if (publish_state) {
         auto s = hover_state(ts);
         if (nan_state) {

@@ -250,7 +250,7 @@ int config_docs_command() {
     std::cout << "\n";
   };
   section("Controller (ControllerConfig)", "config/controller/<name>.yaml", control::ControllerConfig{});
-  section("Vehicle (sim::VehicleParams, simulator helper)", "config/vehicle/*.yaml", sim::VehicleParams{});
+  section("Vehicle (vehicle::VehicleParams, components/common/vehicle)", "config/vehicle/*.yaml", sim::VehicleParams{});
   section("Scenario (sim::Scenario, simulator helper)", "config/scenarios/*.yaml", sim::Scenario{});
   return runtime::kExitOk;
 }

@@ -13,6 +13,11 @@ namespace antiswing::bus {
 /// std::runtime_error when none holds the loopback files.
 std::filesystem::path dds_config_dir();
 
+/// The repository (or install) root that config files are resolved against: the parent of the
+/// config/ directory holding the DDS profiles (dds_config_dir()/../..). Empty if no profile
+/// directory was found (dds_config_dir() would throw). One definition for every process.
+std::filesystem::path config_root();
+
 /// What apply_default_dds_profiles() left in the environment.
 struct DdsProfiles {
   std::string fastdds_profiles_file;  ///< value of FASTRTPS_DEFAULT_PROFILES_FILE

@@ -75,7 +75,11 @@ inline constexpr std::uint16_t kFrameModelsChanged = 0x02;      ///< FrameOfData
 struct Version {
   std::uint8_t major = 3;
   std::uint8_t minor = 1;
-  auto operator<=>(const Version&) const = default;
+  bool operator==(const Version&) const = default;
+  // Written out: clang-tidy 14 reports the literal 0 of a defaulted <=> as modernize-use-nullptr.
+  std::strong_ordering operator<=>(const Version& o) const {
+    return major != o.major ? major <=> o.major : minor <=> o.minor;
+  }
   /// "4.1"
   std::string str() const;
 };

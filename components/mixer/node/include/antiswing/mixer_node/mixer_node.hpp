@@ -69,7 +69,7 @@ struct MixerVehicle {
 /// under `repo_root`). Throws config::ConfigError (key 'vehicle_file').
 std::string resolve_vehicle_file(const std::string& file, const std::string& node_config_file,
                                  const std::string& repo_root);
-/// Loads the vehicle file (sim::VehicleParams schema) and checks it. Throws config::ConfigError.
+/// Loads the vehicle file (vehicle::VehicleParams schema, components/common/vehicle) and checks it. Throws config::ConfigError.
 MixerVehicle load_vehicle(const std::string& resolved_file);
 /// Cross-key checks (pwm channels, pwm_period_us above the longest pulse). Throws
 /// config::ConfigError naming `origin`.

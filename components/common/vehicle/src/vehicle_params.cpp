@@ -1,4 +1,4 @@
-#include "antiswing/simulator/vehicle_params.hpp"
+#include "antiswing/vehicle/vehicle_params.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -9,7 +9,7 @@
 
 #include "antiswing/math/rotation.hpp"
 
-namespace antiswing::sim {
+namespace antiswing::vehicle {
 
 math::RotorGeometry VehicleParams::rotor_geometry() const {
   math::RotorGeometry g;
@@ -100,4 +100,4 @@ Vector4d hover_rotor_speeds(const VehicleParams& p, bool payload_attached) {
   return w2.cwiseMax(0.0).cwiseSqrt();
 }
 
-}  // namespace antiswing::sim
+}  // namespace antiswing::vehicle
