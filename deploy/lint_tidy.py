@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
 """clang-tidy over the translation units of a build (deploy/lint.sh tidy calls this).
 
-  deploy/lint_tidy.py BUILD_DIR DIR...
+  deploy/lint_tidy.py BUILD_DIR PATH...
 
 Runs one clang-tidy process per translation unit of BUILD_DIR/compile_commands.json whose
-source lies under one of DIR... (relative to the repository root), ANTISWING_LINT_JOBS at a
+source is one of PATH... or lies under one of them (relative to the repository root), ANTISWING_LINT_JOBS at a
 time (default 2), with the checks and header filter of .clang-tidy; every finding is an error.
 
 A result cache keeps the translation units that passed: a unit is run again only when its key
@@ -91,7 +91,8 @@ def unit_key(base: str, entry: dict, build: Path, deps: dict):
 
 def run_one(build: Path, rel: str):
     start = time.monotonic()
-    proc = subprocess.run(["clang-tidy", "-p", str(build), "--quiet", "--warnings-as-errors=*", rel], cwd=ROOT,
+    # -Wno-error: the same findings whether or not the build makes compiler warnings errors (preset ci).
+    proc = subprocess.run(["clang-tidy", "-p", str(build), "--quiet", "--warnings-as-errors=*", "--extra-arg=-Wno-error", rel], cwd=ROOT,
                           capture_output=True, text=True)
     text = "\n".join(l for l in (proc.stdout + proc.stderr).splitlines() if not NOISE.match(l))
     return rel, proc.returncode, text, time.monotonic() - start
@@ -102,7 +103,7 @@ def main() -> int:
         print(__doc__.split("\n\n")[1], file=sys.stderr)
         return 2
     build = Path(sys.argv[1]).resolve()
-    dirs = [d.rstrip("/") + "/" for d in sys.argv[2:]]
+    paths = [p.rstrip("/") for p in sys.argv[2:]]
     db = build / "compile_commands.json"
     if not db.is_file():
         print(f"lint: no {db}", file=sys.stderr)
@@ -114,11 +115,11 @@ def main() -> int:
             rel = f.resolve().relative_to(ROOT).as_posix()
         except ValueError:
             continue  # generated sources in the build tree
-        if any(rel.startswith(d) for d in dirs) and not rel.startswith("build"):
+        if any(rel == p or rel.startswith(p + "/") for p in paths) and not rel.startswith("build/"):
             entries.setdefault(rel, e)
-    missing = [d for d in dirs if not (ROOT / d).is_dir()]
+    missing = [p for p in paths if not (ROOT / p).exists()]
     if missing:
-        print(f"lint: no directory {' '.join(missing)}", file=sys.stderr)
+        print(f"lint: no such path {' '.join(missing)}", file=sys.stderr)
         return 2
     use_cache = os.environ.get("ANTISWING_LINT_CACHE", "1") != "0"
     xdg = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")

@@ -30,7 +30,7 @@ struct HoverResult {
   double max_tilt_deg_late = 0.0;  // deg, last 30 s
 };
 
-HoverResult fly(const std::string& setting, sim::Scenario sc, std::uint64_t seed) {
+HoverResult fly(const std::string& setting, const sim::Scenario& sc, std::uint64_t seed) {
   const auto vehicle = config::load_file<sim::VehicleParams>(repo_file(sc.vehicle));
   const auto cfg = config::load_file<ControllerConfig>(repo_file("config/controller/" + setting + ".yaml"));
   sim::Simulation simulation(vehicle, sc, seed);

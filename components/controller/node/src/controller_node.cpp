@@ -49,6 +49,7 @@ constexpr std::array<std::pair<std::string_view, control::ControllerType>, 5> kS
 const std::vector<std::string>& controller_names() {
   static const std::vector<std::string> kNames = [] {
     std::vector<std::string> n;
+    n.reserve(kSettings.size());
     for (const auto& s : kSettings) n.emplace_back(s.first);
     return n;
   }();

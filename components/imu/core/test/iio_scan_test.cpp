@@ -61,8 +61,9 @@ TEST(ScanType, ExtractHandlesEndiannessSignShiftAndBits) {
 
 TEST(ScanLayout, AlignsEachElementToItsSizeAndPadsTheRecord) {
   // gyro x y z (s16), accel x y z (s16), timestamp (s64): 12 bytes, timestamp at 16, size 24.
-  std::vector<ScanChannel> ch;
   const char* names[] = {"in_accel_x", "in_accel_y", "in_accel_z", "in_anglvel_x", "in_anglvel_y", "in_anglvel_z"};
+  std::vector<ScanChannel> ch;
+  ch.reserve(7);
   for (int i = 0; i < 6; ++i) ch.push_back({names[i], i, *parse_scan_type("be:s16/16>>0")});
   ch.push_back({"in_timestamp", 7, *parse_scan_type("le:s64/64>>0")});
   std::swap(ch[0], ch[6]);  // any order in, index order out
