@@ -2,7 +2,7 @@
 # The project's test command: installs what is missing, builds, runs the whole suite
 # through CTest. Exits non-zero on any failure.
 #   deploy/test.sh [PRESET] [--] [extra ctest args]     e.g. deploy/test.sh -- -L unit
-# PRESET is a test preset of CMakePresets.json (default, ci, asan, cores); an argument that
+# PRESET is a test preset of CMakePresets.json (default, ci, asan, asan-unit, cores); an argument that
 # starts with '-' is not a preset: it and everything after it go to CTest.
 # In CI (CI=true) the preset defaults to `ci` (warnings are errors).
 # DDS tests must not send a packet off this machine, and concurrent runs must not see each

@@ -69,5 +69,6 @@ add_test(NAME test_sh_arguments
     test \"$($t -L unit -R x)\" = 'ctest --preset default -L unit -R x';
     test \"$($t cores -- -L unit)\" = 'ctest --preset cores -L unit';
     test \"$($t cores)\" = 'ctest --preset cores';
+    test \"$($t asan-unit)\" = 'ctest --preset asan-unit';
     test \"$(CI=true $t)\" = 'ctest --preset ci'; echo ok")
 set_tests_properties(test_sh_arguments PROPERTIES LABELS unit)
