@@ -7,6 +7,8 @@
 ///   antiswing config-docs
 ///   antiswing record|info|plot|repair|view ...   (runs antiswing-record, docs/recording.md)
 ///   antiswing launch GRAPH ... | restart NAME --run-dir DIR   (runs antiswing-launch, docs/graph.md)
+///   antiswing topic list|echo|hz|delay ... | safety | push|wind|clasp|unclasp | arm|disarm|kill|reset
+///             (runs antiswing-topic, docs/tools.md)
 /// Paths are relative to --root (default: the current directory, the repository root);
 /// --root and --log-level are accepted before or after the subcommand. Exit codes as every
 /// antiswing process (docs/runtime.md): 2 with one line on a bad command line or config file.
@@ -261,7 +263,8 @@ namespace {
 
 /// `antiswing SUB ...` for the subcommands that live in their own executables beside this one
 /// (built with DDS): record, info, plot, repair, view -> antiswing-record (docs/recording.md);
-/// launch, restart -> antiswing-launch (docs/graph.md). Replaces this process; returns an exit
+/// launch, restart -> antiswing-launch (docs/graph.md); topic, safety, push, wind, clasp,
+/// unclasp, arm, disarm, kill, reset -> antiswing-topic (docs/tools.md). Replaces this process; returns an exit
 /// code only if that is impossible.
 std::optional<int> dispatch_to_sibling(int argc, char** argv) {
   if (argc < 2) return std::nullopt;
@@ -275,6 +278,12 @@ std::optional<int> dispatch_to_sibling(int argc, char** argv) {
     keep_sub = false;  // antiswing launch GRAPH ... = antiswing-launch GRAPH ...
   } else if (sub == "restart") {
     exe_name = "antiswing-launch";
+  } else if (sub == "topic") {
+    exe_name = "antiswing-topic";
+    keep_sub = false;  // antiswing topic list = antiswing-topic list
+  } else if (sub == "safety" || sub == "push" || sub == "wind" || sub == "clasp" || sub == "unclasp" || sub == "arm" ||
+             sub == "disarm" || sub == "kill" || sub == "reset") {
+    exe_name = "antiswing-topic";
   } else {
     return std::nullopt;
   }
