@@ -8,7 +8,7 @@
 #include <regex>
 #include <sstream>
 
-#include "../../../../../tests/support/process_fixture.hpp"
+#include "process_fixture.hpp"
 
 namespace {
 
