@@ -105,7 +105,10 @@ TEST_F(TopicTool, HzMeasuresThePublishRate) {
   EXPECT_GT(rate, 35.0) << p.stdout_text();
   EXPECT_LT(rate, 65.0) << p.stdout_text();
   EXPECT_NE(p.stdout_text().find("(final)"), std::string::npos);
-  EXPECT_GT(number_after(p.stdout_text(), "max"), number_after(p.stdout_text(), "min ") - 1e-9);
+  const double min_ms = number_after(p.stdout_text(), "min"), max_ms = number_after(p.stdout_text(), "max");
+  EXPECT_GT(min_ms, 0.0) << p.stdout_text();
+  EXPECT_GE(max_ms, min_ms) << p.stdout_text();
+  EXPECT_GT(number_after(p.stdout_text(), "window"), 50.0) << "3 s at 50 Hz fill most of the window";
 }
 
 TEST_F(TopicTool, DelayIsTheAgeOfTimestampSample) {
