@@ -73,7 +73,7 @@ void yaml_into(std::ostringstream& os, const nlohmann::json& j, int indent) {
 
 /// Splits "a.b[2][1]" into segments: names and indices.
 struct PathSeg {
-  std::string name;              // empty for an index segment
+  std::string name;  // empty for an index segment
   std::size_t index = 0;
 };
 std::vector<PathSeg> split_path(const std::string& path) {
@@ -133,8 +133,8 @@ std::vector<TopicEntry> group_topics(const std::vector<Endpoint>& endpoints) {
     for (const auto& r : t.reader_qos) {
       for (const auto& w : t.writer_qos) {
         if (const auto p = incompatible_policy(w, r))
-          t.incompatible.push_back(fmt::format("reader [{}] cannot match writer [{}]: {}", describe_qos(r),
-                                               describe_qos(w), *p));
+          t.incompatible.push_back(
+              fmt::format("reader [{}] cannot match writer [{}]: {}", describe_qos(r), describe_qos(w), *p));
       }
     }
     out.push_back(std::move(t));
@@ -319,22 +319,25 @@ std::optional<std::array<double, 3>> parse_vector3(std::string_view text) {
 
 std::string safety_state_name(int state) {
   static constexpr std::array<std::string_view, 4> kNames{"NOMINAL", "WARNING", "FAILSAFE", "KILL"};
-  if (state >= 0 && state < static_cast<int>(kNames.size())) return std::string(kNames[static_cast<std::size_t>(state)]);
+  if (state >= 0 && state < static_cast<int>(kNames.size()))
+    return std::string(kNames[static_cast<std::size_t>(state)]);
   return fmt::format("UNKNOWN({})", state);
 }
 
 std::string mixer_state_name(int state) {
   static constexpr std::array<std::string_view, 4> kNames{"DISARMED", "ARMED", "FAILSAFE", "KILLED"};
-  if (state >= 0 && state < static_cast<int>(kNames.size())) return std::string(kNames[static_cast<std::size_t>(state)]);
+  if (state >= 0 && state < static_cast<int>(kNames.size()))
+    return std::string(kNames[static_cast<std::size_t>(state)]);
   return fmt::format("UNKNOWN({})", state);
 }
 
 namespace {
-constexpr std::array<std::string_view, 10> kRuleNames{"GEOFENCE",  "TILT",       "POSITION_ERROR", "SWING_ANGLE",
+constexpr std::array<std::string_view, 10> kRuleNames{"GEOFENCE",   "TILT",       "POSITION_ERROR", "SWING_ANGLE",
                                                       "SWING_RATE", "STALE_DATA", "LIVENESS",       "ESTIMATOR",
                                                       "NON_FINITE", "SATURATION"};
 std::string rule_name(int rule) {
-  if (rule >= 0 && rule < static_cast<int>(kRuleNames.size())) return std::string(kRuleNames[static_cast<std::size_t>(rule)]);
+  if (rule >= 0 && rule < static_cast<int>(kRuleNames.size()))
+    return std::string(kRuleNames[static_cast<std::size_t>(rule)]);
   return fmt::format("RULE_{}", rule);
 }
 }  // namespace
@@ -355,8 +358,11 @@ std::string describe_safety(const SafetyView& s) {
     const bool angle = s.worst_rule == 1 || s.worst_rule == 3;
     const bool rate = s.worst_rule == 4;
     const double k = angle || rate ? kRadToDeg : 1.0;
-    const char* unit = angle ? "deg" : rate ? "deg/s" : (s.worst_rule == 0 || s.worst_rule == 2) ? "m" :
-                                                         s.worst_rule == 5                        ? "s" : "";
+    const char* unit = angle                                      ? "deg"
+                       : rate                                     ? "deg/s"
+                       : (s.worst_rule == 0 || s.worst_rule == 2) ? "m"
+                       : s.worst_rule == 5                        ? "s"
+                                                                  : "";
     out += fmt::format(": {} {:.3g} {} (limit {:.3g} {})", rule_name(s.worst_rule), s.worst_value * k, unit,
                        s.worst_limit * k, unit);
   }

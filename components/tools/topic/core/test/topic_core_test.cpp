@@ -212,8 +212,8 @@ TEST(TopicCore, ParsesVectors) {
   EXPECT_EQ(parse_vector3("1 -2 0.5"), v);
   EXPECT_EQ(parse_vector3(" [1, -2, 0.5] "), v);
   EXPECT_EQ(parse_vector3("1e0,-2e0,5e-1"), v);
-  for (const char* bad : {"", "1,2", "1,2,3,4", "a,b,c", "1,2,x", "nan,0,0", "inf,0,0", "[1,2,3", "1,,2,3", "1,2,3]",
-                          "1.2.3,0,0"}) {
+  for (const char* bad :
+       {"", "1,2", "1,2,3,4", "a,b,c", "1,2,x", "nan,0,0", "inf,0,0", "[1,2,3", "1,,2,3", "1,2,3]", "1.2.3,0,0"}) {
     EXPECT_FALSE(parse_vector3(bad)) << bad;
   }
 }

@@ -34,9 +34,7 @@ constexpr int kExitRefused = 3;
 std::int64_t now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
 }
-std::chrono::nanoseconds seconds(double s) {
-  return std::chrono::nanoseconds(static_cast<std::int64_t>(s * 1e9));
-}
+std::chrono::nanoseconds seconds(double s) { return std::chrono::nanoseconds(static_cast<std::int64_t>(s * 1e9)); }
 void pause_ms(int ms) { std::this_thread::sleep_for(std::chrono::milliseconds(ms)); }
 
 /// Prints a line on stdout at once (the tools are watched live and by tests).
@@ -92,9 +90,10 @@ Resolved resolve(tp::Discovery& disc, const std::string& topic, double wait_s, c
     r.qos = {t->qos.reliable, t->qos.transient_local, false, t->qos.depth, t->qos.deadline_ns};
     spdlog::warn("no publisher of {} seen yet on domain {}: reading with the topic table's QoS", topic, domain);
   } else {
-    throw ConfigError(fmt::format("unknown topic '{}': no publisher on domain {} and not in the topic table "
-                                  "(antiswing topic list shows the topics)",
-                                  topic, domain));
+    throw ConfigError(
+        fmt::format("unknown topic '{}': no publisher on domain {} and not in the topic table "
+                    "(antiswing topic list shows the topics)",
+                    topic, domain));
   }
   if (!tp::descriptor_for_type(r.type))
     throw ConfigError(fmt::format("topic '{}' has type '{}', not a type of this build's idl/", topic, r.type));
@@ -122,8 +121,8 @@ std::string no_sample_reason(const tp::CdrReader& reader, const Resolved& r, con
 
 /// Reads `topic` and calls on_sample(arrival ns, CDR) until it returns false, the duration
 /// ends, SIGINT/SIGTERM, or no sample comes for timeout_s (exit 1 with the reason).
-int read_loop(bus::CycloneParticipant& dp, tp::Discovery& disc, const std::string& topic, const tp::TopicToolConfig& cfg,
-              const QosOverride& o, int domain, double duration_s,
+int read_loop(bus::CycloneParticipant& dp, tp::Discovery& disc, const std::string& topic,
+              const tp::TopicToolConfig& cfg, const QosOverride& o, int domain, double duration_s,
               const std::function<bool(std::int64_t, std::span<const std::uint8_t>, const std::string&)>& on_sample,
               const std::function<void()>& on_period = {}) {
   const Resolved r = resolve(disc, topic, cfg.discovery_s, o, domain);
@@ -278,8 +277,9 @@ tp::SafetyView view_of(const antiswing_msg_SafetyStatus& m) {
 int run_safety(bus::CycloneParticipant& dp, const tp::TopicToolConfig& cfg, bool once, int count, double duration) {
   auto sub = dp.subscriber(bus::cyclone_topics::kSafetyStatus);
   if (!sub.wait_for_sample(seconds(cfg.timeout_s)))
-    return fail(fmt::format("no safety/status within {} s (is antiswing-safety-monitor running? {} publisher(s) matched)",
-                            cfg.timeout_s, sub.matched_writers()));
+    return fail(
+        fmt::format("no safety/status within {} s (is antiswing-safety-monitor running? {} publisher(s) matched)",
+                    cfg.timeout_s, sub.matched_writers()));
   std::string last;
   int printed = 0;
   const auto start = Clock::now();
@@ -315,8 +315,8 @@ int run_sim(bus::CycloneParticipant& dp, const tp::TopicToolConfig& cfg, const s
   if (what == "push" || what == "wind") {
     const auto v = tp::parse_vector3(vector_text);
     if (!v)
-      throw ConfigError(fmt::format("{}: value '{}': expected three finite numbers, e.g. 2,0,0 (N for push, m/s for wind)",
-                                    what, vector_text));
+      throw ConfigError(fmt::format(
+          "{}: value '{}': expected three finite numbers, e.g. 2,0,0 (N for push, m/s for wind)", what, vector_text));
     for (int i = 0; i < 3; ++i) (what == "push" ? m.force_W : m.wind_W)[i] = (*v)[static_cast<std::size_t>(i)];
     detail = what == "push" ? fmt::format(" force_W [{}, {}, {}] N for {} s", (*v)[0], (*v)[1], (*v)[2], push_s)
                             : fmt::format(" wind_W [{}, {}, {}] m/s", (*v)[0], (*v)[1], (*v)[2]);
@@ -328,7 +328,8 @@ int run_sim(bus::CycloneParticipant& dp, const tp::TopicToolConfig& cfg, const s
   m.timestamp = m.timestamp_sample;
   auto pub = dp.publisher(bus::cyclone_topics::kSimCommand);
   if (!pub.wait_for_readers(1, seconds(cfg.answer_s)))
-    return fail(fmt::format("no subscriber on sim/command within {} s (is antiswing-simulator running?)", cfg.answer_s));
+    return fail(
+        fmt::format("no subscriber on sim/command within {} s (is antiswing-simulator running?)", cfg.answer_s));
   pub.publish(m);
   const bool acked = pub.flush(seconds(cfg.answer_s));
   static constexpr const char* kKind[] = {"SIM_PUSH", "SIM_WIND", "SIM_CLASP", "SIM_UNCLASP"};
@@ -446,8 +447,9 @@ int main(int argc, char** argv) {
     if (answer) cfg.answer_s = *answer;
     if (window) cfg.window = *window;
     if ((push->parsed() || wind->parsed()) && !tp::parse_vector3(vec))
-      throw ConfigError(fmt::format("{}: value '{}': expected three finite numbers, e.g. 2,0,0 (N for push, m/s for wind)",
-                                    push->parsed() ? "push" : "wind", vec));
+      throw ConfigError(
+          fmt::format("{}: value '{}': expected three finite numbers, e.g. 2,0,0 (N for push, m/s for wind)",
+                      push->parsed() ? "push" : "wind", vec));
     bus::CycloneParticipant dp(args.domain);
     if (list->parsed()) return run_list(dp, cfg, list_format);
     if (echo->parsed()) return run_echo(dp, cfg, topic, count, format, qos, args.domain);

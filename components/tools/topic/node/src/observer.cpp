@@ -14,8 +14,9 @@ void visit_config(config::Visitor& v, TopicToolConfig& c) {
   using config::field;
   field(v, "discovery_s", c.discovery_s,
         {.unit = "s", .min = 0.1, .max = 60.0, .description = "topic list: time to collect the built-in topics"});
-  field(v, "timeout_s", c.timeout_s,
-        {.unit = "s", .min = 0.1, .max = 3600.0, .description = "echo/hz/delay/safety: no sample for this long: exit 1"});
+  field(
+      v, "timeout_s", c.timeout_s,
+      {.unit = "s", .min = 0.1, .max = 3600.0, .description = "echo/hz/delay/safety: no sample for this long: exit 1"});
   field(v, "answer_s", c.answer_s,
         {.unit = "s",
          .min = 0.1,

@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
   CLI::App app{"topic tools test peer (Fast DDS)"};
   rt::add_common_options(app, args);
   app.add_option("--rate", rate_hz, "vehicle/state rate, Hz")->check(CLI::Range(1.0, 1000.0));
-  app.add_option("--age-ms", age_ms, "timestamp_sample this far behind the publish time, ms")->check(CLI::Range(0.0, 1e4));
+  app.add_option("--age-ms", age_ms, "timestamp_sample this far behind the publish time, ms")
+      ->check(CLI::Range(0.0, 1e4));
   app.add_flag("--refuse-arm", refuse_arm, "refuse every ARM");
   return rt::run_main("topic_test_peer", app, argc, argv, [&] {
     antiswing::bus::FastDdsBus bus(args.domain, "topic_test_peer");

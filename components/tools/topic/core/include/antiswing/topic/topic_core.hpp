@@ -48,12 +48,12 @@ struct Endpoint {
 /// One row of `topic list`.
 struct TopicEntry {
   std::string name;
-  std::vector<std::string> types;           ///< distinct type names (more than one: a conflict)
-  int publishers = 0;                       ///< writers seen
-  int subscribers = 0;                      ///< readers seen
-  std::vector<EndpointQos> writer_qos;      ///< distinct writer QoS, in order seen
-  std::vector<EndpointQos> reader_qos;      ///< distinct reader QoS, in order seen
-  std::vector<std::string> incompatible;    ///< "reader RELIABLE vs writer BEST_EFFORT: RELIABILITY" per pair
+  std::vector<std::string> types;         ///< distinct type names (more than one: a conflict)
+  int publishers = 0;                     ///< writers seen
+  int subscribers = 0;                    ///< readers seen
+  std::vector<EndpointQos> writer_qos;    ///< distinct writer QoS, in order seen
+  std::vector<EndpointQos> reader_qos;    ///< distinct reader QoS, in order seen
+  std::vector<std::string> incompatible;  ///< "reader RELIABLE vs writer BEST_EFFORT: RELIABILITY" per pair
 };
 
 /// Groups endpoints per topic, sorted by topic name; flags reader/writer QoS pairs that cannot match.
@@ -75,7 +75,7 @@ struct WindowSummary {
   double mean = 0.0;
   double min = 0.0;
   double max = 0.0;
-  double stddev = 0.0;    ///< population standard deviation
+  double stddev = 0.0;  ///< population standard deviation
 };
 
 /// Sliding window of the last `capacity` values, s.
