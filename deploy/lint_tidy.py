@@ -82,7 +82,9 @@ def unit_key(base: str, entry: dict, build: Path, deps: dict):
     if output is None or output not in deps:
         return None
     h = hashlib.sha256(base.encode())
-    h.update(normalise(entry.get("command") or " ".join(entry.get("arguments", [])), build).encode())
+    # -Werror is left out: clang-tidy runs with -Wno-error, so presets default and ci share results.
+    command = (entry.get("command") or " ".join(entry.get("arguments", []))).replace(" -Werror ", " ")
+    h.update(normalise(command, build).encode())
     for d in [entry["file"]] + deps[output]:
         p = Path(d) if os.path.isabs(d) else build / d
         h.update(f"{normalise(str(p), build)}\0{file_hash(p)}\0".encode())
