@@ -27,9 +27,9 @@ if(ANTISWING_CLANG_TIDY)
   add_test(NAME lint_clang_tidy_cache
     COMMAND bash -c "set -e; c=$(mktemp -d); trap 'rm -rf \"$c\"' EXIT; export ANTISWING_LINT_CACHE_DIR=$c;
       t() { '${CMAKE_CURRENT_SOURCE_DIR}/deploy/lint.sh' tidy '${CMAKE_BINARY_DIR}' components/common/pwm/src/esc_curve.cpp; };
-      t | grep -q '(0 unchanged since a clean run, 1 to run';
-      t | grep -q '(1 unchanged since a clean run, 0 to run';
-      ANTISWING_LINT_CACHE=0 t | grep -q '1 to run'; echo ok")
+      o=$(t); grep -q '(0 unchanged since a clean run, 1 to run' <<< \"$o\";
+      o=$(t); grep -q '(1 unchanged since a clean run, 0 to run' <<< \"$o\";
+      o=$(ANTISWING_LINT_CACHE=0 t); grep -q '(0 unchanged since a clean run, 1 to run' <<< \"$o\"; echo ok")
   set_tests_properties(lint_clang_tidy_cache PROPERTIES LABELS lint)
 else()
   message(STATUS "clang-tidy not found: no lint_clang_tidy test (deploy/setup.sh installs it)")
