@@ -10,6 +10,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <fmt/format.h>
+
 namespace antiswing::imu_node {
 namespace {
 
@@ -93,7 +95,7 @@ IioResult SysfsIioSource::open() {
       auto& cs = type == "anglvel" ? info_.scales.anglvel[i] : info_.scales.accel[i];
       const auto scale = channel_attr(dir, type, kAxes[i], "scale");
       if (!scale)
-        return {IioStatus::kError, dir_ + ": no in_" + type + "_" + kAxes[i] + "_scale (nor in_" + type + "_scale)"};
+        return {IioStatus::kError, fmt::format("{}: no in_{}_{}_scale (nor in_{}_scale)", dir_, type, kAxes[i], type)};
       cs.scale = *scale;
       cs.offset = channel_attr(dir, type, kAxes[i], "offset").value_or(0.0);
     }
