@@ -98,7 +98,9 @@ CmaesResult cmaes_minimize(const std::function<double(const std::vector<double>&
       B = es.eigenvectors();
       D = es.eigenvalues().cwiseMax(1e-20).cwiseSqrt();
       const double fbest = fs[static_cast<std::size_t>(order[0])];
-      if (fbest < gen_best - 1e-12 * std::abs(gen_best)) {
+      // (The first generation always counts as an improvement: with gen_best = inf the
+      // relative margin below would be inf - inf = NaN and no generation would ever count.)
+      if (!std::isfinite(gen_best) || fbest < gen_best - 1e-12 * std::abs(gen_best)) {
         gen_best = fbest;
         since_improve = 0;
       } else {

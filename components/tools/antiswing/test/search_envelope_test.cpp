@@ -16,42 +16,70 @@ std::filesystem::path repo_file(const std::string& relative) {
   return std::filesystem::path(ANTISWING_SOURCE_DIR) / relative;
 }
 
-TEST(Cmaes, SphereShiftedInsideTheBox) {
-  // f = sum (x_i - 0.3)^2, minimum 0 at 0.3 (n = 6).
-  auto f = [](const std::vector<double>& x) {
-    double s = 0.0;
-    for (double v : x) s += (v - 0.3) * (v - 0.3);
-    return s;
-  };
-  CmaesOptions o;
-  o.budget = 1500;
-  const auto r = cmaes_minimize(f, std::vector<double>(6, 0.9), o);
-  // Known weakness (docs/eval.md): this implementation converges about 2x slower than the
-  // reference CMA-ES on the sphere and its stall rule restarts too early, so 1500
-  // evaluations reach ~1e-4, not 1e-8.
-  EXPECT_LT(r.best_f, 1e-3);
-  for (double v : r.best_x) EXPECT_NEAR(v, 0.3, 0.03);
-  EXPECT_LE(r.evaluations, 1500);
+// Budgets and thresholds are those a correct CMA-ES (Hansen's tutorial defaults,
+// lambda = 4 + floor(3 ln n)) reaches with margin: over seeds 1..20 the sphere at 1200
+// evaluations ends at 4e-14 .. 2e-11, the ellipsoid at 4000 at 1e-24 .. 1e-14 (one of 20
+// at 1e-8), Rosenbrock at 4000 at 5e-25 .. 1e-23. tol_sigma is lowered so that the
+// sigma floor (meant for tuning) does not stop the run first.
+double sphere(const std::vector<double>& x) {
+  double s = 0.0;
+  for (double v : x) s += (v - 0.3) * (v - 0.3);
+  return s;
 }
 
-TEST(Cmaes, RosenbrockScaledIntoTheBox) {
-  // Rosenbrock in y = 4 x - 2 (x in [0, 1]^4, y in [-2, 2]^4): minimum 0 at y = 1, x = 0.75.
-  auto f = [](const std::vector<double>& x) {
-    double s = 0.0;
-    for (std::size_t i = 0; i + 1 < x.size(); ++i) {
-      const double a = 4 * x[i] - 2, b = 4 * x[i + 1] - 2;
-      s += 100 * (b - a * a) * (b - a * a) + (1 - a) * (1 - a);
-    }
-    return s;
-  };
-  CmaesOptions o;
-  o.budget = 6000;
-  o.sigma0 = 0.2;
-  const auto r = cmaes_minimize(f, std::vector<double>(4, 0.3), o);
-  const double f0 = f(std::vector<double>(4, 0.3));
-  // Weak result (see above): the valley is entered (f reduced 100-fold), the optimum not reached.
-  EXPECT_LT(r.best_f, f0 / 100.0);
+/// Ellipsoid with condition number 1e6: f = sum 1e6^(i/(n-1)) (x_i - 0.4)^2.
+double ellipsoid(const std::vector<double>& x) {
+  const auto n = static_cast<double>(x.size());
+  double s = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    s += std::pow(1e6, static_cast<double>(i) / (n - 1.0)) * (x[i] - 0.4) * (x[i] - 0.4);
+  return s;
 }
+
+/// Rosenbrock in y = 4 x - 2 (x in [0, 1]^n, y in [-2, 2]^n): minimum 0 at y = 1, x = 0.75.
+double rosenbrock(const std::vector<double>& x) {
+  double s = 0.0;
+  for (std::size_t i = 0; i + 1 < x.size(); ++i) {
+    const double a = 4 * x[i] - 2, b = 4 * x[i + 1] - 2;
+    s += 100 * (b - a * a) * (b - a * a) + (1 - a) * (1 - a);
+  }
+  return s;
+}
+
+class CmaesSeeded : public ::testing::TestWithParam<std::uint64_t> {};
+
+TEST_P(CmaesSeeded, SphereTo1e10In1200Evaluations) {
+  CmaesOptions o;
+  o.budget = 1200;
+  o.tol_sigma = 1e-12;
+  o.rng_seed = GetParam();
+  const auto r = cmaes_minimize(sphere, std::vector<double>(6, 0.9), o);
+  EXPECT_LT(r.best_f, 1e-10);
+  EXPECT_EQ(r.restarts, 0);  // a converging run is not cut short by the stall rule
+  for (double v : r.best_x) EXPECT_NEAR(v, 0.3, 1e-4);
+  EXPECT_LE(r.evaluations, 1200);
+}
+
+TEST_P(CmaesSeeded, IllConditionedEllipsoidTo1e10In4000Evaluations) {
+  CmaesOptions o;
+  o.budget = 4000;
+  o.tol_sigma = 1e-12;
+  o.rng_seed = GetParam();
+  const auto r = cmaes_minimize(ellipsoid, std::vector<double>(6, 0.9), o);
+  EXPECT_LT(r.best_f, 1e-10);
+}
+
+TEST_P(CmaesSeeded, RosenbrockToItsMinimumIn4000Evaluations) {
+  CmaesOptions o;
+  o.budget = 4000;
+  o.tol_sigma = 1e-12;
+  o.rng_seed = GetParam();
+  const auto r = cmaes_minimize(rosenbrock, std::vector<double>(4, 0.3), o);
+  EXPECT_LT(r.best_f, 1e-10);
+  for (double v : r.best_x) EXPECT_NEAR(v, 0.75, 1e-4);
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, CmaesSeeded, ::testing::Values(1u, 2u, 3u));
 
 TEST(Cmaes, RastriginRestartsFindTheGlobalMinimum) {
   // Rastrigin on y = 10.24 x - 5.12, n = 3, optimum y = 0 (x = 0.5), many local minima:
@@ -162,6 +190,10 @@ TEST(Envelope, OneCaseFliesAndDivergenceIsPenalised) {
   EXPECT_GT(m.peak_swing_deg, 0.0);
   const double cost = case_cost(m, c);
   EXPECT_LT(cost, 200.0);
+  // Effort (a chattering attitude loop) costs 1 per 50 rad/s.
+  CaseMetrics busy = m;
+  busy.effort += 100.0;
+  EXPECT_NEAR(case_cost(busy, c), cost + 2.0, 1e-9);
   CaseMetrics bad = m;
   bad.diverged = true;
   bad.t_diverged = 0.0;
