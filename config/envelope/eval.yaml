@@ -2,7 +2,7 @@
 # disturbance sequences; controllers configured from their nominal files only.
 # Seeds 0..199; the tuning envelope (tune.yaml) uses 500000.. : no draw is shared.
 name: eval
-description: "payload 0-0.5 kg, cable 0.3-1.2 m, mass/inertia +-20 %, rotor lag 15-50 ms, latency imu/swing <= 15 ms, mocap <= 30 ms, command path + 1-2 control periods, dropout bursts, 120-1000 Hz; hover without payload 60 s, clasp, unclasp at any phase, 1-3 pushes up to 0.5 N s, gusts, wind <= 5 m/s"
+description: "payload 0-0.5 kg, cable 0.3-1.2 m, mass/inertia +-20 %, rotor lag 15-50 ms, latency imu/swing <= 15 ms, mocap <= 30 ms, command path + 1-2 control periods, dropout bursts, 120-1000 Hz; hover without payload 60 s, clasp, unclasp at any phase, 1-3 pushes up to 0.5 N s (and at most 2.5 m/s x payload mass), gusts, wind <= 5 m/s"
 evaluation: true
 vehicle: config/vehicle/q450.yaml
 first_seed: 0
@@ -26,6 +26,7 @@ ranges:
   turbulence: [0.0, 0.5]           # m/s
   push_impulse: [0.05, 0.5]        # N s (thesis: 0.25 N s)
   push_duration: [0.1, 0.3]        # s
+  push_max_dv: 2.5                 # m/s: impulse <= 2.5 m/s x payload mass (twice the thesis's 0.25 N s / 0.2 kg)
   gust_peak: [1.0, 5.0]            # m/s
   gust_duration: [0.5, 2.0]        # s
   rates_hz: [120, 200, 250, 500, 1000]

@@ -3,7 +3,7 @@
 # Seeds 500000.. (the evaluation envelope eval.yaml uses 0..199): no draw is shared. Shorter
 # hover and settle windows than eval.yaml to fit the CPU budget of the search.
 name: tune
-description: "same ranges as eval.yaml, other draws; payload 0-0.5 kg, cable 0.3-1.2 m, mass/inertia +-20 %, rotor lag 15-50 ms, latency imu/swing <= 15 ms, mocap <= 30 ms, command path + 1-2 control periods, dropout bursts, 120-1000 Hz; hover without payload 60 s, clasp, unclasp at any phase, 1-3 pushes up to 0.5 N s, gusts, wind <= 5 m/s"
+description: "same ranges as eval.yaml, other draws; payload 0-0.5 kg, cable 0.3-1.2 m, mass/inertia +-20 %, rotor lag 15-50 ms, latency imu/swing <= 15 ms, mocap <= 30 ms, command path + 1-2 control periods, dropout bursts, 120-1000 Hz; hover without payload 60 s, clasp, unclasp at any phase, 1-3 pushes up to 0.5 N s (and at most 2.5 m/s x payload mass), gusts, wind <= 5 m/s"
 evaluation: false
 vehicle: config/vehicle/q450.yaml
 first_seed: 500000
@@ -27,6 +27,7 @@ ranges:
   turbulence: [0.0, 0.5]           # m/s
   push_impulse: [0.05, 0.5]        # N s (thesis: 0.25 N s)
   push_duration: [0.1, 0.3]        # s
+  push_max_dv: 2.5                 # m/s: impulse <= 2.5 m/s x payload mass (twice the thesis's 0.25 N s / 0.2 kg)
   gust_peak: [1.0, 5.0]            # m/s
   gust_duration: [0.5, 2.0]        # s
   rates_hz: [120, 200, 250, 500, 1000]

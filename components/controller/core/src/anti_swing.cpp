@@ -63,6 +63,11 @@ void visit_config(config::Visitor& v, AntiSwingParams& c) {
          .description = "NOMINAL (M_q + m_L) of the gravity term on tau_z, m_hat(0) of (2.8'); 0 = none"});
   field(v, "kappa_max", c.kappa_max,
         {.unit = "-", .min = 0.0, .max = 1e9, .description = "safety clamp of kappa_hat_i"});
+  field(v, "rho_max", c.rho_max,
+        {.unit = "-",
+         .min = 0.0,
+         .max = 1e9,
+         .description = "bound of the robust gain rho (2.19'): ||Delta_tau|| <= rho_max; 0 = none (printed law)"});
   field(v, "freeze_on_saturation", c.freeze_on_saturation, "adaptive gains do not grow while the mixer saturates");
   field(v, "sigma", c.sigma,
         {.unit = "1/s",
@@ -140,6 +145,7 @@ AntiSwingTerms AntiSwingController::evaluate(const State8& x, const Vector6d& qa
   t.chi << x.q.tail<2>(), x.qd.tail<2>();
   const double xn = t.xi.norm();
   t.rho = (kappa_hat_[0] + kappa_hat_[1] * xn + kappa_hat_[2] * xn * xn + gamma_) / (1.0 - p_.E);   // (2.19)
+  if (p_.rho_max > 0.0) t.rho = std::min(t.rho, p_.rho_max);                                        // (2.19')
   t.delta_tau = p_.robust_adaptive ? Vector6d(t.rho * t.r / std::sqrt(t.r.squaredNorm() + p_.eps))  // Remark 3
                                    : Vector6d(Vector6d::Zero());
   t.v = -Lambda_.cwiseProduct(t.r) - t.S_r - t.delta_tau;  // (2.8)

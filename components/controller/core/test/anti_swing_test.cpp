@@ -324,6 +324,29 @@ TEST(RobustAdaptive, SigmaModificationBoundsKappaWithZeroSwing) {
   EXPECT_LT(d.kappa_hat()[0], 0.01 * std::exp(-2.0 * 9.0));
 }
 
+TEST(RobustAdaptive, RhoMaxBoundsTheRobustTermWhateverTheError) {
+  // A large error: ||xi|| = 10 (x error 10 m) so (2.19) gives rho = (0.01 + 0.01 * 10 +
+  // 0.01 * 100 + 0.1) / 0.7 = 1.21 / 0.7 = 1.7286 with the default kh_i = 0.01, gamma = 0.1.
+  State8 x;
+  x.q(idx::kX) = 10.0;
+  AntiSwingParams p;
+  AntiSwingController unbounded("printed", p);
+  const AntiSwingTerms a = unbounded.evaluate(x, Vector6d::Zero());
+  EXPECT_NEAR(a.rho, 1.21 / 0.7, 1e-12);
+  // rho_max = 0.5 caps it; Delta_tau = rho r / sqrt(||r||^2 + eps) has norm < rho_max.
+  p.rho_max = 0.5;
+  AntiSwingController bounded("bounded", p);
+  const AntiSwingTerms b = bounded.evaluate(x, Vector6d::Zero());
+  EXPECT_DOUBLE_EQ(b.rho, 0.5);
+  EXPECT_LT(b.delta_tau.norm(), 0.5);
+  // r = Ga_x e_x = 1 * 10 = 10 (thesis gains): ||Dtau|| = 0.5 * 10 / sqrt(100 + 0.1).
+  EXPECT_NEAR(b.delta_tau.norm(), 0.5 * 10.0 / std::sqrt(100.1), 1e-12);
+  // Below the bound the law is the printed one.
+  p.rho_max = 100.0;
+  AntiSwingController loose("loose", p);
+  EXPECT_DOUBLE_EQ(loose.evaluate(x, Vector6d::Zero()).rho, a.rho);
+}
+
 TEST(RobustAdaptive, GravityTermAdaptsFromTheNominalMassWithinItsProjection) {
   // Below the set-point (r_z < 0) m_hat rises from the nominal 1.7 kg: m_hat' = -k_m g r_z.
   AntiSwingParams p;

@@ -38,6 +38,11 @@ void visit_config(config::Visitor& v, EnvelopeRanges& c) {
   r("turbulence", c.turbulence, "m/s", 0.0, 10.0, "turbulence std per axis");
   r("push_impulse", c.push_impulse, "N s", 0.0, 10.0, "impulse of each push on the payload");
   r("push_duration", c.push_duration, "s", 0.01, 5.0, "duration of each push");
+  field(v, "push_max_dv", c.push_max_dv,
+        {.unit = "m/s",
+         .min = 0.0,
+         .max = 100.0,
+         .description = "cap of a push's impulse: at most push_max_dv * payload mass (0: no cap)"});
   r("gust_peak", c.gust_peak, "m/s", 0.0, 50.0, "gust peak air velocity");
   r("gust_duration", c.gust_duration, "s", 0.05, 20.0, "gust duration");
   field(v, "rates_hz", c.rates_hz,
@@ -83,12 +88,15 @@ struct Draw {
   }
 };
 
-sim::TimelineEvent push_event(Draw& d, const EnvelopeRanges& r, double t) {
+/// A push on the payload of mass `m_payload` (kg), its impulse capped (push_max_dv).
+sim::TimelineEvent push_event(Draw& d, const EnvelopeRanges& r, double t, double m_payload) {
   sim::TimelineEvent e;
   e.kind = sim::EventKind::kPush;
   e.t = t;
   e.duration = d.u(r.push_duration);
-  const Vector3d f = d.horizontal(d.u(r.push_impulse) / e.duration);
+  double impulse = d.u(r.push_impulse);
+  if (r.push_max_dv > 0.0) impulse = std::min(impulse, r.push_max_dv * m_payload);
+  const Vector3d f = d.horizontal(impulse / e.duration);
   e.force = {f.x(), f.y(), f.z()};
   return e;
 }
@@ -184,10 +192,10 @@ EnvelopeCase draw_case(const EnvelopeConfig& env, const sim::VehicleParams& nomi
     e.kind = sim::EventKind::kClasp;
     e.t = d.u(2.0, 4.0);
     s.events.push_back(e);
-    if (d.u(0.0, 1.0) < 0.5) s.events.push_back(push_event(d, r, e.t + d.u(2.0, 4.0)));
+    if (d.u(0.0, 1.0) < 0.5) s.events.push_back(push_event(d, r, e.t + d.u(2.0, 4.0), p.mass_payload));
   } else if (c.kind == "unclasp") {
     s.payload_attached = true;
-    const sim::TimelineEvent push = push_event(d, r, d.u(1.5, 3.0));
+    const sim::TimelineEvent push = push_event(d, r, d.u(1.5, 3.0), p.mass_payload);
     s.events.push_back(push);
     sim::TimelineEvent e;
     e.kind = sim::EventKind::kUnclasp;
@@ -199,7 +207,7 @@ EnvelopeCase draw_case(const EnvelopeConfig& env, const sim::VehicleParams& nomi
     const int n = 1 + static_cast<int>(d.u(0.0, 3.0));
     double t = d.u(1.5, 3.0);
     for (int i = 0; i < n; ++i) {
-      const sim::TimelineEvent e = push_event(d, r, t);
+      const sim::TimelineEvent e = push_event(d, r, t, p.mass_payload);
       s.events.push_back(e);
       t = e.t + e.duration + d.u(0.3, 4.0);
     }
@@ -207,7 +215,7 @@ EnvelopeCase draw_case(const EnvelopeConfig& env, const sim::VehicleParams& nomi
     s.payload_attached = true;
     const sim::TimelineEvent g = gust_event(d, r, d.u(2.0, 5.0));
     s.events.push_back(g);
-    if (d.u(0.0, 1.0) < 0.5) s.events.push_back(push_event(d, r, g.t + d.u(0.0, g.duration + 2.0)));
+    if (d.u(0.0, 1.0) < 0.5) s.events.push_back(push_event(d, r, g.t + d.u(0.0, g.duration + 2.0), p.mass_payload));
   }
   for (const auto& e : s.events)
     if (is_disturbance(e)) t_end = std::max(t_end, end_of(e));
@@ -291,6 +299,13 @@ CaseMetrics run_case(const EnvelopeCase& c, const std::string& name, const contr
   return m;
 }
 
+namespace {
+/// Effort scale of the case cost, rad/s RMS rotor-speed deviation: a limit cycle of the
+/// attitude loop behind the delays (hundreds of rad/s) costs as much as a diverged axis of
+/// RMS, a calm hover (~5-20 rad/s) almost nothing.
+constexpr double kEffortScale = 50.0;
+}  // namespace
+
 double case_cost(const CaseMetrics& m, const EnvelopeCase& c) {
   const double T = c.scenario.duration;
   if (m.diverged) return 200.0 + 100.0 * (1.0 - std::min(1.0, m.t_diverged / T));
@@ -302,7 +317,7 @@ double case_cost(const CaseMetrics& m, const EnvelopeCase& c) {
   double settle = 0.0;
   if (m.has_swing) settle = std::isfinite(m.settling) ? std::min(m.settling, 8.0) : 8.0;
   const double cost = norm(m.rms_pos) / 0.05 + norm(m.rms_att_deg) / 5.0 + norm(m.rms_swing_deg) / 5.0 + settle / 2.0 +
-                      m.max_tilt_deg / 30.0 + m.altitude_loss / 0.1;
+                      m.max_tilt_deg / 30.0 + m.altitude_loss / 0.1 + m.effort / kEffortScale;
   return std::isfinite(cost) ? cost : 1e3;
 }
 

@@ -68,6 +68,9 @@ std::vector<Knob> knobs_for(const ControllerConfig& init, double span) {
     if (init.anti_swing.sigma > 0.0)
       k.push_back(scalar(
           "sigma", [](ControllerConfig& c) { return &c.anti_swing.sigma; }, true, 0.01, 20.0));
+    if (init.anti_swing.rho_max > 0.0)
+      k.push_back(scalar(
+          "rho_max", [](ControllerConfig& c) { return &c.anti_swing.rho_max; }, true, 1e-3, 20.0));
     if (init.anti_swing.mass_adapt_gain > 0.0)
       k.push_back(scalar(
           "mass_adapt_gain", [](ControllerConfig& c) { return &c.anti_swing.mass_adapt_gain; }, true, 1e-3, 2.0));

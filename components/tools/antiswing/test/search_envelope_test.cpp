@@ -122,6 +122,7 @@ TEST(Envelope, DrawsStayInTheRangesAndTuningAndEvalShareNoSeed) {
   const sim::VehicleParams nominal;
   std::set<std::string> kinds;
   std::set<double> rates;
+  int capped = 0;
   for (int k = 0; k < 200; ++k) {
     const EnvelopeCase c = draw_case(ev, nominal, k);
     kinds.insert(c.kind);
@@ -144,8 +145,12 @@ TEST(Envelope, DrawsStayInTheRangesAndTuningAndEvalShareNoSeed) {
       if (e.kind == sim::EventKind::kPush) {
         const double impulse = std::hypot(e.force[0], e.force[1]) * e.duration;
         EXPECT_LE(impulse, 0.5 + 1e-9);
+        // push_max_dv: the payload's velocity change is at most 2.5 m/s.
+        EXPECT_LE(impulse / c.vehicle.mass_payload, 2.5 + 1e-9);
+        if (impulse / c.vehicle.mass_payload > 2.5 - 1e-9) ++capped;
       }
   }
+  EXPECT_GT(capped, 0);  // the cap acts on some light payloads (0.5 N s / 0.05 kg would be 10 m/s)
   EXPECT_EQ(kinds.size(), 5u);
   EXPECT_EQ(rates.size(), 5u);
   // Same index, same draw.

@@ -50,6 +50,9 @@
 ///   adaptive gravity term, eq. (2.8'):  tau_z += m_hat g, m_hat(0) = gravity_ff_mass (the
 ///     NOMINAL mass, a config value), m_hat' = -k_m g r_z - sigma_m (m_hat - m_nom),
 ///     projected onto [mass_min, mass_max], no growth of |m_hat - m_nom| while saturated.
+///   bounded robust gain, eq. (2.19'): rho = min(rho of (2.19), rho_max) when rho_max > 0, so
+///     ||Delta_tau|| <= rho_max whatever kh_i and ||xi|| (the kh_2 ||xi||^2 term is otherwise
+///     a gain that grows with the error: behind a loop delay it is a high-gain loop).
 ///   robust_adaptive = false: Delta_tau = 0 and no adaptation (the anti_swing_linear ablation).
 #include <string>
 
@@ -94,6 +97,7 @@ struct AntiSwingParams {
   double swing_sign = 1.0;           ///< +1 or -1: sign convention of alpha in r
   double gravity_ff_mass = 0.0;      ///< m_ff: nominal (M_q + m_L) of the feed-forward, kg (0 = none)
   double kappa_max = 1000.0;         ///< safety clamp of kh_i
+  double rho_max = 0.0;              ///< bound of rho (2.19'), so |Delta_tau| <= rho_max; 0 = none (printed law)
   bool freeze_on_saturation = true;  ///< anti-windup of (2.20)
   double sigma = 0.0;                ///< sigma-modification leakage of kh_i, 1/s (2.20a'); 0 = printed law
   double r_dead_zone = 0.0;          ///< dead zone on ||r|| in (2.20a'), units of r; 0 = none

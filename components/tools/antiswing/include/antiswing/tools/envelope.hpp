@@ -34,12 +34,17 @@ struct EnvelopeRanges {
   std::array<double, 2> command_latency{0.0, 0.01};        ///< s, before the extra control periods
   std::array<double, 2> extra_periods{1.0, 2.0};   ///< whole control periods added to the command path (integer draw)
   std::array<double, 2> mocap_dropout{0.0, 0.05};  ///< per-frame dropout probability
-  std::array<double, 2> mocap_burst_probability{0.0, 0.01};          ///< per frame: a burst starts
-  int mocap_burst_frames = 30;                                       ///< longest burst, frames
-  std::array<double, 2> wind_speed{0.0, 5.0};                        ///< m/s, horizontal, any direction
-  std::array<double, 2> turbulence{0.0, 0.5};                        ///< m/s std per axis
-  std::array<double, 2> push_impulse{0.05, 0.5};                     ///< N s (thesis: 0.25)
-  std::array<double, 2> push_duration{0.1, 0.3};                     ///< s
+  std::array<double, 2> mocap_burst_probability{0.0, 0.01};  ///< per frame: a burst starts
+  int mocap_burst_frames = 30;                               ///< longest burst, frames
+  std::array<double, 2> wind_speed{0.0, 5.0};                ///< m/s, horizontal, any direction
+  std::array<double, 2> turbulence{0.0, 0.5};                ///< m/s std per axis
+  std::array<double, 2> push_impulse{0.05, 0.5};             ///< N s (thesis: 0.25)
+  std::array<double, 2> push_duration{0.1, 0.3};             ///< s
+  /// Largest velocity change of the payload by one push, m/s: the drawn impulse is capped at
+  /// push_max_dv * payload mass (twice the thesis's 0.25 N s on 0.2 kg = 2.5 m/s). Without it
+  /// 0.5 N s on a 0.05-0.1 kg payload (5-10 m/s) swings the payload over 90 deg by itself,
+  /// whatever the vehicle does. 0: no cap.
+  double push_max_dv = 2.5;
   std::array<double, 2> gust_peak{1.0, 5.0};                         ///< m/s
   std::array<double, 2> gust_duration{0.5, 2.0};                     ///< s
   std::vector<double> rates_hz{120.0, 200.0, 250.0, 500.0, 1000.0};  ///< control rates, drawn uniformly
@@ -112,7 +117,8 @@ CaseMetrics run_case(const EnvelopeCase& c, const std::string& name, const contr
 
 /// Scalar cost of a case for the search (docs/eval.md): ||rms_pos||/0.05 + ||rms_att||/5 +
 /// ||rms_swing||/5 + min(settling, 8)/2 (8 if not settled; 0 without payload) + max_tilt/30 +
-/// altitude_loss/0.1; diverged: 200 + 100 (1 - t_div/T) instead.
+/// altitude_loss/0.1 + effort/50 (rad/s: a chattering attitude loop behind the delays is a
+/// failure even where it does not diverge); diverged: 200 + 100 (1 - t_div/T) instead.
 double case_cost(const CaseMetrics& m, const EnvelopeCase& c);
 
 /// The per-controller Markdown report of an envelope run.
