@@ -1,33 +1,34 @@
 # anti_swing with robust_adaptive: false (anti_swing_linear: Delta_tau = 0, no adaptation, same gains): gains from the envelope search (CMA-ES with IPOP restarts, components/tools/antiswing/src/cmaes.cpp, tune.cpp).
-# command: antiswing tune --controller anti_swing --envelope config/envelope/tune.yaml --search cmaes --cases 6 --from config/controller/tune_init/anti_swing.yaml --budget 64 --rng-seed 1 --out config/controller/anti_swing.yaml
-# tuning envelope 'tune' (evaluation: false), cases with seeds 500000..500005 (disjoint from the evaluation envelope); controllers at the drawn rates; budget 64 evaluations, 6 generations, 0 restarts; mean case cost initial 271.7320 -> best 11.2538
-# case cost (envelope.hpp case_cost): ||rms pos||/0.05 m + ||rms att||/5 deg + ||rms swing||/5 deg + min(settling, 8 s)/2 s + max tilt/30 deg + altitude loss/0.1 m; diverged 200..300
+# command: antiswing tune --controller anti_swing --envelope config/envelope/tune.yaml --search cmaes --cases 20 --from config/controller/tune_init/anti_swing.yaml --budget 100 --rng-seed 1 --sigma0 0.07 --out config/controller/anti_swing.yaml
+# tuning envelope 'tune' (evaluation: false), cases with seeds 500000..500019 (disjoint from the evaluation envelope); controllers at the drawn rates; budget 100 evaluations, 9 generations, 0 restarts; mean case cost initial 16.0342 -> best 9.4683
+# case cost (envelope.hpp case_cost): ||rms pos||/0.05 m + ||rms att||/5 deg + ||rms swing||/5 deg + min(settling, 8 s)/2 s + max tilt/30 deg + altitude loss/0.1 m + effort/50 rad/s; diverged 200..300
 type: anti_swing
 rate_hz: 250
 anti_swing:
-  upsilon_a: [0.5656064155, 0.5656064155, 14.13366064, 6.640774624, 6.640774624, 2]
-  gamma_a: [3.419430089, 3.419430089, 15.48326857, 67.36140803, 67.36140803, 64.94623455]
-  upsilon_u: [0.002492947978, 0.002492947978]
-  gamma_u: [0.008552941322, 0.008552941322]
-  lambda: [0.1794510267, 0.1794510267, 0.5171004191, 4.470869046, 4.470869046, 12.88359395]
+  upsilon_a: [4.112083094, 4.112083094, 2.674873075, 2.886056723, 2.886056723, 2]
+  gamma_a: [2.323807341, 2.323807341, 6.317947896, 31.27035744, 31.27035744, 12.63603402]
+  upsilon_u: [0.004734683141, 0.004734683141]
+  gamma_u: [0.0230819999, 0.0230819999]
+  lambda: [2.74957232, 2.74957232, 4.329383792, 0.7857722224, 0.7857722224, 5.905137647]
   b_hat: [1.5, 1.5, 1.5, 0.02, 0.02, 0.04]
   b_hat_reading: nominal_inertia
   E: 0.3
-  beta: 22.06789693
+  beta: 25.51056429
   gamma_1: 1
   nu: 0.001
-  eps: 1.124872109
-  kappa_hat0: [0.002746126601, 0.002746126601, 0.002746126601]
+  eps: 0.03274130349
+  kappa_hat0: [0.008713944093, 0.008713944093, 0.008713944093]
   gamma0: 0.1
   use_gamma: true
   swing_scale: 57.29577951
   swing_sign: -1
   gravity_ff_mass: 1.7
   kappa_max: 5
+  rho_max: 4.252043006
   freeze_on_saturation: true
-  sigma: 0.2767860217
+  sigma: 0.1411926535
   r_dead_zone: 0
-  mass_adapt_gain: 0.0212184877
+  mass_adapt_gain: 0.06075855808
   mass_leak: 0
   mass_min: 1
   mass_max: 3

@@ -13,18 +13,23 @@
 # hover (their only leakage is beta ||chi||, and chi ~ 0 in hover) and every point near the
 # start diverges at the first push, so the search has no slope to follow (checked: cost 181
 # for 20 evaluations). The search may take beta anywhere in [1.5, 1000].
-# Translational and swing gains: thesis values. Roll/pitch/yaw rows: Gamma_a/Upsilon_a and
-# Lambda raised to ~17 (roll/pitch) and ~8 (yaw) 1/s so that the attitude loop is about ten
-# times faster than the position loop, as a cascade needs (with the thesis values it is
-# ~1.3 rad/s, slower than the position loop).
+# Translational and swing gains: thesis values. Roll/pitch rows: Lambda 4, Gamma_a/Upsilon_a 8
+# (effective PD, b_hat/J ~ 1.6: Kd/J ~ 19 1/s, Kp/J ~ 51 1/s^2, ~7 rad/s), yaw row Lambda 3,
+# Gamma_a/Upsilon_a 4 (Kd/J ~ 12 1/s): faster than the position loop (a cascade needs it) but
+# inside the delay margin of the envelope (IMU latency up to 15 ms, one or two control
+# periods at 120 Hz, command latency, 15-50 ms rotor lag). The previous start (~17 and ~8 1/s
+# for Gamma_a/Upsilon_a, Lambda 17 and 8) and the gains the search found from it (yaw
+# Kd/J ~ 79 1/s) put the yaw loop in a limit cycle behind these delays: rotor-speed effort
+# ~230 rad/s RMS (docs/results.md section 0).
+# rho_max 1 (2.19'): the robust term is bounded (docs/controller.md); the search tunes it.
 type: anti_swing
 rate_hz: 250.0
 anti_swing:
   upsilon_a: [1, 1, 3, 2, 2, 2]
-  gamma_a: [1, 1, 2, 34, 34, 16]
+  gamma_a: [1, 1, 2, 16, 16, 8]
   upsilon_u: [0.02, 0.02]
   gamma_u: [0.05, 0.05]
-  lambda: [1.0, 1.0, 1.2, 17, 17, 8]
+  lambda: [1.0, 1.0, 1.2, 4, 4, 3]
   b_hat: [1.5, 1.5, 1.5, 0.02, 0.02, 0.04]
   b_hat_reading: nominal_inertia
   E: 0.3
@@ -39,6 +44,7 @@ anti_swing:
   swing_sign: -1.0
   gravity_ff_mass: 1.7
   kappa_max: 5.0
+  rho_max: 1.0
   freeze_on_saturation: true
   sigma: 0.5
   r_dead_zone: 0.0

@@ -117,6 +117,7 @@ struct TuneArgs {
   std::string name, scenario = "config/scenarios/tune_push.yaml", from, out;
   int budget = 200, seeds = tools::kDefaultTuningSeeds;
   std::uint64_t rng_seed = 1;
+  double sigma0 = 0.07;  ///< CMA-ES initial step, normalised box units (--search cmaes)
   double rate = 0.0;
   std::vector<double> also_rates;
   std::string envelope, search = "es";
@@ -142,6 +143,7 @@ int tune_envelope_command(const fs::path& root, const TuneArgs& a) {
   tools::CmaesOptions co;
   co.budget = a.budget;
   co.rng_seed = a.rng_seed;
+  co.sigma0 = a.sigma0;
   int restarts = 0;
   const auto res = tools::tune_cmaes(
       a.name, init, cost, co,
@@ -155,8 +157,8 @@ int tune_envelope_command(const fs::path& root, const TuneArgs& a) {
        << "components/tools/antiswing/src/cmaes.cpp, tune.cpp).\n"
        << fmt::format(
               "# command: antiswing tune --controller {} --envelope {} --search cmaes --cases {} --from {} "
-              "--budget {} --rng-seed {} --out {}\n",
-              a.name, a.envelope, a.cases, a.from, a.budget, a.rng_seed, a.out)
+              "--budget {} --rng-seed {} --sigma0 {} --out {}\n",
+              a.name, a.envelope, a.cases, a.from, a.budget, a.rng_seed, a.sigma0, a.out)
        << fmt::format(
               "# tuning envelope '{}' (evaluation: false), cases with seeds {}..{} (disjoint from the "
               "evaluation envelope); controllers at the drawn rates; budget {} evaluations, {} generations, "
@@ -345,6 +347,10 @@ int main(int argc, char** argv) {
   tune->add_option("--seeds", targs.seeds, fmt::format("tuning seeds per evaluation ({}...)", tools::kFirstTuningSeed))
       ->check(CLI::Range(1, 100));
   tune->add_option("--rng-seed", targs.rng_seed, "seed of the search");
+  tune->add_option("--sigma0", targs.sigma0,
+                   "with --search cmaes: initial step in normalised knob units (a log knob spans x900: 0.07 is a "
+                   "factor ~1.6)")
+      ->check(CLI::Range(1e-4, 1.0));
   tune->add_option("--rate", targs.rate, "controller rate, Hz (default: config); written as rate_hz");
   tune->add_option("--also-rate", targs.also_rates,
                    "also run every candidate at this controller rate, Hz (repeatable; cost = mean over all rates)")
