@@ -1,7 +1,7 @@
 # adaptive_baseline: gains from the envelope search (CMA-ES with IPOP restarts, components/tools/antiswing/src/cmaes.cpp, tune.cpp).
-# command: antiswing tune --controller adaptive_baseline --envelope config/envelope/tune.yaml --search cmaes --cases 6 --from config/controller/tune_init/adaptive_baseline.yaml --budget 64 --rng-seed 1 --out config/controller/adaptive_baseline.yaml
-# tuning envelope 'tune' (evaluation: false), cases with seeds 500000..500005 (disjoint from the evaluation envelope); controllers at the drawn rates; budget 64 evaluations, 7 generations, 0 restarts; mean case cost initial 93.1722 -> best 11.2284
-# case cost (envelope.hpp case_cost): ||rms pos||/0.05 m + ||rms att||/5 deg + ||rms swing||/5 deg + min(settling, 8 s)/2 s + max tilt/30 deg + altitude loss/0.1 m; diverged 200..300
+# command: antiswing tune --controller adaptive_baseline --envelope config/envelope/tune.yaml --search cmaes --cases 20 --from config/controller/tune_init/adaptive_baseline.yaml --budget 100 --rng-seed 1 --sigma0 0.07 --out config/controller/adaptive_baseline.yaml
+# tuning envelope 'tune' (evaluation: false), cases with seeds 500000..500019 (disjoint from the evaluation envelope); controllers at the drawn rates; budget 100 evaluations, 10 generations, 0 restarts; mean case cost initial 75.2116 -> best 9.1454
+# case cost (envelope.hpp case_cost): ||rms pos||/0.05 m + ||rms att||/5 deg + ||rms swing||/5 deg + min(settling, 8 s)/2 s + max tilt/30 deg + altitude loss/0.1 m + effort/50 rad/s; diverged 200..300
 type: adaptive_baseline
 rate_hz: 250
 anti_swing:
@@ -24,6 +24,7 @@ anti_swing:
   swing_sign: 1
   gravity_ff_mass: 0
   kappa_max: 1000
+  rho_max: 0
   freeze_on_saturation: true
   sigma: 0
   r_dead_zone: 0
@@ -42,12 +43,12 @@ anti_swing:
     gamma_0: 2
     gamma_2: 2
 adaptive_baseline:
-  kp: [1.867527991, 1.867527991, 3.209629186]
-  kd: [6.902791666, 6.902791666, 14.51608316]
-  lambda_s: -0.8530779179
+  kp: [5.468395283, 5.468395283, 13.132291]
+  kd: [2.190051429, 2.190051429, 18.07660798]
+  lambda_s: 0.5227897182
   cable_length: 0.6
   theta_hat0: 15
-  k_theta: 7.66255088
+  k_theta: 8.141212933
   c_theta: 1
   theta_min: 0
   theta_max: 37
@@ -56,8 +57,8 @@ adaptive_baseline:
     thrust_projection: body_z
     u1_max: 37
   attitude:
-    kp: [67.57424553, 67.57424553, 60]
-    kd: [28.05289221, 28.05289221, 15]
+    kp: [24.49310749, 24.49310749, 60]
+    kd: [8.602033161, 8.602033161, 15]
     inertia: [0.0125, 0.0125, 0.0244]
 pid:
   pos_p: [1, 1, 1.5]

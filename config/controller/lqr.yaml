@@ -1,7 +1,7 @@
 # lqr: gains from the envelope search (CMA-ES with IPOP restarts, components/tools/antiswing/src/cmaes.cpp, tune.cpp).
-# command: antiswing tune --controller lqr --envelope config/envelope/tune.yaml --search cmaes --cases 6 --from config/controller/tune_init/lqr.yaml --budget 64 --rng-seed 1 --out config/controller/lqr.yaml
-# tuning envelope 'tune' (evaluation: false), cases with seeds 500000..500005 (disjoint from the evaluation envelope); controllers at the drawn rates; budget 64 evaluations, 6 generations, 0 restarts; mean case cost initial 4.4231 -> best 2.9202
-# case cost (envelope.hpp case_cost): ||rms pos||/0.05 m + ||rms att||/5 deg + ||rms swing||/5 deg + min(settling, 8 s)/2 s + max tilt/30 deg + altitude loss/0.1 m; diverged 200..300
+# command: antiswing tune --controller lqr --envelope config/envelope/tune.yaml --search cmaes --cases 20 --from config/controller/tune_init/lqr.yaml --budget 100 --rng-seed 1 --sigma0 0.07 --out config/controller/lqr.yaml
+# tuning envelope 'tune' (evaluation: false), cases with seeds 500000..500019 (disjoint from the evaluation envelope); controllers at the drawn rates; budget 100 evaluations, 9 generations, 0 restarts; mean case cost initial 5.6555 -> best 4.3018
+# case cost (envelope.hpp case_cost): ||rms pos||/0.05 m + ||rms att||/5 deg + ||rms swing||/5 deg + min(settling, 8 s)/2 s + max tilt/30 deg + altitude loss/0.1 m + effort/50 rad/s; diverged 200..300
 type: lqr
 rate_hz: 250
 anti_swing:
@@ -24,6 +24,7 @@ anti_swing:
   swing_sign: 1
   gravity_ff_mass: 0
   kappa_max: 1000
+  rho_max: 0
   freeze_on_saturation: true
   sigma: 0
   r_dead_zone: 0
@@ -87,21 +88,21 @@ lqr:
   inertia: [0.0125, 0.0125, 0.0244]
   rotor_time_constant: 0.03
   rate_hz: 250
-  q_pos_xy: 6.404493699
-  q_pos_z: 65.37591347
-  q_att_rp: 30
+  q_pos_xy: 10.01410814
+  q_pos_z: 65.91173631
+  q_att_rp: 0.8299904632
   q_yaw: 1
-  q_swing: 0.2942286063
-  q_vel_xy: 0.1409828842
-  q_vel_z: 0.3250763378
-  q_rate_rp: 0.0124148607
+  q_swing: 0.5741998946
+  q_vel_xy: 2.342829521
+  q_vel_z: 1.792496683
+  q_rate_rp: 0.08923230012
   q_rate_yaw: 0.05
-  q_swing_rate: 0.2738511096
-  q_int_xy: 1.784016299
-  q_int_z: 38.84833144
+  q_swing_rate: 0.2340075154
+  q_int_xy: 7.186447064
+  q_int_z: 2.905810911
   q_wrench: 1e-06
-  r_thrust: 0.006531598326
-  r_torque_rp: 4.011112825
+  r_thrust: 0.008909599734
+  r_torque_rp: 10.69360683
   r_torque_yaw: 50
   max_position_error: 1
   integral_limit: 1

@@ -1,7 +1,7 @@
 # pid: gains from the envelope search (CMA-ES with IPOP restarts, components/tools/antiswing/src/cmaes.cpp, tune.cpp).
-# command: antiswing tune --controller pid --envelope config/envelope/tune.yaml --search cmaes --cases 6 --from config/controller/tune_init/pid.yaml --budget 64 --rng-seed 1 --out config/controller/pid.yaml
-# tuning envelope 'tune' (evaluation: false), cases with seeds 500000..500005 (disjoint from the evaluation envelope); controllers at the drawn rates; budget 64 evaluations, 7 generations, 0 restarts; mean case cost initial 83.3355 -> best 5.1380
-# case cost (envelope.hpp case_cost): ||rms pos||/0.05 m + ||rms att||/5 deg + ||rms swing||/5 deg + min(settling, 8 s)/2 s + max tilt/30 deg + altitude loss/0.1 m; diverged 200..300
+# command: antiswing tune --controller pid --envelope config/envelope/tune.yaml --search cmaes --cases 20 --from config/controller/tune_init/pid.yaml --budget 100 --rng-seed 1 --sigma0 0.07 --out config/controller/pid.yaml
+# tuning envelope 'tune' (evaluation: false), cases with seeds 500000..500019 (disjoint from the evaluation envelope); controllers at the drawn rates; budget 100 evaluations, 10 generations, 0 restarts; mean case cost initial 66.8281 -> best 5.8328
+# case cost (envelope.hpp case_cost): ||rms pos||/0.05 m + ||rms att||/5 deg + ||rms swing||/5 deg + min(settling, 8 s)/2 s + max tilt/30 deg + altitude loss/0.1 m + effort/50 rad/s; diverged 200..300
 type: pid
 rate_hz: 250
 anti_swing:
@@ -24,6 +24,7 @@ anti_swing:
   swing_sign: 1
   gravity_ff_mass: 0
   kappa_max: 1000
+  rho_max: 0
   freeze_on_saturation: true
   sigma: 0
   r_dead_zone: 0
@@ -60,16 +61,16 @@ adaptive_baseline:
     kd: [28, 28, 15]
     inertia: [0.0125, 0.0125, 0.023]
 pid:
-  pos_p: [0.7983609366, 0.7983609366, 0.8105760303]
-  vel_p: [3.612344347, 3.612344347, 3.098414482]
-  vel_i: [0.457779658, 0.457779658, 11.20513109]
+  pos_p: [1.954081208, 1.954081208, 2.844542792]
+  vel_p: [2.935289864, 2.935289864, 9.172877734]
+  vel_i: [0.4805987731, 0.4805987731, 2.331695135]
   vel_d: [0, 0, 0]
   vel_max: 2
   vel_i_limit: 3
   d_filter: 0.02
-  att_p: [7.103232423, 7.103232423, 4]
+  att_p: [9.372319, 9.372319, 4]
   rate_max: 4
-  rate_p: [21.72621585, 21.72621585, 12]
+  rate_p: [9.212232973, 9.212232973, 12]
   rate_i: [2, 2, 1]
   rate_i_limit: 5
   mass: 1.7
