@@ -3,13 +3,16 @@
 # code, with the `antiswing eval` commands that docs/results.md names:
 #   - section 2: the evaluation table (hover_push_wind, five settings, seeds 0-19, truth-fed)
 #     and the three figures (seed 0); section 2b: the same on the estimated state;
-#   - section 4: the table of the check variants (config/controller/checks, seeds 0-4).
+#   - section 4: the table of the check variants (config/controller/checks, seeds 0-4);
+#   - section 0: the envelope report (config/envelope/eval.yaml, first 60 cases, every
+#     shipped setting) and the Table 3.1 reproduction (hover_push_wind, seeds 0-9).
 # Only the text between the marker comments `<!-- generated:NAME -->` and
 # `<!-- /generated:NAME -->` is rewritten; the rest of docs/results.md is prose and tables
 # of history (tuning rounds, rate sweep, benchmarks) that this script does not touch.
 #
 #   deploy/reproduce.sh [--short] [--bin DIR] [--out DIR]
-#     --short    2 seeds, 4 s runs (checks: 1 seed, 3 s), and docs/ is NOT changed: the
+#     --short    2 seeds, 4 s runs (checks: 1 seed, 3 s; envelope: the first 2 cases of
+#                config/envelope/eval_short.yaml, the same draws flown shorter), and docs/ is NOT changed: the
 #                rewritten results.md and figures go to OUT/docs/; checks that every block
 #                was replaced and nothing outside the markers changed. CTest runs this
 #                (test `reproduce_short`), so a change that breaks the pipeline fails.
@@ -27,7 +30,7 @@ while [[ $# -gt 0 ]]; do
     --short) short=1 ;;
     --bin) bin="$2"; shift ;;
     --out) out="$2"; shift ;;
-    -h | --help) sed -n '2,19p' "$0"; exit 0 ;;
+    -h | --help) sed -n '2,22p' "$0"; exit 0 ;;
     *) echo "reproduce: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -37,10 +40,18 @@ tool="$bin/antiswing"
 
 eval_args=(--seeds 20)
 checks_args=(--seeds 5)
+table31_args=(--seeds 10)
+envelope_args=(--envelope config/envelope/eval.yaml --cases 60)
 if ((short)); then
   eval_args=(--seeds 2 --duration 4)
   checks_args=(--seeds 1 --duration 3)
+  table31_args=(--seeds 1 --duration 4)
+  envelope_args=(--envelope config/envelope/eval_short.yaml --cases 2)
 fi
+# Every shipped setting, in the order of the section 0 tables.
+section0_controllers=(--controller anti_swing --controller anti_swing_linear --controller anti_swing_no_gamma
+  --controller anti_swing_thesis_read --controller anti_swing_thesis --controller adaptive_baseline
+  --controller pid --controller lqr)
 rm -rf "$out"
 mkdir -p "$out"
 
@@ -59,6 +70,10 @@ mkdir -p "$out"
   --controller as_norobust --controller round1_anti_swing --controller round1_adaptive_baseline \
   --controller round1_pid --controller pid_swing_rate_plus --controller pid_swing_rate_minus \
   "${checks_args[@]}" --out "$out/checks" --no-plots > /dev/null
+# Section 0: the envelope report and the Table 3.1 reproduction with every shipped setting.
+"$tool" --log-level warn eval "${envelope_args[@]}" "${section0_controllers[@]}" --out "$out/envelope" > /dev/null
+"$tool" --log-level warn eval --scenario config/scenarios/hover_push_wind.yaml "${section0_controllers[@]}" \
+  "${table31_args[@]}" --out "$out/table31" --no-plots > /dev/null
 
 docs_out=docs
 if ((short)); then
@@ -86,6 +101,8 @@ cp "$results_in" "$results_new"
 replace_block eval "$out/eval/table.md"
 replace_block eval_estimated "$out/eval_estimated/table.md"
 replace_block checks "$out/checks/table.md"
+replace_block envelope "$out/envelope/envelope.md"
+replace_block table31 "$out/table31/table.md"
 
 # Outside the markers nothing may change.
 strip() { awk '/^<!-- generated:/ { skip = 1; next } /^<!-- \/generated:/ { skip = 0; next } !skip' "$1"; }
@@ -103,7 +120,7 @@ for png in position_error.png attitude_error.png swing_angles.png; do
     ((short)) || exit 1
   fi
 done
-for block in eval eval_estimated checks; do
+for block in eval eval_estimated checks envelope table31; do
   grep -qxF "<!-- generated:$block -->" "$docs_out/results.md" || { echo "reproduce: lost block $block" >&2; exit 1; }
 done
 grep -q '^| anti_swing |' "$docs_out/results.md" || { echo "reproduce: no anti_swing row in the eval table" >&2; exit 1; }

@@ -227,6 +227,26 @@ TEST(Tune, KnobBoundsBracketTheStart) {
   }
 }
 
+TEST(Tune, RhoMaxIsAKnobOnlyWhenTheStartBoundsRho) {
+  auto has = [](const std::vector<Knob>& ks, const std::string& n) {
+    for (const Knob& k : ks)
+      if (k.name == n) return true;
+    return false;
+  };
+  auto init = controller("tune_init/anti_swing.yaml");
+  ASSERT_GT(init.anti_swing.rho_max, 0.0);
+  const auto ks = knobs_for(init);
+  EXPECT_TRUE(has(ks, "rho_max"));
+  for (const Knob& k : ks) {
+    if (k.name != "rho_max") continue;
+    control::ControllerConfig c = init;
+    k.set(c, 0.3);
+    EXPECT_DOUBLE_EQ(c.anti_swing.rho_max, 0.3);
+  }
+  init.anti_swing.rho_max = 0.0;  // unbounded (printed law): not searched
+  EXPECT_FALSE(has(knobs_for(init), "rho_max"));
+}
+
 TEST(Tune, NeverWorseThanTheStartAndUsesTheBudget) {
   sim::Scenario s = config::load_file<sim::Scenario>(kRoot / "config/scenarios/tune_push.yaml");
   s.duration = 2.5;
