@@ -28,8 +28,8 @@ void add_distinct(std::vector<T>& v, const T& x) {
   if (std::find(v.begin(), v.end(), x) == v.end()) v.push_back(x);
 }
 
-std::string yaml_scalar(const nlohmann::json& j) {
-  if (j.is_string()) return nlohmann::json(j.get<std::string>()).dump();  // quoted, escaped
+std::string yaml_scalar(const nlohmann::ordered_json& j) {
+  if (j.is_string()) return nlohmann::ordered_json(j.get<std::string>()).dump();  // quoted, escaped
   if (j.is_number_float()) {
     const double d = j.get<double>();
     if (!std::isfinite(d)) return std::isnan(d) ? ".nan" : (d > 0 ? ".inf" : "-.inf");
@@ -38,11 +38,12 @@ std::string yaml_scalar(const nlohmann::json& j) {
   return j.dump();
 }
 
-bool scalar_array(const nlohmann::json& j) {
-  return j.is_array() && std::all_of(j.begin(), j.end(), [](const nlohmann::json& e) { return e.is_primitive(); });
+bool scalar_array(const nlohmann::ordered_json& j) {
+  return j.is_array() &&
+         std::all_of(j.begin(), j.end(), [](const nlohmann::ordered_json& e) { return e.is_primitive(); });
 }
 
-void yaml_into(std::ostringstream& os, const nlohmann::json& j, int indent) {
+void yaml_into(std::ostringstream& os, const nlohmann::ordered_json& j, int indent) {
   const std::string pad(static_cast<std::size_t>(indent), ' ');
   if (j.is_object()) {
     for (const auto& [k, v] : j.items()) {
@@ -61,6 +62,10 @@ void yaml_into(std::ostringstream& os, const nlohmann::json& j, int indent) {
     for (const auto& e : j) {
       if (e.is_primitive()) {
         os << pad << "- " << yaml_scalar(e) << "\n";
+      } else if (scalar_array(e)) {
+        os << pad << "- [";
+        for (std::size_t i = 0; i < e.size(); ++i) os << (i ? ", " : "") << yaml_scalar(e[i]);
+        os << "]\n";
       } else {
         os << pad << "-\n";
         yaml_into(os, e, indent + 2);
@@ -156,17 +161,17 @@ std::string format_topic_list(const std::vector<TopicEntry>& topics) {
   return os.str();
 }
 
-nlohmann::json topic_list_json(const std::vector<TopicEntry>& topics) {
+nlohmann::ordered_json topic_list_json(const std::vector<TopicEntry>& topics) {
   auto qos_json = [](const EndpointQos& q) {
-    return nlohmann::json{{"reliability", q.reliable ? "RELIABLE" : "BEST_EFFORT"},
-                          {"durability", q.transient_local ? "TRANSIENT_LOCAL" : "VOLATILE"},
-                          {"history", q.keep_all ? "KEEP_ALL" : "KEEP_LAST"},
-                          {"depth", q.depth},
-                          {"deadline_ns", q.deadline_ns}};
+    return nlohmann::ordered_json{{"reliability", q.reliable ? "RELIABLE" : "BEST_EFFORT"},
+                                  {"durability", q.transient_local ? "TRANSIENT_LOCAL" : "VOLATILE"},
+                                  {"history", q.keep_all ? "KEEP_ALL" : "KEEP_LAST"},
+                                  {"depth", q.depth},
+                                  {"deadline_ns", q.deadline_ns}};
   };
-  nlohmann::json arr = nlohmann::json::array();
+  nlohmann::ordered_json arr = nlohmann::ordered_json::array();
   for (const auto& t : topics) {
-    nlohmann::json w = nlohmann::json::array(), r = nlohmann::json::array();
+    nlohmann::ordered_json w = nlohmann::ordered_json::array(), r = nlohmann::ordered_json::array();
     for (const auto& q : t.writer_qos) w.push_back(qos_json(q));
     for (const auto& q : t.reader_qos) r.push_back(qos_json(q));
     arr.push_back({{"topic", t.name},
@@ -233,23 +238,23 @@ std::string DelayMeter::line() const {
                      a.min * 1e3, a.max * 1e3, a.stddev * 1e3, a.count);
 }
 
-nlohmann::json sample_to_json(const recording::CdrSample& sample, const recording::IdlSchema& schema,
-                              const std::string& type) {
-  nlohmann::json root = nlohmann::json::object();
+nlohmann::ordered_json sample_to_json(const recording::CdrSample& sample, const recording::IdlSchema& schema,
+                                      const std::string& type) {
+  nlohmann::ordered_json root = nlohmann::ordered_json::object();
   const recording::IdlStruct* top = schema.find(type);
   for (const auto& [path, value] : sample.fields) {
     const std::vector<PathSeg> segs = split_path(path);
-    nlohmann::json* node = &root;
+    nlohmann::ordered_json* node = &root;
     const recording::IdlStruct* st = top;
     recording::IdlPrim prim = recording::IdlPrim::kDouble;
     for (const auto& seg : segs) {
       if (seg.name.empty()) {
-        if (!node->is_array()) *node = nlohmann::json::array();
+        if (!node->is_array()) *node = nlohmann::ordered_json::array();
         while (node->size() <= seg.index) node->push_back(nullptr);
         node = &(*node)[seg.index];
         continue;
       }
-      if (!node->is_object()) *node = nlohmann::json::object();
+      if (!node->is_object()) *node = nlohmann::ordered_json::object();
       node = &(*node)[seg.name];
       const recording::IdlField* f = nullptr;
       if (st) {
@@ -278,7 +283,7 @@ nlohmann::json sample_to_json(const recording::CdrSample& sample, const recordin
   return root;
 }
 
-std::string to_yaml(const nlohmann::json& j) {
+std::string to_yaml(const nlohmann::ordered_json& j) {
   std::ostringstream os;
   yaml_into(os, j, 0);
   return os.str();

@@ -20,7 +20,9 @@ TEST(TopicCore, DescribesQos) {
 
 TEST(TopicCore, RequestOfferRules) {
   EXPECT_FALSE(incompatible_policy(kSensor, kSensor));
-  EXPECT_FALSE(incompatible_policy(kStatus, kSensor)) << "a stronger offer satisfies a weaker request";
+  constexpr EndpointQos kWeak{false, false, false, 1, 0};
+  EXPECT_FALSE(incompatible_policy(kStatus, kWeak)) << "a stronger offer satisfies a weaker request";
+  EXPECT_FALSE(incompatible_policy(kSensor, kWeak)) << "a 100 ms deadline offer satisfies an infinite request";
   EndpointQos reliable = kSensor;
   reliable.reliable = true;
   EXPECT_EQ(incompatible_policy(kSensor, reliable), "RELIABILITY");
@@ -185,7 +187,7 @@ TEST(TopicCore, SampleToJsonKeepsTypesAndShape) {
   const auto schema = recording::IdlSchema::parse(kIdl);
   const auto bytes = encode_sample();
   const auto sample = recording::decode_cdr(schema, "m::S", bytes);
-  const nlohmann::json j = sample_to_json(sample, schema, "m::S");
+  const nlohmann::ordered_json j = sample_to_json(sample, schema, "m::S");
   EXPECT_EQ(j["timestamp_sample"].get<std::uint64_t>(), 9'007'199'254'740'993ULL) << "64-bit exact";
   EXPECT_EQ(j["signed_big"].get<std::int64_t>(), -5);
   EXPECT_EQ(j["state"], 2);

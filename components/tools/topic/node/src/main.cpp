@@ -198,7 +198,7 @@ int run_echo(bus::CycloneParticipant& dp, const tp::TopicToolConfig& cfg, const 
   return read_loop(dp, disc, topic, cfg, o, domain, 0.0,
                    [&](std::int64_t, std::span<const std::uint8_t> cdr, const std::string& type) {
                      const auto& schema = schemas.of(type);
-                     nlohmann::json j;
+                     nlohmann::ordered_json j;
                      try {
                        j = tp::sample_to_json(rec::decode_cdr(schema, type, cdr), schema, type);
                      } catch (const rec::CdrError& e) {

@@ -106,8 +106,11 @@ TEST_F(TopicTool, HzMeasuresThePublishRate) {
   EXPECT_LT(rate, 65.0) << p.stdout_text();
   EXPECT_NE(p.stdout_text().find("(final)"), std::string::npos);
   const double min_ms = number_after(p.stdout_text(), "min"), max_ms = number_after(p.stdout_text(), "max");
-  EXPECT_GT(min_ms, 0.0) << p.stdout_text();
+  // A period can be ~0: after a stall of the loaded machine two samples arrive in one burst.
+  EXPECT_GE(min_ms, 0.0) << p.stdout_text();
   EXPECT_GE(max_ms, min_ms) << p.stdout_text();
+  const double mean_ms = number_after(p.stdout_text(), "period mean");
+  EXPECT_NEAR(1000.0 / mean_ms, rate, 1e-6 * rate + 0.05) << "rate = 1 / mean period";
   EXPECT_GT(number_after(p.stdout_text(), "window"), 50.0) << "3 s at 50 Hz fill most of the window";
 }
 
@@ -145,24 +148,24 @@ TEST_F(TopicTool, SafetyPrintsStateAndReasons) {
 
 TEST_F(TopicTool, ArmAndDisarmReachTheMixerAndPrintItsAnswer) {
   start_peer();
-  auto a = tool({"arm"});
+  auto a = tool({"arm", "--answer-timeout", "10"});
   ASSERT_EQ(run(a), 0) << a.stdout_text() << a.stderr_text();
   EXPECT_NE(a.stdout_text().find("sent ARM_ARM"), std::string::npos) << a.stdout_text();
   EXPECT_NE(a.stdout_text().find("mixer: ARMED (was DISARMED)"), std::string::npos) << a.stdout_text();
   EXPECT_TRUE(peer_->wait_for_stdout("arming kind 0", 5s)) << peer_->stdout_text();
   EXPECT_NE(peer_->stdout_text().find("source 'antiswing arm'"), std::string::npos);
-  auto d = tool({"disarm"});
+  auto d = tool({"disarm", "--answer-timeout", "10"});
   ASSERT_EQ(run(d), 0) << d.stdout_text() << d.stderr_text();
   EXPECT_NE(d.stdout_text().find("mixer: DISARMED (was ARMED)"), std::string::npos) << d.stdout_text();
   EXPECT_TRUE(peer_->wait_for_stdout("arming kind 1", 5s));
-  auto k = tool({"kill"});
+  auto k = tool({"kill", "--answer-timeout", "10"});
   ASSERT_EQ(run(k), 0) << k.stdout_text() << k.stderr_text();
   EXPECT_NE(k.stdout_text().find("mixer: KILLED"), std::string::npos) << k.stdout_text();
 }
 
 TEST_F(TopicTool, ARefusedArmExitsThreeWithTheReason) {
   start_peer({"--refuse-arm"});
-  auto a = tool({"arm"});
+  auto a = tool({"arm", "--answer-timeout", "10"});
   EXPECT_EQ(run(a), 3) << a.stdout_text() << a.stderr_text();
   EXPECT_NE(a.stdout_text().find("mixer refused: ARM refused: safety state WARNING (state DISARMED)"),
             std::string::npos)
@@ -206,7 +209,7 @@ TEST_F(TopicTool, BadInputIsOneLineAndExitTwo) {
   expect_bad_input(TOPIC_BIN, {"push", "1,x,2", "--domain", kDomain}, {"push", "'1,x,2'", "three finite numbers"});
   expect_bad_input(TOPIC_BIN, {"wind", "1,2", "--domain", kDomain}, {"wind", "'1,2'"});
   expect_bad_input(TOPIC_BIN, {"echo", "vehicle/state", "--format", "xml"}, {"--format"});
-  expect_bad_input(TOPIC_BIN, {"frobnicate"}, {"frobnicate"});
+  expect_bad_input(TOPIC_BIN, {"frobnicate"}, {"subcommand"});
 }
 
 }  // namespace

@@ -62,7 +62,7 @@ std::vector<TopicEntry> group_topics(const std::vector<Endpoint>& endpoints);
 /// The `topic list` text: one block per topic (name, type, counts, writer and reader QoS).
 std::string format_topic_list(const std::vector<TopicEntry>& topics);
 /// The same as one JSON array.
-nlohmann::json topic_list_json(const std::vector<TopicEntry>& topics);
+nlohmann::ordered_json topic_list_json(const std::vector<TopicEntry>& topics);
 
 /// The first policy (DDS name: "RELIABILITY", "DURABILITY", "DEADLINE") whose request is not
 /// satisfied by the offer, or nullopt when a reader `requested` matches a writer `offered`.
@@ -129,12 +129,12 @@ class DelayMeter {
 /// A decoded sample of struct `type` of `schema` as nested JSON: "q[3]" -> {"q": [.., .., .., x]},
 /// "a.b" -> {"a": {"b": ..}}; integers as integers (64-bit ones exact), floating point as
 /// numbers, booleans as booleans, text fields as strings.
-nlohmann::json sample_to_json(const recording::CdrSample& sample, const recording::IdlSchema& schema,
-                              const std::string& type);
+nlohmann::ordered_json sample_to_json(const recording::CdrSample& sample, const recording::IdlSchema& schema,
+                                      const std::string& type);
 
 /// Block-style YAML of a JSON value (objects as "key: value" lines, arrays of scalars in flow
 /// style "[1, 2, 3]"), no trailing document marker.
-std::string to_yaml(const nlohmann::json& j);
+std::string to_yaml(const nlohmann::ordered_json& j);
 
 /// "1,2,3", "1 2 3", "[1, 2, 3]" -> three finite numbers; nullopt for anything else.
 std::optional<std::array<double, 3>> parse_vector3(std::string_view text);

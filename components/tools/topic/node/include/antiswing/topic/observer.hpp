@@ -23,7 +23,7 @@ namespace antiswing::topic {
 struct TopicToolConfig {
   double discovery_s = 1.5;      ///< time to wait for the built-in topics before `list` prints, s
   double timeout_s = 5.0;        ///< echo/hz/delay/safety: no sample for this long -> exit 1, s
-  double answer_s = 3.0;         ///< arm/disarm/kill/push...: wait this long for a subscriber and an answer, s
+  double answer_s = 5.0;         ///< arm/disarm/kill/push...: wait this long for a subscriber and an answer, s
   int window = 100;              ///< hz/delay: samples in the statistics window
   double report_period_s = 1.0;  ///< hz/delay: one line per period, s
 };
