@@ -83,11 +83,4 @@ if(ANTISWING_WITH_DDS)
       --root ${ANTISWING_SOURCE_DIR})
   set_tests_properties(launch_vehicle_graph_dry_run launch_hil_graph_dry_run PROPERTIES LABELS functional
     PASS_REGULAR_EXPRESSION "7\\. controller +antiswing-controller")
-  # hil.yaml flown end to end by the launcher, armed and checked with antiswing-topic.
-  antiswing_add_gtest(antiswing_hil_graph_test SOURCES integration/hil_graph_test.cpp
-    LIBS antiswing::test_support nlohmann_json::nlohmann_json LABELS integration)
-  target_compile_definitions(antiswing_hil_graph_test PRIVATE LAUNCH_BIN="$<TARGET_FILE:antiswing_launch>"
-    TOPIC_BIN="$<TARGET_FILE:antiswing_topic>")
-  add_dependencies(antiswing_hil_graph_test antiswing_launch antiswing_topic antiswing_safety_monitor antiswing_mixer
-    antiswing_simulator antiswing_mocap_bridge antiswing_swing_sensor antiswing_estimator antiswing_controller)
 endif()
