@@ -3,7 +3,7 @@
 # the pot as an input_event stream into a FIFO, rotor PWM into a sysfs-shaped directory that
 # the simulator reads back. The simulator publishes sensors/imu itself (it emulates no IIO
 # device), so the IMU reader of vehicle.yaml is not started here.
-# Not flown yet: the config/hil/*.yaml files it names are still to be written (issue 9).
+# Configs: config/hil/*.yaml. Flown by hand twice: docs/tools.md, "The hil flight" (it does not hold reliably yet).
 # docs/graph.md explains every key; `antiswing launch deploy/graphs/sim.yaml --dry-run`
 # prints the plan.
 name: hil

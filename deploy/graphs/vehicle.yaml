@@ -1,6 +1,6 @@
 # The real vehicle: the same components as sim.yaml, with the three hardware-facing ones
 # reading hardware (config/hw/*.yaml) and the IMU reader in place of the simulator.
-# Not flown yet: the config/hw/*.yaml files it names are still to be written (issue 9).
+# Not flown yet (no vehicle here); its configs are config/hw/*.yaml.
 # docs/graph.md explains every key; `antiswing launch deploy/graphs/sim.yaml --dry-run`
 # prints the plan.
 name: vehicle
