@@ -1,7 +1,9 @@
-add_library(antiswing_launch_node STATIC src/supervisor.cpp)
+add_library(antiswing_launch_node STATIC src/supervisor.cpp src/arm_sequencer.cpp src/flight_report.cpp
+  src/run_setup.cpp)
 add_library(antiswing::launch_node ALIAS antiswing_launch_node)
 target_include_directories(antiswing_launch_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(antiswing_launch_node PUBLIC antiswing::launch_core fmt::fmt)
+target_link_libraries(antiswing_launch_node PUBLIC antiswing::launch_core antiswing::recording_core antiswing::config
+  fmt::fmt)
 antiswing_target_defaults(antiswing_launch_node)
 
 add_executable(antiswing_launch src/main.cpp)
@@ -29,3 +31,16 @@ add_test(NAME antiswing_launch_subcommand_dry_run
     --root ${ANTISWING_SOURCE_DIR})
 set_tests_properties(antiswing_launch_subcommand_dry_run PROPERTIES LABELS functional
   PASS_REGULAR_EXPRESSION "1\\. safety_monitor +antiswing-safety-monitor")
+
+# Unit: the arming sequence of --arm and the flight figures from a recording.
+antiswing_add_gtest(antiswing_launch_node_test SOURCES test/arm_sequencer_test.cpp test/flight_report_test.cpp
+  test/run_setup_test.cpp LIBS antiswing::launch_node LABELS unit)
+target_compile_definitions(antiswing_launch_node_test PRIVATE ANTISWING_SOURCE_DIR="${ANTISWING_SOURCE_DIR}")
+
+# Integration: the whole flight stack launched over DDS (end to end, faults, restart, swap).
+antiswing_add_gtest(antiswing_launch_flight_test SOURCES test/launch_flight_test.cpp
+  LIBS antiswing::test_support antiswing::launch_node antiswing::bus_fastdds LABELS integration)
+target_compile_definitions(antiswing_launch_flight_test PRIVATE LAUNCH_BIN="$<TARGET_FILE:antiswing_launch>")
+add_dependencies(antiswing_launch_flight_test antiswing_launch antiswing_record antiswing_simulator
+  antiswing_mocap_bridge antiswing_swing_sensor antiswing_estimator antiswing_controller antiswing_mixer
+  antiswing_safety_monitor)

@@ -52,7 +52,7 @@ void visit_config(config::Visitor& v, ComponentSpec& c) {
   field(v, "name", c.name, "unique name of the component in the graph");
   field(v, "kind", c.kind,
         "component kind (decides its topics): simulator, mocap_bridge, swing_sensor, imu, "
-        "estimator, controller, mixer, safety_monitor, heartbeat");
+        "estimator, controller, mixer, safety_monitor, heartbeat, recorder");
   field(v, "binary", c.binary, "executable: a name in the launcher's bin directory, or a path");
   field(v, "config", c.config, "--config file, relative to the repository root; empty: the process's defaults");
   field(v, "args", c.args, "extra command-line arguments");
@@ -107,6 +107,9 @@ const std::vector<KindInfo>& component_kinds() {
        .safety_critical = true},
       // antiswing-heartbeat: a liveness probe, and the stand-in of the launcher's own tests.
       {.kind = "heartbeat", .vendor = "fastdds", .publishes = {"component/status"}},
+      // antiswing-record record: the MCAP recorder (`antiswing launch --record`, docs/recording.md); a
+      // Cyclone observer of every topic, none of them required.
+      {.kind = "recorder", .vendor = "cyclone", .ready_stdout = "ready", .subcommand = "record"},
   };
   return kKinds;
 }

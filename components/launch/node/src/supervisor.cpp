@@ -49,6 +49,9 @@ std::string resolve_binary(const ComponentSpec& c, const std::string& bin_dir) {
 
 std::vector<std::string> command_line(const ComponentSpec& c, const SupervisorOptions& opt) {
   std::vector<std::string> argv{resolve_binary(c, opt.bin_dir)};
+  if (const KindInfo* k = find_kind(c.kind); k != nullptr && !k->subcommand.empty()) {
+    argv.emplace_back(k->subcommand);
+  }
   if (!c.config.empty()) {
     const fs::path p(c.config);
     argv.insert(argv.end(), {"--config", p.is_absolute() ? p.string() : (fs::path(opt.root) / p).string()});
@@ -59,9 +62,9 @@ std::vector<std::string> command_line(const ComponentSpec& c, const SupervisorOp
 }
 
 Supervisor::Supervisor(const GraphSpec& g, std::vector<std::size_t> order, SupervisorOptions opt, std::ostream& out)
-    : g_(g), order_(std::move(order)), opt_(std::move(opt)), out_(out) {
-  children_.resize(g_.components.size());
-  for (std::size_t i = 0; i < g_.components.size(); ++i) children_[i].spec = &g_.components[i];
+    : graphs_{g}, g_(&graphs_.back()), order_(std::move(order)), opt_(std::move(opt)), out_(out) {
+  children_.resize(g_->components.size());
+  for (std::size_t i = 0; i < g_->components.size(); ++i) children_[i].spec = &g_->components[i];
   fs::create_directories(fs::path(opt_.run_dir) / "logs");
 }
 
@@ -156,9 +159,13 @@ void Supervisor::emit(Child& c, std::string& buf, const char* data, std::size_t 
     (void)w;
   }
   buf.append(data, n);
+  const KindInfo* kind = find_kind(c.spec->kind);
+  const bool ready_by_line = kind != nullptr && !kind->ready_stdout.empty() && &buf == &c.out_buf;
   std::size_t start = 0;
   for (std::size_t nl; (nl = buf.find('\n', start)) != std::string::npos; start = nl + 1) {
-    out_ << '[' << c.spec->name << "] " << std::string_view(buf).substr(start, nl - start) << '\n';
+    const std::string_view line = std::string_view(buf).substr(start, nl - start);
+    out_ << '[' << c.spec->name << "] " << line << '\n';
+    if (ready_by_line && line == kind->ready_stdout && c.pid > 0 && !c.ready) set_ready(c);
   }
   buf.erase(0, start);
   if (flush && !buf.empty()) {
@@ -231,13 +238,22 @@ void Supervisor::mark_ready(const std::string& status_name, std::int64_t timesta
   for (auto& c : children_) {
     const std::int64_t started_ns =
         std::chrono::duration_cast<std::chrono::nanoseconds>(c.started.time_since_epoch()).count();
-    if (c.spec->name == status_name && c.pid > 0 && !c.ready && timestamp_ns >= started_ns) {
-      c.ready = true;
-      c.state = State::kUp;
-      const double s = std::chrono::duration<double>(Clock::now() - c.started).count();
-      out_ << fmt::format("antiswing-launch: {} is up ({:.2f} s)\n", c.spec->name, s) << std::flush;
-    }
+    if (c.spec->name == status_name && c.pid > 0 && !c.ready && timestamp_ns >= started_ns) set_ready(c);
   }
+}
+
+void Supervisor::set_ready(Child& c) {
+  c.ready = true;
+  c.state = State::kUp;
+  const double s = std::chrono::duration<double>(Clock::now() - c.started).count();
+  out_ << fmt::format("antiswing-launch: {} is up ({:.2f} s)\n", c.spec->name, s) << std::flush;
+}
+
+pid_t Supervisor::pid_of(const std::string& name) const {
+  for (const auto& c : children_) {
+    if (c.spec->name == name) return c.pid;
+  }
+  return -1;
 }
 
 bool Supervisor::wait_up(Child& c, const std::function<void(std::chrono::milliseconds)>& pump) {
@@ -324,8 +340,7 @@ bool Supervisor::restart(const std::string& name, const std::function<void(std::
   return true;
 }
 
-void Supervisor::stop_all() {
-  stopping_ = true;
+std::vector<std::size_t> Supervisor::safe_stop_order() const {
   // Mixers first (the rotors stop before what drives them), then reverse start order.
   std::vector<std::size_t> order;
   for (std::size_t i = 0; i < children_.size(); ++i) {
@@ -334,6 +349,57 @@ void Supervisor::stop_all() {
   for (auto it = order_.rbegin(); it != order_.rend(); ++it) {
     if (std::find(order.begin(), order.end(), *it) == order.end()) order.push_back(*it);
   }
+  return order;
+}
+
+bool Supervisor::swap(const GraphSpec& next, std::vector<std::size_t> next_order,
+                      const std::function<void(std::chrono::milliseconds)>& pump, GraphDiff* diff) {
+  const GraphDiff d = diff_graphs(*g_, next);
+  if (diff != nullptr) *diff = d;
+  const auto listed = [](const std::vector<std::string>& names, const std::string& n) {
+    return std::find(names.begin(), names.end(), n) != names.end();
+  };
+  out_ << fmt::format("antiswing-launch: swap to graph '{}': stop [{}], start [{}], keep [{}]\n", next.name,
+                      fmt::join(d.stop, ", "), fmt::join(d.start, ", "), fmt::join(d.keep, ", "))
+       << std::flush;
+  for (std::size_t i : safe_stop_order()) {
+    Child& c = children_[i];
+    if (!listed(d.stop, c.spec->name)) continue;
+    stop(c);
+    if (c.log_fd >= 0) {
+      ::close(c.log_fd);
+      c.log_fd = -1;
+    }
+  }
+  graphs_.push_back(next);
+  g_ = &graphs_.back();
+  std::vector<Child> fresh(g_->components.size());
+  for (std::size_t i = 0; i < fresh.size(); ++i) {
+    const std::string& name = g_->components[i].name;
+    if (listed(d.keep, name)) {
+      if (Child* old = find(name)) fresh[i] = std::move(*old);
+    }
+    fresh[i].spec = &g_->components[i];
+  }
+  children_ = std::move(fresh);
+  order_ = std::move(next_order);
+  for (std::size_t i : order_) {
+    Child& c = children_[i];
+    if (!listed(d.start, c.spec->name)) continue;
+    spawn(c);
+    if (!wait_up(c, pump)) {
+      out_ << "antiswing-launch: " << why_ << "\n";
+      c.state = State::kFailed;
+      clean_ = false;
+      return false;
+    }
+  }
+  return true;
+}
+
+void Supervisor::stop_all() {
+  stopping_ = true;
+  const std::vector<std::size_t> order = safe_stop_order();
   for (std::size_t i : order) stop(children_[i]);
   for (auto& c : children_) {
     if (c.log_fd >= 0) {

@@ -261,7 +261,7 @@ namespace {
 
 /// `antiswing SUB ...` for the subcommands that live in their own executables beside this one
 /// (built with DDS): record, info, plot, repair, view -> antiswing-record (docs/recording.md);
-/// launch, restart -> antiswing-launch (docs/graph.md). Replaces this process; returns an exit
+/// launch, restart, swap -> antiswing-launch (docs/graph.md). Replaces this process; returns an exit
 /// code only if that is impossible.
 std::optional<int> dispatch_to_sibling(int argc, char** argv) {
   if (argc < 2) return std::nullopt;
@@ -273,7 +273,7 @@ std::optional<int> dispatch_to_sibling(int argc, char** argv) {
   } else if (sub == "launch") {
     exe_name = "antiswing-launch";
     keep_sub = false;  // antiswing launch GRAPH ... = antiswing-launch GRAPH ...
-  } else if (sub == "restart") {
+  } else if (sub == "restart" || sub == "swap") {
     exe_name = "antiswing-launch";
   } else {
     return std::nullopt;

@@ -73,6 +73,12 @@ struct KindInfo {
   std::vector<std::string_view> subscribes = {};  ///< required: some component must publish each
   std::vector<std::string_view> optional = {};    ///< subscribed, but may come from outside the graph
   bool safety_critical = false;                   ///< must use restart policy "stop_graph"
+  /// A kind that publishes no component/status is up when it prints this line on stdout
+  /// (antiswing-record prints "ready"); empty: up at its first component/status.
+  std::string_view ready_stdout = {};
+  /// Subcommand put right after the binary, before --config and --domain (antiswing-record's
+  /// "record": its DDS options belong to the subcommand); empty: none.
+  std::string_view subcommand = {};
 };
 
 /// Every known component kind.

@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <list>
 #include <map>
 #include <optional>
 #include <ostream>
@@ -36,8 +37,8 @@ struct SupervisorOptions {
 /// The full path of a component's binary: as is if it contains '/', else in bin_dir.
 std::string resolve_binary(const ComponentSpec& c, const std::string& bin_dir);
 
-/// The argument vector a component is started with: binary, --config <root>/<config> (if
-/// any), --domain N, then its args.
+/// The argument vector a component is started with: binary, its kind's subcommand (if any),
+/// --config <root>/<config> (if any), --domain N, then its args.
 std::vector<std::string> command_line(const ComponentSpec& c, const SupervisorOptions& opt);
 
 class Supervisor {
@@ -59,7 +60,7 @@ class Supervisor {
     bool ready = false;
   };
 
-  /// `g` must have passed check_graph() and outlive the supervisor. `out` gets the prefixed
+  /// `g` must have passed check_graph() (the supervisor keeps a copy). `out` gets the prefixed
   /// output and the launcher's own lines.
   Supervisor(const GraphSpec& g, std::vector<std::size_t> order, SupervisorOptions opt, std::ostream& out);
   ~Supervisor();  ///< stops whatever still runs
@@ -85,8 +86,21 @@ class Supervisor {
   /// it to come up. False if it is unknown or did not come up.
   bool restart(const std::string& name, const std::function<void(std::chrono::milliseconds)>& pump);
 
+  /// Hot swap (`antiswing swap GRAPH`): replaces the running graph by `next` (checked, with
+  /// its start order `next_order`). Stops the components that differ (diff_graphs: mixers
+  /// first, then reverse start order), keeps the identical ones running, and starts the new
+  /// ones in start order, each after the previous is up. False (why_stopped() says why) if
+  /// one did not come up; what is up stays up. `diff` gets what was stopped, started, kept.
+  bool swap(const GraphSpec& next, std::vector<std::size_t> next_order,
+            const std::function<void(std::chrono::milliseconds)>& pump, GraphDiff* diff = nullptr);
+
   /// Stops every component in the safe order. Idempotent.
   void stop_all();
+
+  /// The graph now running (the last swapped-in one).
+  [[nodiscard]] const GraphSpec& graph() const { return *g_; }
+  /// The pid of a running component, -1 if it is not running or unknown.
+  [[nodiscard]] pid_t pid_of(const std::string& name) const;
 
   /// True if every exit so far was one the supervisor asked for and nothing failed to start.
   [[nodiscard]] bool clean() const { return clean_; }
@@ -101,8 +115,12 @@ class Supervisor {
   void emit(Child& c, std::string& buf, const char* data, std::size_t n, bool flush);
   bool reap(Child& c, bool block, std::chrono::milliseconds wait);
   bool wait_up(Child& c, const std::function<void(std::chrono::milliseconds)>& pump);
+  void set_ready(Child& c);
+  /// Child indices in the safe stop order: mixers first, then reverse start order.
+  std::vector<std::size_t> safe_stop_order() const;
 
-  const GraphSpec& g_;
+  std::list<GraphSpec> graphs_;  // every graph run so far (children point into the last)
+  const GraphSpec* g_ = nullptr;
   std::vector<std::size_t> order_;
   SupervisorOptions opt_;
   std::ostream& out_;

@@ -1,0 +1,492 @@
+// The flight stack launched by antiswing-launch over DDS on loopback (issue 9): sim.yaml with
+// hover_push_wind (shortened), armed by the launcher, recorded by the launcher's recorder.
+// End to end from what the topics carried (the MCAP recording), kill -9 / SIGSTOP faults
+// mid-flight, restart, and hot swap. The test watches safety/status and actuators/status with
+// a Fast DDS reader of its own, and plays the operator (ARM, DISARM, SIM_RESET) with Fast DDS
+// writers. Stamps are the host's CLOCK_MONOTONIC, which every process shares.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iterator>
+#include <map>
+#include <optional>
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "antiswing/bus/fastdds_bus.hpp"
+#include "antiswing/launch/flight_report.hpp"
+#include "antiswing/launch/run_setup.hpp"
+#include "antiswing/recording/mcap.hpp"
+#include "child_process.hpp"
+#include "process_fixture.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace topics = antiswing::bus::topics;
+namespace msg = antiswing::msg;
+namespace launch = antiswing::launch;
+using antiswing::testing::ChildProcess;
+using namespace std::chrono_literals;
+
+constexpr int kDomain = 41;  // every test runs in a network namespace of its own
+
+std::uint64_t now_ns() {
+  return static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+          .count());
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+struct StateSample {
+  std::uint64_t ts;  ///< timestamp_sample, ns
+  int state;
+  std::string reason;
+};
+
+/// The test's own view of the graph (Fast DDS) and the operator's commands.
+class Operator {
+ public:
+  Operator()
+      : bus_(kDomain, "launch_flight_test"),
+        safety_sub_(bus_.subscriber(topics::kSafetyStatus)),
+        mixer_sub_(bus_.subscriber(topics::kMixerStatus)),
+        arming_(bus_.publisher(topics::kArming)),
+        sim_(bus_.publisher(topics::kSimCommand)) {
+    safety_sub_.on_sample([this](const msg::SafetyStatus& s) {
+      safety.push_back({s.timestamp_sample(), s.state(), std::string(s.reason().data())});
+    });
+    mixer_sub_.on_sample([this](const msg::MixerStatus& s) {
+      mixer.push_back({s.timestamp_sample(), s.state(), std::string(s.reason().data())});
+    });
+  }
+  void poll() {
+    safety_sub_.poll();
+    mixer_sub_.poll();
+  }
+  int safety_state() const { return safety.empty() ? -1 : safety.back().state; }
+  int mixer_state() const { return mixer.empty() ? -1 : mixer.back().state; }
+  /// First safety/status at or after `t_ns` with a state >= `min_state`.
+  std::optional<StateSample> safety_after(std::uint64_t t_ns, int min_state) const {
+    for (const auto& s : safety) {
+      if (s.ts >= t_ns && s.state >= min_state) return s;
+    }
+    return std::nullopt;
+  }
+  /// First mixer status at or after `t_ns` that is not ARMED.
+  std::optional<StateSample> mixer_left_armed_after(std::uint64_t t_ns) const {
+    for (const auto& s : mixer) {
+      if (s.ts >= t_ns && s.state != msg::MIXER_ARMED) return s;
+    }
+    return std::nullopt;
+  }
+  void arming(std::uint8_t kind) {
+    ASSERT_TRUE(arming_.wait_for_readers(1, 10s));
+    msg::ArmingCommand c;
+    c.timestamp_sample(now_ns());
+    c.timestamp(now_ns());
+    c.command_id(++command_id_);
+    c.kind(kind);
+    arming_.publish(c);
+  }
+  void sim_reset() {
+    ASSERT_TRUE(sim_.wait_for_readers(1, 10s));
+    msg::SimCommand c;
+    c.timestamp_sample(now_ns());
+    c.timestamp(now_ns());
+    c.command_id(++command_id_);
+    c.kind(msg::SIM_RESET);
+    sim_.publish(c);
+  }
+
+  std::vector<StateSample> safety, mixer;
+
+ private:
+  antiswing::bus::FastDdsBus bus_;
+  antiswing::bus::Subscriber<msg::SafetyStatus> safety_sub_;
+  antiswing::bus::Subscriber<msg::MixerStatus> mixer_sub_;
+  antiswing::bus::Publisher<msg::ArmingCommand> arming_;
+  antiswing::bus::Publisher<msg::SimCommand> sim_;
+  std::uint32_t command_id_ = 0;
+};
+
+class LaunchFlight : public antiswing::testing::ProcessFixture {
+ protected:
+  static std::string src(const std::string& rel) { return std::string(ANTISWING_SOURCE_DIR) + "/" + rel; }
+  /// hover_push_wind with another duration (the push stays at 2 s).
+  std::string short_scenario(double duration_s) const {
+    const std::string text = read_text(src("config/scenarios/hover_push_wind.yaml"));
+    const std::string out =
+        std::regex_replace(text, std::regex("\nduration: [0-9.]+"), "\nduration: " + std::to_string(duration_s));
+    EXPECT_NE(out, text);
+    return write_file("hover_push_wind_short.yaml", out);
+  }
+  std::vector<std::string> args(const std::string& graph, std::vector<std::string> more) const {
+    std::vector<std::string> a{LAUNCH_BIN,  graph,     "--root",   ANTISWING_SOURCE_DIR,
+                               "--run-dir", run_dir(), "--domain", std::to_string(kDomain)};
+    a.insert(a.end(), more.begin(), more.end());
+    return a;
+  }
+  std::string run_dir() const { return (dir_ / "run").string(); }
+  std::string recording() const { return (dir_ / "run" / "run.mcap").string(); }
+  /// Polls the operator's readers and drains the launcher's output until `done` or the timeout.
+  static bool wait(ChildProcess& launcher, Operator& op, const std::function<bool()>& done,
+                   std::chrono::milliseconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+      op.poll();
+      if (done()) return true;
+      launcher.wait_for_stdout("\x01", 10ms);  // reads its output meanwhile
+    }
+    op.poll();
+    return done();
+  }
+  /// The pid the launcher reported for `name`'s latest start.
+  static pid_t pid_of(ChildProcess& launcher, const std::string& name) {
+    const std::regex re("started " + name + " \\(pid ([0-9]+)\\)");
+    pid_t pid = -1;
+    const std::string& out = launcher.stdout_text();
+    for (auto it = std::sregex_iterator(out.begin(), out.end(), re); it != std::sregex_iterator(); ++it) {
+      pid = static_cast<pid_t>(std::stol((*it)[1]));
+    }
+    return pid;
+  }
+  static std::size_t count(const std::string& text, const std::string& needle) {
+    std::size_t n = 0;
+    for (std::size_t p = text.find(needle); p != std::string::npos; p = text.find(needle, p + 1)) ++n;
+    return n;
+  }
+  /// Launches sim.yaml armed, waits until the vehicle has flown `flown` since arming.
+  void fly(ChildProcess& launcher, Operator& op, std::chrono::milliseconds flown) {
+    ASSERT_TRUE(launcher.wait_for_stdout("antiswing-launch: armed", 120s)) << launcher.stdout_text();
+    ASSERT_TRUE(wait(
+        launcher, op, [&] { return op.mixer_state() == msg::MIXER_ARMED; }, 10s));
+    const auto until = std::chrono::steady_clock::now() + flown;
+    wait(
+        launcher, op, [&] { return std::chrono::steady_clock::now() >= until; }, flown + 1s);
+    ASSERT_EQ(op.safety_state(), msg::SAFETY_NOMINAL) << op.safety.back().reason;
+    ASSERT_EQ(op.mixer_state(), msg::MIXER_ARMED) << op.mixer.back().reason;
+  }
+};
+
+// ---------------------------------------------------------------------------------------------
+// End to end: the launched graph flies hover_push_wind (12 s) with the product controller
+// anti_swing (config/controller_node.yaml), judged from the recording alone.
+
+TEST_F(LaunchFlight, SimGraphFliesHoverPushWindWithAntiSwingAndDampsThePush) {
+  const std::string scenario = short_scenario(12.0);
+  ChildProcess p(args(src("deploy/graphs/sim.yaml"), {"--scenario", scenario, "--arm"}));
+  const auto rc = p.wait_for_exit(180s);
+  ASSERT_TRUE(rc.has_value()) << p.stdout_text();
+  EXPECT_EQ(*rc, 0) << p.stdout_text() << p.stderr_text();
+  const std::string& out = p.stdout_text();
+  EXPECT_NE(out.find("--duration 12 s reached"), std::string::npos) << out;
+  EXPECT_NE(out.find("[controller]"), std::string::npos);
+  EXPECT_NE(out.find("controller 'anti_swing'"), std::string::npos) << out;
+  ASSERT_TRUE(fs::exists(recording())) << out;
+  // The launcher's own summary, then the same figures recomputed here from the file.
+  EXPECT_NE(out.find("| RMS | x | y | z |"), std::string::npos) << out;
+  std::ifstream in(recording(), std::ios::binary);
+  const std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const auto contents = antiswing::recording::read_mcap(bytes);
+  EXPECT_TRUE(contents.has_summary);
+  const auto facts = launch::read_scenario(scenario);
+  const auto r = launch::flight_report(contents, facts.report);
+  std::printf("[flight] %s", launch::format_report(r, facts.report).c_str());
+  ASSERT_TRUE(r.armed);
+  EXPECT_GT(r.flight_s, 11.0);
+  EXPECT_EQ(r.source, "sim/ground_truth");
+  EXPECT_EQ(r.worst_safety_state, msg::SAFETY_NOMINAL);
+  // Hover reached and held before the push: within 10 cm of (0, 0, 1 m).
+  EXPECT_LT(r.hover_max_error_m, 0.10);
+  // The push swung the payload, and the swing was damped below 2 deg within 6 s of the push.
+  EXPECT_GT(r.peak_swing_deg, 5.0);
+  ASSERT_FALSE(std::isnan(r.swing_damped_s)) << "swing not damped below 2 deg by the end";
+  EXPECT_LT(r.swing_damped_s, 6.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Faults mid-flight: kill -9 one component of the flying graph.
+
+struct KillCase {
+  const char* name;
+  bool stops_graph;  // its policy is stop_graph
+};
+
+class LaunchKill : public LaunchFlight, public ::testing::WithParamInterface<KillCase> {};
+
+// Respawned components (controller, estimator, mocap bridge, swing sensor) and the simulator
+// (stop_graph): the monitor goes FAILSAFE or KILL within 0.5 s of the kill, the mixer leaves
+// ARMED (its failsafe descent, or disarmed) within 0.5 s, no other process exits, and the
+// launcher applies the component's policy.
+TEST_P(LaunchKill, KillNineMidFlightFailsSafeAndTheLauncherAppliesThePolicy) {
+  const KillCase kc = GetParam();
+  Operator op;
+  ChildProcess p(args(src("deploy/graphs/sim.yaml"), {"--scenario", short_scenario(60.0), "--arm", "--no-record"}));
+  fly(p, op, 3s);
+  if (HasFatalFailure()) return;
+  const pid_t victim = pid_of(p, kc.name);
+  ASSERT_GT(victim, 0);
+  const std::uint64_t t_kill = now_ns();
+  ASSERT_EQ(::kill(victim, SIGKILL), 0);
+  ASSERT_TRUE(wait(
+      p, op, [&] { return op.safety_after(t_kill, msg::SAFETY_FAILSAFE).has_value(); }, 5s))
+      << p.stdout_text();
+  const auto s = *op.safety_after(t_kill, msg::SAFETY_FAILSAFE);
+  const double safety_ms = static_cast<double>(s.ts - t_kill) * 1e-6;
+  // The mixer obeys: it leaves ARMED (failsafe descent or disarmed). When the graph stops (the
+  // simulator's policy) the launcher stops the mixer first, which also ends ARMED.
+  const bool mixer_seen = wait(
+      p, op, [&] { return op.mixer_left_armed_after(t_kill).has_value(); }, 5s);
+  const auto m = op.mixer_left_armed_after(t_kill);
+  const double mixer_ms = m ? static_cast<double>(m->ts - t_kill) * 1e-6 : -1.0;
+  std::printf("[fault] kill -9 %s: safety %s after %.0f ms (%s); mixer %s after %.0f ms (%s)\n", kc.name,
+              s.state == msg::SAFETY_KILL ? "KILL" : "FAILSAFE", safety_ms, s.reason.c_str(),
+              m ? std::to_string(m->state).c_str() : "-", mixer_ms, m ? m->reason.c_str() : "stopped by the launcher");
+  EXPECT_LT(safety_ms, 500.0);
+  if (!kc.stops_graph || mixer_seen) {
+    ASSERT_TRUE(m.has_value());
+    EXPECT_LT(mixer_ms, 500.0);
+    EXPECT_TRUE(m->state == msg::MIXER_FAILSAFE || m->state == msg::MIXER_DISARMED || m->state == msg::MIXER_KILLED);
+  }
+  const std::string exited = std::string(kc.name) + " exited (killed by signal 9 (Killed))";
+  if (kc.stops_graph) {
+    const auto rc = p.wait_for_exit(60s);
+    ASSERT_TRUE(rc.has_value()) << p.stdout_text();
+    EXPECT_EQ(*rc, 1);
+    const std::string& out = p.stdout_text();
+    EXPECT_NE(out.find(exited + "; its policy stops the graph"), std::string::npos) << out;
+    EXPECT_LT(out.find("stopped mixer"), out.find("stopped safety_monitor")) << out;  // rotors first
+  } else {
+    ASSERT_TRUE(p.wait_for_stdout(exited + "; respawn 1/3", 10s)) << p.stdout_text();
+    ASSERT_TRUE(wait(
+        p, op, [&] { return count(p.stdout_text(), std::string(kc.name) + " is up") >= 2; }, 60s))
+        << p.stdout_text();
+    EXPECT_NE(pid_of(p, kc.name), victim);
+    p.terminate();
+    EXPECT_EQ(p.wait_for_exit(60s), 1);  // a component died during the run: not a clean run
+  }
+  // No other process crashed: every other one exited when it was asked to (SIGTERM, exit 0).
+  const std::string& out = p.stdout_text();
+  EXPECT_EQ(count(out, " exited ("), 1u) << out;
+  for (const char* other :
+       {"safety_monitor", "mixer", "simulator", "mocap_bridge", "swing_sensor", "estimator", "controller"}) {
+    if (std::string(other) == kc.name) continue;
+    EXPECT_NE(out.find(std::string("stopped ") + other + " (exit code 0)"), std::string::npos) << other << "\n" << out;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Components, LaunchKill,
+                         ::testing::Values(KillCase{"controller", false}, KillCase{"estimator", false},
+                                           KillCase{"mocap_bridge", false}, KillCase{"swing_sensor", false},
+                                           KillCase{"simulator", true}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+// Killing the safety monitor or the mixer stops the graph safely: exit code 1, the mixer
+// stopped before everything else (when it still runs), the recorder last.
+TEST_F(LaunchFlight, KillingTheSafetyMonitorOrTheMixerStopsTheGraphInTheSafeOrder) {
+  for (const char* victim_name : {"safety_monitor", "mixer"}) {
+    SCOPED_TRACE(victim_name);
+    Operator op;
+    ChildProcess p(args(src("deploy/graphs/sim.yaml"), {"--scenario", short_scenario(60.0), "--arm"}));
+    fly(p, op, 2s);
+    if (HasFatalFailure()) return;
+    ASSERT_EQ(::kill(pid_of(p, victim_name), SIGKILL), 0);
+    const auto rc = p.wait_for_exit(60s);
+    ASSERT_TRUE(rc.has_value()) << p.stdout_text();
+    EXPECT_EQ(*rc, 1);
+    const std::string& out = p.stdout_text();
+    EXPECT_NE(out.find(std::string(victim_name) + " exited (killed by signal 9 (Killed)); its policy stops the graph"),
+              std::string::npos)
+        << out;
+    const std::vector<std::string> order =
+        std::string(victim_name) == "mixer"
+            ? std::vector<std::string>{"controller", "estimator",      "swing_sensor", "mocap_bridge",
+                                       "simulator",  "safety_monitor", "recorder"}
+            : std::vector<std::string>{"mixer",        "controller", "estimator", "swing_sensor",
+                                       "mocap_bridge", "simulator",  "recorder"};
+    std::size_t last = out.find("its policy stops the graph");
+    for (const auto& name : order) {
+      const std::size_t at = out.find("stopped " + name + " (exit code 0)");
+      ASSERT_NE(at, std::string::npos) << name << "\n" << out;
+      EXPECT_GT(at, last) << name << " out of order\n" << out;
+      last = at;
+    }
+    EXPECT_NE(out.find("antiswing-launch: recording "), std::string::npos) << out;
+    fs::remove_all(run_dir());
+  }
+}
+
+// SIGSTOP the estimator for 300 ms mid-flight: the monitor detects it (stale vehicle/state)
+// and the graph fails safe (the mixer's latched FAILSAFE descent); the estimator is not
+// restarted (it did not exit) and the monitor is NOMINAL again once it runs and the vehicle
+// is back on its stand (DISARM, SIM_RESET).
+TEST_F(LaunchFlight, SigstopOfTheEstimatorFor300MsIsDetectedAndFailsSafe) {
+  Operator op;
+  ChildProcess p(args(src("deploy/graphs/sim.yaml"), {"--scenario", short_scenario(60.0), "--arm", "--no-record"}));
+  fly(p, op, 3s);
+  if (HasFatalFailure()) return;
+  const pid_t est = pid_of(p, "estimator");
+  const std::uint64_t t_stop = now_ns();
+  ASSERT_EQ(::kill(est, SIGSTOP), 0);
+  std::this_thread::sleep_for(300ms);  // the fault itself, not a synchronisation
+  ASSERT_EQ(::kill(est, SIGCONT), 0);
+  ASSERT_TRUE(wait(
+      p, op, [&] { return op.safety_after(t_stop, msg::SAFETY_FAILSAFE).has_value(); }, 5s));
+  const auto s = *op.safety_after(t_stop, msg::SAFETY_FAILSAFE);
+  const double detect_ms = static_cast<double>(s.ts - t_stop) * 1e-6;
+  const auto m = op.mixer_left_armed_after(t_stop);
+  std::printf("[fault] SIGSTOP estimator 300 ms: safety FAILSAFE after %.0f ms (%s); mixer %s\n", detect_ms,
+              s.reason.c_str(), m ? m->reason.c_str() : "still ARMED");
+  EXPECT_LT(detect_ms, 300.0);  // seen while it is stopped
+  ASSERT_TRUE(m.has_value());   // failed safe
+  op.arming(msg::ARM_DISARM);
+  op.sim_reset();
+  const std::uint64_t t_reset = now_ns();
+  ASSERT_TRUE(wait(
+      p, op, [&] { return op.safety_state() == msg::SAFETY_NOMINAL && op.safety.back().ts > t_reset; }, 15s))
+      << op.safety.back().reason;
+  EXPECT_EQ(p.stdout_text().find("estimator exited"), std::string::npos) << p.stdout_text();
+  EXPECT_EQ(pid_of(p, "estimator"), est);
+}
+
+// `antiswing restart estimator` mid-flight: the launcher stops it and starts it again; the
+// monitor fails safe meanwhile (its STOPPING heartbeat, stale vehicle/state); once the new
+// estimator runs and the vehicle is back on its stand the graph returns to NOMINAL and flies
+// again.
+TEST_F(LaunchFlight, RestartEstimatorMidFlightReturnsTheGraphToNominal) {
+  Operator op;
+  ChildProcess p(args(src("deploy/graphs/sim.yaml"), {"--scenario", short_scenario(60.0), "--arm", "--no-record"}));
+  fly(p, op, 3s);
+  if (HasFatalFailure()) return;
+  const pid_t before = pid_of(p, "estimator");
+  const std::uint64_t t_restart = now_ns();
+  ChildProcess restart({LAUNCH_BIN, "restart", "estimator", "--run-dir", run_dir()});
+  ASSERT_TRUE(wait(
+      p, op, [&] { return !restart.running(); }, 60s))
+      << p.stdout_text();
+  EXPECT_EQ(restart.wait_for_exit(1s), 0) << restart.stdout_text() << restart.stderr_text();
+  EXPECT_NE(restart.stdout_text().find("ok: estimator restarted and up"), std::string::npos);
+  EXPECT_NE(pid_of(p, "estimator"), before);
+  ASSERT_TRUE(op.safety_after(t_restart, msg::SAFETY_FAILSAFE).has_value());
+  op.arming(msg::ARM_DISARM);
+  op.sim_reset();
+  const std::uint64_t t_reset = now_ns();
+  ASSERT_TRUE(wait(
+      p, op, [&] { return op.safety_state() == msg::SAFETY_NOMINAL && op.safety.back().ts > t_reset; }, 15s))
+      << op.safety.back().reason;
+  const double back_s = static_cast<double>(op.safety.back().ts - t_restart) * 1e-9;
+  std::printf("[restart] estimator restarted; NOMINAL again %.1f s after the restart request\n", back_s);
+  op.arming(msg::ARM_ARM);
+  ASSERT_TRUE(wait(
+      p, op, [&] { return op.mixer_state() == msg::MIXER_ARMED; }, 10s))
+      << op.mixer.back().reason;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Hot swap: sim.yaml -> a graph that differs in one component (the controller, with another
+// log level), on the running graph.
+
+TEST_F(LaunchFlight, SwapReplacesOnlyTheDifferingComponentIsRefusedWhileArmedAndArmsOnlyOnceNominal) {
+  const std::string sim = read_text(src("deploy/graphs/sim.yaml"));
+  const std::string needle = "    config: config/controller_node.yaml\n";
+  ASSERT_NE(sim.find(needle), std::string::npos);
+  std::string other = sim;
+  other.replace(other.find(needle), needle.size(), needle + "    args: [--log-level, debug]\n");
+  other.replace(other.find("name: sim\n"), 10, "name: sim_debug_controller\n");
+  const std::string other_file = write_file("sim_debug_controller.yaml", other);
+
+  Operator op;
+  ChildProcess p(args(src("deploy/graphs/sim.yaml"), {"--no-record"}));
+  ASSERT_TRUE(p.wait_for_stdout("all components are up", 120s)) << p.stdout_text();
+  ASSERT_TRUE(wait(
+      p, op, [&] { return op.safety_state() == msg::SAFETY_NOMINAL; }, 20s));
+  op.arming(msg::ARM_ARM);
+  ASSERT_TRUE(wait(
+      p, op, [&] { return op.mixer_state() == msg::MIXER_ARMED; }, 10s))
+      << op.mixer.back().reason;
+
+  // Armed: refused with the reason, nothing changes.
+  {
+    ChildProcess swap({LAUNCH_BIN, "swap", other_file, "--run-dir", run_dir()});
+    ASSERT_TRUE(wait(
+        p, op, [&] { return !swap.running(); }, 30s));
+    EXPECT_EQ(swap.wait_for_exit(1s), 1);
+    EXPECT_NE(swap.stdout_text().find("error: swap refused: the mixer is ARMED; disarm first"), std::string::npos)
+        << swap.stdout_text();
+  }
+  op.arming(msg::ARM_DISARM);
+  op.sim_reset();
+  ASSERT_TRUE(wait(
+      p, op, [&] { return op.mixer_state() == msg::MIXER_DISARMED; }, 10s));
+  ASSERT_TRUE(wait(
+      p, op, [&] { return op.safety_state() == msg::SAFETY_NOMINAL; }, 20s))
+      << op.safety.back().reason;
+
+  std::map<std::string, pid_t> before;
+  for (const char* n :
+       {"safety_monitor", "mixer", "simulator", "mocap_bridge", "swing_sensor", "estimator", "controller"}) {
+    before[n] = pid_of(p, n);
+  }
+  const std::uint64_t t_swap = now_ns();
+  ChildProcess swap({LAUNCH_BIN, "swap", other_file, "--run-dir", run_dir()});
+  // While the controller is replaced the monitor leaves NOMINAL; an ARM then is refused.
+  bool refused_seen = false;
+  if (wait(
+          p, op, [&] { return op.safety_after(t_swap, msg::SAFETY_WARNING).has_value(); }, 30s)) {
+    const std::size_t n = op.mixer.size();
+    op.arming(msg::ARM_ARM);
+    refused_seen = wait(
+        p, op,
+        [&] {
+          for (std::size_t i = n; i < op.mixer.size(); ++i) {
+            if (op.mixer[i].reason.find("ARM refused") != std::string::npos) return true;
+          }
+          return false;
+        },
+        5s);
+  }
+  ASSERT_TRUE(wait(
+      p, op, [&] { return !swap.running(); }, 60s))
+      << p.stdout_text();
+  EXPECT_EQ(swap.wait_for_exit(1s), 0) << swap.stdout_text() << swap.stderr_text();
+  EXPECT_NE(swap.stdout_text().find("ok: swapped to 'sim_debug_controller': stopped [controller], started "
+                                    "[controller], kept [safety_monitor, mixer, simulator, mocap_bridge, "
+                                    "swing_sensor, estimator]"),
+            std::string::npos)
+      << swap.stdout_text();
+  EXPECT_TRUE(refused_seen) << "an ARM during the swap was not refused";
+  EXPECT_EQ(op.mixer_state(), msg::MIXER_DISARMED);
+  for (const auto& [name, pid] : before) {
+    if (name == "controller") {
+      EXPECT_NE(pid_of(p, name), pid);
+    } else {
+      EXPECT_EQ(pid_of(p, name), pid) << name << " was restarted";
+    }
+  }
+  EXPECT_NE(p.stdout_text().find("--log-level debug"), std::string::npos);
+  // Arming again once NOMINAL, and it flies.
+  ASSERT_TRUE(p.wait_for_stdout("after the swap: arming allowed", 30s)) << p.stdout_text();
+  ASSERT_TRUE(wait(
+      p, op, [&] { return op.safety_state() == msg::SAFETY_NOMINAL; }, 20s));
+  op.arming(msg::ARM_ARM);
+  ASSERT_TRUE(wait(
+      p, op, [&] { return op.mixer_state() == msg::MIXER_ARMED; }, 10s))
+      << op.mixer.back().reason;
+  p.terminate();
+  EXPECT_EQ(p.wait_for_exit(60s), 0) << p.stdout_text();
+}
+
+}  // namespace
