@@ -20,10 +20,10 @@ function(antiswing_target_defaults target)
   target_link_libraries(${target} PRIVATE antiswing_warnings)
 endfunction()
 
-# antiswing_add_gtest(<name> SOURCES ... LIBS ... [LABELS ...])
+# antiswing_add_gtest(<name> SOURCES ... LIBS ... [LABELS ...] [PROPERTIES <ctest property> <value> ...])
 # One test executable, its tests discovered into CTest with the given labels.
 function(antiswing_add_gtest name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS;PROPERTIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   antiswing_target_defaults(${name})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
@@ -34,5 +34,6 @@ function(antiswing_add_gtest name)
   # Every test in a network namespace of its own (deploy/isolate-test.sh): the CTest runner
   # and the discovery step run the binary through it.
   set_target_properties(${name} PROPERTIES CROSSCOMPILING_EMULATOR "${ANTISWING_SOURCE_DIR}/deploy/isolate-test.sh")
-  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
+  # PROPERTIES: more CTest properties of every test of the binary (e.g. RESOURCE_LOCK name).
+  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" ${ARG_PROPERTIES} DISCOVERY_TIMEOUT 60)
 endfunction()

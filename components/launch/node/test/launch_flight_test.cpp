@@ -292,7 +292,7 @@ INSTANTIATE_TEST_SUITE_P(Components, LaunchKill,
                          ::testing::Values(KillCase{"controller", false}, KillCase{"estimator", false},
                                            KillCase{"mocap_bridge", false}, KillCase{"swing_sensor", false},
                                            KillCase{"simulator", true}),
-                         [](const auto& info) { return std::string(info.param.name); });
+                         [](const auto& param_info) { return std::string(param_info.param.name); });
 
 // Killing the safety monitor or the mixer stops the graph safely: exit code 1, the mixer
 // stopped before everything else (when it still runs), the recorder last.

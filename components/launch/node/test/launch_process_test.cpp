@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -39,6 +40,7 @@ class Launch : public antiswing::testing::ProcessFixture {
                                "--root",    dir_.string(),
                                "--run-dir", (dir_ / "run").string(),
                                "--domain",  std::to_string(kDomain)};
+    if (std::find(more.begin(), more.end(), "--record") == more.end()) a.emplace_back("--no-record");
     a.insert(a.end(), more.begin(), more.end());
     return a;
   }
@@ -132,6 +134,54 @@ TEST_F(Launch, RestartThroughTheControlSocketStopsAndStartsOneComponent) {
   EXPECT_EQ(bad.wait_for_exit(60s), 1) << bad.stdout_text();
   p.terminate();
   EXPECT_EQ(p.wait_for_exit(30s), 0) << p.stdout_text();
+}
+
+TEST_F(Launch, RecordStartsTheRecorderFirstWaitsForItsReadyLineAndStopsItLast) {
+  const std::string g = graph(component("hb_a") + component("hb_b"));
+  ChildProcess p(args(g, {"--record", (dir_ / "rec").string(), "--duration", "1"}));
+  const auto rc = p.wait_for_exit(60s);
+  ASSERT_TRUE(rc.has_value()) << p.stdout_text();
+  EXPECT_EQ(*rc, 0) << p.stdout_text() << p.stderr_text();
+  const std::string& out = p.stdout_text();
+  EXPECT_NE(out.find("started recorder (pid"), std::string::npos) << out;
+  EXPECT_NE(out.find(" record --config "), std::string::npos) << out;  // the subcommand before its options
+  EXPECT_LT(out.find("recorder is up"), out.find("started hb_a")) << out;
+  EXPECT_LT(out.find("stopped hb_a (exit code 0)"), out.find("stopped recorder (exit code 0)")) << out;
+  const fs::path file = dir_ / "rec" / "run.mcap";  // <record dir>/<run dir name>.mcap
+  EXPECT_TRUE(fs::exists(file)) << out;
+  EXPECT_GT(fs::file_size(file), 100u);
+  EXPECT_NE(out.find("antiswing-launch: recording " + file.string()), std::string::npos) << out;
+}
+
+TEST_F(Launch, SwapReplacesOnlyTheComponentsThatDifferAndKeepsTheOthersRunning) {
+  const std::string g = graph(component("hb_a") + component("hb_b"));
+  // The second graph: hb_b with another config, hb_c new, hb_a identical.
+  write_file("hb_b2.yaml", "name: hb_b\nrate_hz: 20\nstatus_period_s: 0.1\n");
+  const std::string next = write_file(
+      "next.yaml", "name: next\ncomponents:\n" + component("hb_a") + component("hb_c") +
+                       "  - name: hb_b\n    kind: heartbeat\n    binary: antiswing-heartbeat\n    config: hb_b2.yaml\n"
+                       "    after: [hb_c]\n");
+  ChildProcess p(args(g));
+  ASSERT_TRUE(p.wait_for_stdout("all components are up", 60s)) << p.stdout_text() << p.stderr_text();
+  const pid_t a = pid_of(p, "hb_a");
+  const pid_t b = pid_of(p, "hb_b");
+  ChildProcess s({LAUNCH_BIN, "swap", next, "--run-dir", (dir_ / "run").string()});
+  EXPECT_EQ(s.wait_for_exit(60s), 0) << s.stdout_text() << s.stderr_text();
+  EXPECT_NE(s.stdout_text().find("ok: swapped to 'next': stopped [hb_b], started [hb_c, hb_b], kept [hb_a]"),
+            std::string::npos)
+      << s.stdout_text();
+  EXPECT_EQ(pid_of(p, "hb_a"), a);
+  EXPECT_NE(pid_of(p, "hb_b"), b);
+  EXPECT_LT(p.stdout_text().find("hb_c is up"), p.stdout_text().rfind("started hb_b")) << p.stdout_text();
+  // A bad graph is refused with its one line, and the running graph is untouched.
+  const std::string bad = write_file("bad.yaml", "name: bad\ncomponents: []\n");
+  ChildProcess r({LAUNCH_BIN, "swap", bad, "--run-dir", (dir_ / "run").string()});
+  EXPECT_EQ(r.wait_for_exit(60s), 1);
+  EXPECT_NE(r.stdout_text().find("error: swap refused: "), std::string::npos) << r.stdout_text();
+  EXPECT_EQ(pid_of(p, "hb_a"), a);
+  p.terminate();
+  EXPECT_EQ(p.wait_for_exit(30s), 0) << p.stdout_text();
+  EXPECT_NE(p.stdout_text().find("stopped hb_c (exit code 0)"), std::string::npos) << p.stdout_text();
 }
 
 TEST_F(Launch, AComponentThatNeverComesUpFailsTheStartAndStopsTheOthers) {

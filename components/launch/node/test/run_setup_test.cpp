@@ -62,8 +62,10 @@ TEST_F(RunSetup, TheGraphsScenarioIsTheSimulatorConfigs) {
 }
 
 TEST_F(RunSetup, ScenarioOverridesOnlyTheSimulatorsConfigInACopyUnderTheRunDir) {
-  launch::RunSetup s{
-      .root = dir_.string(), .run_dir = (dir_ / "run").string(), .scenario_file = (dir_ / "b.yaml").string()};
+  launch::RunSetup s{.root = dir_.string(),
+                     .run_dir = (dir_ / "run").string(),
+                     .scenario_file = (dir_ / "b.yaml").string(),
+                     .recording = ""};
   const auto g = launch::prepare_graph(graph(), s);
   ASSERT_EQ(g.components.size(), 2u);  // no recorder asked for
   const auto& sim = g.components[0];

@@ -17,7 +17,7 @@ struct RunSetup {
   std::string root;                                       ///< the components' working directory (repository root)
   std::string run_dir;                                    ///< where derived configs go (<run_dir>/config/...)
   std::string scenario_file;                              ///< --scenario, "" = the simulator config's own
-  std::string recording;                                  ///< the MCAP file to record to, "" = no recorder
+  std::string recording = "";                             ///< the MCAP file to record to, "" = no recorder
   std::string recorder_config = "config/recording.yaml";  ///< relative to root
 };
 
