@@ -345,7 +345,8 @@ int main(int argc, char** argv) {
     std::string why = "SIGINT/SIGTERM";
     bool arm_failed = false, flying = !arm;
     std::uint32_t command_id = 0;
-    std::optional<std::chrono::steady_clock::time_point> swapped_at;
+    bool swapped = false;
+    auto swapped_at = t_start;
     for (;;) {
       pump(20ms);
       const auto now = std::chrono::steady_clock::now();
@@ -380,11 +381,11 @@ int main(int argc, char** argv) {
           break;
         }
       }
-      if (swapped_at && safety_state == antiswing_msg_SAFETY_NOMINAL) {
+      if (swapped && safety_state == antiswing_msg_SAFETY_NOMINAL) {
         std::cout << fmt::format("antiswing-launch: safety NOMINAL {:.2f} s after the swap: arming allowed\n",
-                                 std::chrono::duration<double>(now - *swapped_at).count())
+                                 std::chrono::duration<double>(now - swapped_at).count())
                   << std::flush;
-        swapped_at.reset();
+        swapped = false;
       }
       if (flying && duration > 0.0 && now - t0 >= std::chrono::duration<double>(duration)) {
         why = fmt::format("--duration {} s reached", duration);
@@ -416,6 +417,7 @@ int main(int argc, char** argv) {
             auto next_order = launch::start_order(next, file);
             launch::GraphDiff diff;
             const bool ok = sup.swap(next, std::move(next_order), pump, &diff);
+            swapped = true;
             swapped_at = std::chrono::steady_clock::now();
             control.reply(ok ? fmt::format("ok: swapped to '{}': stopped [{}], started [{}], kept [{}]; arming is "
                                            "allowed again once safety is NOMINAL",

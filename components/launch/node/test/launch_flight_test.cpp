@@ -235,7 +235,7 @@ TEST_P(LaunchKill, KillNineMidFlightFailsSafeAndTheLauncherAppliesThePolicy) {
   const KillCase kc = GetParam();
   Operator op;
   ChildProcess p(args(src("deploy/graphs/sim.yaml"), {"--scenario", short_scenario(60.0), "--arm", "--no-record"}));
-  fly(p, op, 3s);
+  fly(p, op, 500ms);
   if (HasFatalFailure()) return;
   const pid_t victim = pid_of(p, kc.name);
   ASSERT_GT(victim, 0);
@@ -301,7 +301,7 @@ TEST_F(LaunchFlight, KillingTheSafetyMonitorOrTheMixerStopsTheGraphInTheSafeOrde
     SCOPED_TRACE(victim_name);
     Operator op;
     ChildProcess p(args(src("deploy/graphs/sim.yaml"), {"--scenario", short_scenario(60.0), "--arm"}));
-    fly(p, op, 2s);
+    fly(p, op, 500ms);
     if (HasFatalFailure()) return;
     ASSERT_EQ(::kill(pid_of(p, victim_name), SIGKILL), 0);
     const auto rc = p.wait_for_exit(60s);
@@ -336,7 +336,7 @@ TEST_F(LaunchFlight, KillingTheSafetyMonitorOrTheMixerStopsTheGraphInTheSafeOrde
 TEST_F(LaunchFlight, SigstopOfTheEstimatorFor300MsIsDetectedAndFailsSafe) {
   Operator op;
   ChildProcess p(args(src("deploy/graphs/sim.yaml"), {"--scenario", short_scenario(60.0), "--arm", "--no-record"}));
-  fly(p, op, 3s);
+  fly(p, op, 500ms);
   if (HasFatalFailure()) return;
   const pid_t est = pid_of(p, "estimator");
   const std::uint64_t t_stop = now_ns();
@@ -369,7 +369,7 @@ TEST_F(LaunchFlight, SigstopOfTheEstimatorFor300MsIsDetectedAndFailsSafe) {
 TEST_F(LaunchFlight, RestartEstimatorMidFlightReturnsTheGraphToNominal) {
   Operator op;
   ChildProcess p(args(src("deploy/graphs/sim.yaml"), {"--scenario", short_scenario(60.0), "--arm", "--no-record"}));
-  fly(p, op, 3s);
+  fly(p, op, 500ms);
   if (HasFatalFailure()) return;
   const pid_t before = pid_of(p, "estimator");
   const std::uint64_t t_restart = now_ns();

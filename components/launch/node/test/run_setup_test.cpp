@@ -97,8 +97,10 @@ TEST_F(RunSetup, RecordAddsARecorderThatStartsFirst) {
   EXPECT_EQ(r.restart.policy, "ignore");
   EXPECT_EQ(r.args, (std::vector<std::string>{"--out", (dir_ / "run" / "run.mcap").string()}));
   EXPECT_EQ(launch::start_order(g, "t").front(), 0u);
-  launch::check_graph(g, "t", [](const launch::ComponentSpec&) { return true; });  // a valid graph
-  EXPECT_THROW(launch::prepare_graph(g, s), antiswing::config::ConfigError);       // a second "recorder"
+  ASSERT_NE(launch::find_kind("recorder"), nullptr);  // a kind the graph checks know: Cyclone, ready by its line
+  EXPECT_EQ(launch::find_kind("recorder")->vendor, "cyclone");
+  EXPECT_EQ(launch::find_kind("recorder")->ready_stdout, "ready");
+  EXPECT_THROW(launch::prepare_graph(g, s), antiswing::config::ConfigError);  // a second "recorder"
   // antiswing-record's DDS options belong to its subcommand: "record" comes right after the binary.
   const launch::SupervisorOptions opt{.root = "/r", .bin_dir = "/b", .run_dir = "/x", .domain = 7};
   EXPECT_EQ(launch::command_line(r, opt),
