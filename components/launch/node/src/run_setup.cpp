@@ -67,7 +67,8 @@ GraphSpec prepare_graph(GraphSpec g, const RunSetup& setup) {
     rec.name = "recorder";
     rec.kind = "recorder";
     rec.binary = "antiswing-record";
-    rec.config = setup.recorder_config;
+    // The shipped recorder config if the root has one (a test root may not): else its defaults.
+    rec.config = fs::exists(under(setup.root, setup.recorder_config)) ? setup.recorder_config : "";
     rec.args = {"--out", fs::absolute(setup.recording).string()};
     rec.vendor = "cyclone";
     rec.restart.policy = "ignore";  // a recorder that dies is reported, not restarted over its own file

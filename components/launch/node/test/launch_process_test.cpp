@@ -144,7 +144,7 @@ TEST_F(Launch, RecordStartsTheRecorderFirstWaitsForItsReadyLineAndStopsItLast) {
   EXPECT_EQ(*rc, 0) << p.stdout_text() << p.stderr_text();
   const std::string& out = p.stdout_text();
   EXPECT_NE(out.find("started recorder (pid"), std::string::npos) << out;
-  EXPECT_NE(out.find(" record --config "), std::string::npos) << out;  // the subcommand before its options
+  EXPECT_NE(out.find("antiswing-record record --domain 95 --out "), std::string::npos) << out;  // subcommand first
   EXPECT_LT(out.find("recorder is up"), out.find("started hb_a")) << out;
   EXPECT_LT(out.find("stopped hb_a (exit code 0)"), out.find("stopped recorder (exit code 0)")) << out;
   const fs::path file = dir_ / "rec" / "run.mcap";  // <record dir>/<run dir name>.mcap

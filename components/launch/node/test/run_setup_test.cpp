@@ -26,6 +26,7 @@ class RunSetup : public ::testing::Test {
           "name: a\nduration: 12.5\nsetpoint:\n  p_WB: [0.5, -0.5, 1.5]\n  psi_deg: 90.0\n"
           "events:\n  - {kind: wind, t: 0.0}\n  - {kind: push, t: 3.0, duration: 0.25}\n");
     write("b.yaml", "name: b\nduration: 4.0\n");
+    write("config/recording.yaml", "rate_hz: 500\n");
   }
   void TearDown() override { fs::remove_all(dir_); }
   void write(const std::string& rel, const std::string& text) { std::ofstream(dir_ / rel) << text; }

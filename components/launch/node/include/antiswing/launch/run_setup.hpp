@@ -4,6 +4,7 @@
 ///   `scenario:` replaced, written under <run-dir>/config/ (the graph file and the shipped
 ///   config stay untouched);
 /// - `--record` (on by default): an `antiswing-record record --out <dir>/<run>.mcap` member
+///   (config: root/config/recording.yaml if it exists, else its defaults)
 ///   named "recorder", started first and stopped last, so it records the whole run.
 /// And what the run's figures need from the scenario: its duration, set-point and push.
 #include <string>
