@@ -213,7 +213,7 @@ class LaunchFlight : public antiswing::testing::ProcessFixture {
 // turns invalid 1.2 s after arming (FAILSAFE), or, in another run, the true state drifts off
 // (z RMS 7.3 m, swing 183 deg) while the monitor stays NOMINAL on the estimate; pid: 12.5 cm
 // before the push, FAILSAFE (estimator invalid) 2.8 s after arming. Run it with
-//   build/default/bin/antiswing_launch_flight_test --gtest_also_run_disabled_tests \
+//   build/default/bin/antiswing_launch_flight_test --gtest_also_run_disabled_tests
 //     --gtest_filter='*SimGraphFlies*'   (in a network namespace, as CTest runs it)
 // Enable it once the launched loop holds: it then checks what issue 9 asks.
 
