@@ -265,7 +265,7 @@ namespace {
 
 /// `antiswing SUB ...` for the subcommands that live in their own executables beside this one
 /// (built with DDS): record, info, plot, repair, view -> antiswing-record (docs/recording.md);
-/// launch, restart -> antiswing-launch (docs/graph.md); topic, safety, push, wind, clasp,
+/// launch, restart, swap -> antiswing-launch (docs/graph.md); topic, safety, push, wind, clasp,
 /// unclasp, arm, disarm, kill, reset -> antiswing-topic (docs/tools.md). Replaces this process; returns an exit
 /// code only if that is impossible.
 std::optional<int> dispatch_to_sibling(int argc, char** argv) {
@@ -278,7 +278,7 @@ std::optional<int> dispatch_to_sibling(int argc, char** argv) {
   } else if (sub == "launch") {
     exe_name = "antiswing-launch";
     keep_sub = false;  // antiswing launch GRAPH ... = antiswing-launch GRAPH ...
-  } else if (sub == "restart") {
+  } else if (sub == "restart" || sub == "swap") {
     exe_name = "antiswing-launch";
   } else if (sub == "topic") {
     exe_name = "antiswing-topic";
