@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates the generated parts of docs/results.md and the figures in docs/img from the
 # code, with the `antiswing eval` commands that docs/results.md names:
-#   - section 2: the evaluation table (hover_push_wind, five settings, seeds 0-19, truth-fed)
-#     and the three figures (seed 0); section 2b: the same on the estimated state;
+#   - section 2: the evaluation table (hover_push_wind, five settings, seeds 0-19) and the
+#     three figures (seed 0): flights of the composed graph deploy/graphs/sim.yaml (lockstep);
 #   - section 4: the table of the check variants (config/controller/checks, seeds 0-4).
 # Only the text between the marker comments `<!-- generated:NAME -->` and
 # `<!-- /generated:NAME -->` is rewritten; the rest of docs/results.md is prose and tables
@@ -44,14 +44,10 @@ fi
 rm -rf "$out"
 mkdir -p "$out"
 
-# Section 2 (the commands are the ones docs/results.md shows).
+# Section 2 (the commands are the ones docs/results.md shows): flights of the composed graph.
 "$tool" --log-level warn eval --scenario config/scenarios/hover_push_wind.yaml --controller anti_swing \
   --controller anti_swing_thesis --controller anti_swing_no_gamma --controller adaptive_baseline \
-  --controller pid "${eval_args[@]}" --state truth --out "$out/eval" > /dev/null
-# Section 2b: the same on the estimated state (the estimator core on the modelled sensors).
-"$tool" --log-level warn eval --scenario config/scenarios/hover_push_wind.yaml --controller anti_swing \
-  --controller anti_swing_thesis --controller anti_swing_no_gamma --controller adaptive_baseline \
-  --controller pid "${eval_args[@]}" --state estimated --out "$out/eval_estimated" --no-plots > /dev/null
+  --controller pid "${eval_args[@]}" --graph deploy/graphs/sim.yaml --out "$out/eval" > /dev/null
 # Section 4.
 "$tool" --log-level warn eval --scenario config/scenarios/hover_push_wind.yaml --config-dir config/controller/checks \
   --controller thesis_ff --controller thesis_ff_nominal --controller thesis_ff_nominal_norobust \
@@ -84,7 +80,6 @@ replace_block() {
 
 cp "$results_in" "$results_new"
 replace_block eval "$out/eval/table.md"
-replace_block eval_estimated "$out/eval_estimated/table.md"
 replace_block checks "$out/checks/table.md"
 
 # Outside the markers nothing may change.
@@ -103,7 +98,7 @@ for png in position_error.png attitude_error.png swing_angles.png; do
     ((short)) || exit 1
   fi
 done
-for block in eval eval_estimated checks; do
+for block in eval checks; do
   grep -qxF "<!-- generated:$block -->" "$docs_out/results.md" || { echo "reproduce: lost block $block" >&2; exit 1; }
 done
 grep -q '^| anti_swing |' "$docs_out/results.md" || { echo "reproduce: no anti_swing row in the eval table" >&2; exit 1; }

@@ -13,7 +13,7 @@ target_include_directories(antiswing_bus_common PUBLIC ${CMAKE_CURRENT_SOURCE_DI
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 antiswing_target_defaults(antiswing_bus_common)
 
-add_library(antiswing_bus STATIC src/fake_bus.cpp)
+add_library(antiswing_bus STATIC src/fake_bus.cpp src/memory_bus.cpp)
 add_library(antiswing::bus ALIAS antiswing_bus)
 target_link_libraries(antiswing_bus PUBLIC antiswing::bus_common antiswing::msgs_fastdds)
 antiswing_target_defaults(antiswing_bus)
@@ -31,3 +31,5 @@ antiswing_target_defaults(antiswing_bus_cyclone)
 antiswing_add_gtest(antiswing_bus_test SOURCES test/fake_bus_test.cpp LIBS antiswing::bus LABELS unit)
 antiswing_add_gtest(antiswing_bus_dds_test SOURCES test/dds_bus_test.cpp
   LIBS antiswing::bus_fastdds antiswing::bus_cyclone LABELS functional)
+# The lockstep runner's in-memory bus (delivery on the simulated clock, per-topic latency, no record).
+antiswing_add_gtest(antiswing_bus_memory_test SOURCES test/memory_bus_test.cpp LIBS antiswing::bus LABELS unit)

@@ -5,7 +5,7 @@ add_library(antiswing_mixer_node STATIC src/mixer_node.cpp)
 add_library(antiswing::mixer_node ALIAS antiswing_mixer_node)
 target_include_directories(antiswing_mixer_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(antiswing_mixer_node PUBLIC antiswing::mixer_core antiswing::pwm antiswing::bus antiswing::runtime
-  PRIVATE antiswing::simulator_core)
+  PUBLIC antiswing::simulator_core)
 antiswing_target_defaults(antiswing_mixer_node)
 
 add_executable(antiswing_mixer src/main.cpp)

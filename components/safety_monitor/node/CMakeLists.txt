@@ -25,3 +25,9 @@ antiswing_add_gtest(antiswing_safety_monitor_process_test SOURCES test/safety_mo
 target_compile_definitions(antiswing_safety_monitor_process_test PRIVATE
   SAFETY_MONITOR_BIN="$<TARGET_FILE:antiswing_safety_monitor>")
 add_dependencies(antiswing_safety_monitor_process_test antiswing_safety_monitor)
+
+# The monitor on any bus::Bus (the lockstep runner's in-memory bus): components/launch/lockstep.
+add_library(antiswing_safety_monitor_bus STATIC src/bus_ports.cpp)
+add_library(antiswing::safety_monitor_bus ALIAS antiswing_safety_monitor_bus)
+target_link_libraries(antiswing_safety_monitor_bus PUBLIC antiswing::safety_monitor_node antiswing::bus)
+antiswing_target_defaults(antiswing_safety_monitor_bus)

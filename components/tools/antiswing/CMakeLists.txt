@@ -1,10 +1,13 @@
-# antiswing::eval: the closed-loop runner, its metrics, the tuner and the report writers;
-# the `antiswing` tool (eval, tune, config-docs) on top.
+# antiswing::eval: flights of the composed graph (graph_flight.cpp on antiswing::lockstep), their
+# metrics, the tuner and the report writers; the `antiswing` tool (eval, tune, config-docs) on
+# top. The composed graph needs the node classes and the bus, so this folder is built with DDS
+# only (the `cores` preset has no eval).
+if(NOT ANTISWING_WITH_DDS)
+  return()
+endif()
 add_library(antiswing_eval STATIC
-  src/state_source.cpp
-  src/estimated_state_source.cpp
   src/metrics.cpp
-  src/closed_loop.cpp
+  src/graph_flight.cpp
   src/cost.cpp
   src/tune.cpp
   src/eval.cpp
@@ -14,14 +17,15 @@ add_library(antiswing_eval STATIC
 add_library(antiswing::eval ALIAS antiswing_eval)
 target_include_directories(antiswing_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(antiswing_eval PUBLIC antiswing::controller_core antiswing::mixer_core antiswing::simulator_core
-  antiswing::estimator_core antiswing::config fmt::fmt PRIVATE nlohmann_json::nlohmann_json spdlog::spdlog)
+  antiswing::estimator_core antiswing::config antiswing::lockstep fmt::fmt PRIVATE antiswing::recording_core
+  nlohmann_json::nlohmann_json spdlog::spdlog)
 antiswing_target_defaults(antiswing_eval)
 
 add_executable(antiswing src/main.cpp)
 target_link_libraries(antiswing PRIVATE antiswing::eval antiswing::runtime_cli CLI11::CLI11 fmt::fmt spdlog::spdlog)
 antiswing_target_defaults(antiswing)
 
-antiswing_add_gtest(antiswing_eval_test SOURCES test/eval_test.cpp LIBS antiswing::eval nlohmann_json::nlohmann_json
+antiswing_add_gtest(antiswing_eval_test SOURCES test/eval_test.cpp LIBS antiswing::eval antiswing::recording_core nlohmann_json::nlohmann_json
   LABELS functional)
 target_compile_definitions(antiswing_eval_test PRIVATE ANTISWING_TOOL="$<TARGET_FILE:antiswing>")
 add_dependencies(antiswing_eval_test antiswing)

@@ -149,6 +149,18 @@ control::ControllerConfig load_gains(const ControllerNodeConfig& cfg, const std:
   return gains;
 }
 
+ControllerSetup load_controller_setup(const std::string& config_file, const std::string& repo_root) {
+  ControllerSetup s;
+  if (config_file.empty()) {
+    config::validate(s.cfg, "<defaults>");
+  } else {
+    s.cfg = config::load_file<ControllerNodeConfig>(config_file);
+  }
+  s.gains_file = resolve_controller_file(s.cfg.controller_file, config_file, repo_root);
+  s.gains = load_gains(s.cfg, s.gains_file);
+  return s;
+}
+
 ControllerNode::ControllerNode(bus::Bus& bus, const ControllerNodeConfig& cfg, const control::ControllerConfig& gains)
     : ControllerNode(bus, cfg, control::make_controller(cfg.controller, gains)) {}
 

@@ -38,9 +38,10 @@ int main(int argc, char** argv) {
   rt::add_common_options(app, args);
   rt::add_config_docs_flag<cn::ControllerNodeConfig>(app);
   return rt::run_main("controller", app, argc, argv, [&] {
-    const auto cfg = rt::load_config<cn::ControllerNodeConfig>(args);
-    const std::string gains_file = cn::resolve_controller_file(cfg.controller_file, args.config, config_root());
-    const auto gains = cn::load_gains(cfg, gains_file);
+    const cn::ControllerSetup setup = cn::load_controller_setup(args.config, config_root());
+    const auto& cfg = setup.cfg;
+    const auto& gains = setup.gains;
+    const std::string& gains_file = setup.gains_file;
     // The gains were chosen for the file's rate; a slower loop (or slower states) may not be stable with
     // them (docs/controller_node.md, "Loop rate").
     if (cfg.rate_hz < gains.rate_hz) {

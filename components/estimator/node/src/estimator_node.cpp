@@ -1,5 +1,7 @@
 #include "antiswing/estimator_node/estimator_node.hpp"
 
+#include "antiswing/config/yaml_loader.hpp"
+
 #include <spdlog/spdlog.h>
 
 #include <limits>
@@ -24,6 +26,18 @@ std::array<double, N> arr(const Eigen::Matrix<double, static_cast<int>(N), 1>& v
 }
 
 }  // namespace
+
+EstimatorNodeConfig load_estimator_config(const std::string& config_file) {
+  struct {
+    EstimatorNodeConfig cfg;
+  } s;
+  if (config_file.empty()) {
+    config::validate(s.cfg, "<defaults>");
+  } else {
+    s.cfg = config::load_file<EstimatorNodeConfig>(config_file);
+  }
+  return s.cfg;
+}
 
 void visit_config(config::Visitor& v, EstimatorNodeConfig& c) {
   using config::field;

@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   rt::add_common_options(app, args);
   rt::add_config_docs_flag<en::EstimatorNodeConfig>(app);
   return rt::run_main("estimator", app, argc, argv, [&] {
-    const auto cfg = rt::load_config<en::EstimatorNodeConfig>(args);
+    const auto cfg = en::load_estimator_config(args.config);
     antiswing::bus::FastDdsBus bus(args.domain, "estimator");
     rt::WallClock clock;
     rt::FixedRateLoop loop(clock, cfg.rate_hz);

@@ -64,10 +64,19 @@ void visit_config(config::Visitor& v, ComponentSpec& c) {
   field(v, "realtime", c.realtime, "real-time settings to request (applied where permitted, reported where not)");
 }
 
+void visit_config(config::Visitor& v, TopicLatency& t) {
+  using config::field;
+  field(v, "topic", t.topic, "topic name (one a component of the graph publishes)");
+  field(v, "latency_s", t.latency_s,
+        {.unit = "s", .min = 0.0, .max = 1.0, .description = "extra delivery delay in the lockstep runner"});
+}
+
 void visit_config(config::Visitor& v, GraphSpec& g) {
   config::field(v, "name", g.name, "graph name");
   config::field(v, "description", g.description, "one line for the user");
   config::list(v, "components", g.components, "the processes of the graph");
+  config::list(v, "latencies", g.latencies,
+               "optional: per-topic delivery delays of the lockstep runner (eval, tune); ignored by the launcher");
 }
 
 const std::vector<KindInfo>& component_kinds() {
@@ -181,6 +190,17 @@ void check_graph(const GraphSpec& g, const std::string& file, const BinaryExists
              fmt::format("a publisher of '{}' in the graph (the {} subscribes to it; no component publishes it)", t,
                          c.name));
       }
+    }
+  }
+  // Latencies only on topics of the graph, each once.
+  std::set<std::string> with_latency;
+  for (std::size_t i = 0; i < g.latencies.size(); ++i) {
+    const TopicLatency& l = g.latencies[i];
+    if (!published.contains(l.topic)) {
+      fail(file, fmt::format("latencies[{}].topic", i), l.topic, "a topic a component of the graph publishes");
+    }
+    if (!with_latency.insert(l.topic).second) {
+      fail(file, fmt::format("latencies[{}].topic", i), l.topic, "each topic once in latencies");
     }
   }
   (void)start_order(g, file);  // cycles

@@ -286,3 +286,29 @@ TEST_F(GraphFile, AGraphWrittenAsYamlLoadsBackTheSame) {
 
 }  // namespace
 }  // namespace antiswing::launch
+
+namespace antiswing::launch {
+namespace {
+
+TEST_F(GraphFile, LatenciesAreOptionalPerTopicAndChecked) {
+  EXPECT_TRUE(load_graph(write(sim_text())).latencies.empty());
+  const std::string ok = sim_text() + "latencies:\n  - {topic: vehicle/state, latency_s: 0.004}\n";
+  const GraphSpec g = load_graph(write(ok));
+  ASSERT_EQ(g.latencies.size(), 1u);
+  EXPECT_EQ(g.latencies[0].topic, "vehicle/state");
+  EXPECT_DOUBLE_EQ(g.latencies[0].latency_s, 0.004);
+  EXPECT_EQ(error_of(ok), "");
+  const std::string e1 = error_of(sim_text() + "latencies:\n  - {topic: no/such, latency_s: 0.004}\n");
+  EXPECT_NE(e1.find("key 'latencies[0].topic': value 'no/such': expected a topic a component of the graph publishes"),
+            std::string::npos)
+      << e1;
+  const std::string e2 = error_of(sim_text() +
+                                  "latencies:\n  - {topic: vehicle/state, latency_s: 0.004}\n"
+                                  "  - {topic: vehicle/state, latency_s: 0.002}\n");
+  EXPECT_NE(e2.find("expected each topic once in latencies"), std::string::npos) << e2;
+  const std::string e3 = error_of(sim_text() + "latencies:\n  - {topic: vehicle/state, latency_s: -1}\n");
+  EXPECT_NE(e3.find("latency_s"), std::string::npos) << e3;
+}
+
+}  // namespace
+}  // namespace antiswing::launch

@@ -39,11 +39,10 @@ int main(int argc, char** argv) {
   rt::add_common_options(app, args);
   rt::add_config_docs_flag<mn::MixerNodeConfig>(app);
   return rt::run_main("mixer", app, argc, argv, [&] {
-    const auto cfg = rt::load_config<mn::MixerNodeConfig>(args);
-    const std::string origin = args.config.empty() ? std::string("<defaults>") : args.config;
-    const std::string vehicle_file = mn::resolve_vehicle_file(cfg.vehicle_file, args.config, config_root());
-    const auto vehicle = mn::load_vehicle(vehicle_file);
-    mn::check_config(cfg, vehicle, origin);
+    const mn::MixerSetup setup = mn::load_mixer_setup(args.config, config_root());
+    const auto& cfg = setup.cfg;
+    const auto& vehicle = setup.vehicle;
+    const std::string& vehicle_file = setup.vehicle_file;
     std::unique_ptr<antiswing::pwm::SysfsPwmOutput> pwm;
     if (cfg.output != "dds") pwm = std::make_unique<antiswing::pwm::SysfsPwmOutput>(cfg.pwm);
     antiswing::bus::FastDdsBus bus(args.domain, "mixer");

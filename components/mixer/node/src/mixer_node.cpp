@@ -103,6 +103,10 @@ MixerVehicle load_vehicle(const std::string& resolved_file) {
     throw config::ConfigError(
         resolved_file + ": key '<vehicle>': value '<parameters>': expected a consistent vehicle (" + e.what() + ")");
   }
+  return mixer_vehicle(p);
+}
+
+MixerVehicle mixer_vehicle(const sim::VehicleParams& p) {
   MixerVehicle v;
   v.mixer.geometry = p.rotor_geometry();
   v.mixer.omega_min = p.omega_min;
@@ -110,6 +114,19 @@ MixerVehicle load_vehicle(const std::string& resolved_file) {
   v.hover_thrust_n = (p.mass_vehicle + p.mass_payload) * kGravity;
   v.esc = p.esc;
   return v;
+}
+
+MixerSetup load_mixer_setup(const std::string& config_file, const std::string& repo_root) {
+  MixerSetup s;
+  if (config_file.empty()) {
+    config::validate(s.cfg, "<defaults>");
+  } else {
+    s.cfg = config::load_file<MixerNodeConfig>(config_file);
+  }
+  s.vehicle_file = resolve_vehicle_file(s.cfg.vehicle_file, config_file, repo_root);
+  s.vehicle = load_vehicle(s.vehicle_file);
+  check_config(s.cfg, s.vehicle, config_file.empty() ? std::string("<defaults>") : config_file);
+  return s;
 }
 
 void check_config(const MixerNodeConfig& cfg, const MixerVehicle& vehicle, const std::string& origin) {

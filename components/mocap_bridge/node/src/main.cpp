@@ -25,8 +25,7 @@ int main(int argc, char** argv) {
   app.add_option("--max-duration", max_duration_s, "stop after this many seconds of wall time (0: until SIGTERM)")
       ->check(CLI::Range(0.0, 1e6));
   return rt::run_main("mocap_bridge", app, argc, argv, [&] {
-    const auto cfg = rt::load_config<mb::MocapBridgeConfig>(args);
-    mb::check_addresses(cfg, args.config.empty() ? "<defaults>" : args.config);
+    const auto cfg = mb::load_mocap_bridge_config(args.config);
     auto ports = mb::open_udp_ports(cfg);
     antiswing::bus::FastDdsBus bus(args.domain, "mocap_bridge");
     mb::MocapBridgeNode node(bus, cfg, *ports.command, *ports.data);

@@ -6,6 +6,7 @@
 
 #include "antiswing/bus/text.hpp"
 #include "antiswing/bus/topics.hpp"
+#include "antiswing/config/yaml_loader.hpp"
 
 namespace antiswing::mocap_bridge_node {
 
@@ -66,6 +67,19 @@ void check_addresses(const MocapBridgeConfig& c, const std::string& origin) {
   const auto group = udp::parse_ipv4(c.multicast_group);
   if (!group || !udp::Endpoint{*group, 0}.is_multicast())
     bad("multicast_group", c.multicast_group, "an IPv4 multicast address 224.0.0.0-239.255.255.255");
+}
+
+MocapBridgeConfig load_mocap_bridge_config(const std::string& config_file) {
+  struct {
+    MocapBridgeConfig cfg;
+  } s;
+  if (config_file.empty()) {
+    config::validate(s.cfg, "<defaults>");
+  } else {
+    s.cfg = config::load_file<MocapBridgeConfig>(config_file);
+  }
+  check_addresses(s.cfg, config_file.empty() ? std::string("<defaults>") : config_file);
+  return s.cfg;
 }
 
 mocap::CoreConfig core_config(const MocapBridgeConfig& c) {

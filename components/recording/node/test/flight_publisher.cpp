@@ -1,5 +1,5 @@
 // Flight publisher for the documentation figures (docs/recording.md): flies a scenario in one
-// process with the eval's closed loop (simulator core + controller core + mixer core, no DDS,
+// process with the eval (the composed graph in lockstep on the in-memory bus, no DDS,
 // antiswing::eval) and publishes the flight on Cyclone DDS as the graph would, so that
 // antiswing-record records it: vehicle/state (the true state rebuilt from the eval trace:
 // q = set-point + error, qd by finite differences), setpoint, and safety/status from a
@@ -18,7 +18,7 @@
 #include "antiswing/config/yaml_loader.hpp"
 #include "antiswing/runtime/node_args.hpp"
 #include "antiswing/runtime/shutdown.hpp"
-#include "antiswing/tools/closed_loop.hpp"
+#include "antiswing/tools/graph_flight.hpp"
 
 namespace bus = antiswing::bus;
 namespace rt = antiswing::runtime;
@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
     vehicle.check();
     const auto gains = antiswing::config::load_file<antiswing::control::ControllerConfig>(root + "/" + controller_file);
     antiswing::tools::RunOptions ro;
+    ro.root = ANTISWING_SOURCE_DIR;
     ro.controller_rate_hz = rate;
     ro.trace_rate_hz = 100.0;
     const auto run = antiswing::tools::run_closed_loop(vehicle, scenario, "anti_swing", gains, seed, ro);

@@ -22,8 +22,7 @@ int main(int argc, char** argv) {
   rt::add_common_options(app, args);
   rt::add_config_docs_flag<sm::SafetyMonitorConfig>(app);
   return rt::run_main("safety_monitor", app, argc, argv, [&] {
-    const auto cfg = rt::load_config<sm::SafetyMonitorConfig>(args);
-    antiswing::safety::check(cfg.rules, args.config.empty() ? "<defaults>" : args.config);
+    const auto cfg = sm::load_safety_monitor_config(args.config);
     antiswing::bus::CycloneParticipant dp(args.domain);
     sm::CycloneMonitorPorts ports(dp);
     rt::WallClock clock;

@@ -1,5 +1,7 @@
 #include "antiswing/safety_monitor/safety_monitor_node.hpp"
 
+#include "antiswing/config/yaml_loader.hpp"
+
 #include <spdlog/spdlog.h>
 
 #include <cmath>
@@ -20,6 +22,19 @@ const char* mixer_state_name(std::uint8_t s) {
 }
 
 }  // namespace
+
+SafetyMonitorConfig load_safety_monitor_config(const std::string& config_file) {
+  struct {
+    SafetyMonitorConfig cfg;
+  } s;
+  if (config_file.empty()) {
+    config::validate(s.cfg, "<defaults>");
+  } else {
+    s.cfg = config::load_file<SafetyMonitorConfig>(config_file);
+  }
+  safety::check(s.cfg.rules, config_file.empty() ? std::string("<defaults>") : config_file);
+  return s.cfg;
+}
 
 void visit_config(config::Visitor& v, SafetyMonitorConfig& c) {
   using config::field;

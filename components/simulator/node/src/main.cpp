@@ -16,13 +16,6 @@
 #include "simulator_node.hpp"
 #include "udp_sink.hpp"
 
-namespace {
-std::filesystem::path resolve(const std::string& base, const std::string& p) {
-  const std::filesystem::path path(p);
-  return path.is_absolute() ? path : std::filesystem::path(base) / path;
-}
-}  // namespace
-
 int main(int argc, char** argv) {
   namespace rt = antiswing::runtime;
   namespace sim = antiswing::sim;
@@ -34,14 +27,10 @@ int main(int argc, char** argv) {
   app.add_option("--max-duration", max_duration_s, "stop after this many seconds of wall time (0: until SIGTERM)")
       ->check(CLI::Range(0.0, 1e6));
   return rt::run_main("simulator", app, argc, argv, [&] {
-    const auto cfg = rt::load_config<sim::SimulatorConfig>(args);
-    sim::check_loopback(cfg, args.config.empty() ? "<defaults>" : args.config);
-    const auto scenario = antiswing::config::load_file<sim::Scenario>(resolve(cfg.base_dir, cfg.scenario));
-    const auto params = antiswing::config::load_file<sim::VehicleParams>(resolve(cfg.base_dir, scenario.vehicle));
-    const double ratio = scenario.sim_rate_hz / cfg.rate_hz;
-    if (ratio < 1.0)
-      throw antiswing::config::ConfigError(args.config + ": key 'rate_hz': value '" + std::to_string(cfg.rate_hz) +
-                                           "': expected at most the scenario's sim_rate_hz");
+    const sim::SimulatorSetup setup = sim::load_simulator_setup(args.config);
+    const auto& cfg = setup.cfg;
+    const auto& scenario = setup.scenario;
+    const auto& params = setup.params;
     antiswing::bus::FastDdsBus bus(args.domain, "simulator");
     sim::NatNetUdp natnet_udp;
     if (cfg.natnet.enabled) natnet_udp = sim::open_natnet_udp(cfg.natnet);

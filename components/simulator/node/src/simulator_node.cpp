@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "antiswing/bus/text.hpp"
 #include "antiswing/bus/topics.hpp"
+#include "antiswing/config/yaml_loader.hpp"
 #include "antiswing/math/rotation.hpp"
 
 namespace antiswing::sim {
@@ -64,6 +66,29 @@ void check_loopback(const SimulatorConfig& c, const std::string& origin) {
   if (!group_ok)
     throw config::ConfigError(origin + ": key 'natnet.multicast_group': value '" + g +
                               "': expected an IPv4 multicast address 224.0.0.0-239.255.255.255");
+}
+
+SimulatorSetup load_simulator_setup(const std::string& config_file, const std::string& repo_root) {
+  SimulatorSetup s;
+  if (config_file.empty()) {
+    config::validate(s.cfg, "<defaults>");
+  } else {
+    s.cfg = config::load_file<SimulatorConfig>(config_file);
+  }
+  const std::string origin = config_file.empty() ? std::string("<defaults>") : config_file;
+  check_loopback(s.cfg, origin);
+  std::filesystem::path base(s.cfg.base_dir);
+  if (base.is_relative() && !repo_root.empty()) base = std::filesystem::path(repo_root) / base;
+  const auto resolve = [&base](const std::string& p) {
+    const std::filesystem::path path(p);
+    return path.is_absolute() ? path : base / path;
+  };
+  s.scenario = config::load_file<Scenario>(resolve(s.cfg.scenario));
+  s.params = config::load_file<VehicleParams>(resolve(s.scenario.vehicle));
+  if (s.scenario.sim_rate_hz / s.cfg.rate_hz < 1.0)
+    throw config::ConfigError(origin + ": key 'rate_hz': value '" + std::to_string(s.cfg.rate_hz) +
+                              "': expected at most the scenario's sim_rate_hz");
+  return s;
 }
 
 namespace {

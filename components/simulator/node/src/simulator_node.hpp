@@ -60,6 +60,18 @@ void visit_config(config::Visitor& v, SimulatorConfig& c);
 /// Throws config::ConfigError when natnet.host is not a loopback address.
 void check_loopback(const SimulatorConfig& c, const std::string& origin);
 
+/// What both runners construct a SimulatorNode from (the process main and the lockstep
+/// runner): the node config, the scenario it names and the scenario's vehicle file.
+struct SimulatorSetup {
+  SimulatorConfig cfg;
+  Scenario scenario;
+  VehicleParams params;
+};
+/// Loads `config_file` (empty: the defaults), checks it (check_loopback, rate_hz at most the
+/// scenario's sim_rate_hz), then the scenario and its vehicle file, relative to cfg.base_dir
+/// (itself relative to `repo_root` when that is not empty). Throws config::ConfigError.
+SimulatorSetup load_simulator_setup(const std::string& config_file, const std::string& repo_root = {});
+
 /// Where NatNet datagrams go (UDP in the process, a recorder in tests).
 class NatNetSink {
  public:

@@ -23,8 +23,7 @@ int main(int argc, char** argv) {
   rt::add_common_options(app, args);
   rt::add_config_docs_flag<sn::SwingSensorNodeConfig>(app);
   return rt::run_main("swing_sensor", app, argc, argv, [&] {
-    const auto cfg = rt::load_config<sn::SwingSensorNodeConfig>(args);
-    sn::check_config(cfg, args.config.empty() ? "<defaults>" : args.config);
+    const auto cfg = sn::load_swing_sensor_config(args.config);
     antiswing::bus::FastDdsBus bus(args.domain, "swing_sensor");
     std::unique_ptr<antiswing::evdev::DeviceEventStream> device;
     if (cfg.source == "evdev") device = std::make_unique<antiswing::evdev::DeviceEventStream>(cfg.device_path);

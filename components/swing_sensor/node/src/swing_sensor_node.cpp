@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "antiswing/config/yaml_loader.hpp"
 #include "antiswing/math/rotation.hpp"
 
 namespace antiswing::swing_node {
@@ -78,6 +79,19 @@ void visit_config(config::Visitor& v, SwingSensorNodeConfig& c) {
         {.unit = "s", .min = 0.01, .max = 60.0, .description = "component/status heartbeat period"});
   field(v, "log_period_s", c.log_period_s,
         {.unit = "s", .min = 0.0, .max = 3600.0, .description = "at most one warning of a kind per period"});
+}
+
+SwingSensorNodeConfig load_swing_sensor_config(const std::string& config_file) {
+  struct {
+    SwingSensorNodeConfig cfg;
+  } s;
+  if (config_file.empty()) {
+    config::validate(s.cfg, "<defaults>");
+  } else {
+    s.cfg = config::load_file<SwingSensorNodeConfig>(config_file);
+  }
+  check_config(s.cfg, config_file.empty() ? std::string("<defaults>") : config_file);
+  return s.cfg;
 }
 
 void check_config(const SwingSensorNodeConfig& c, const std::string& origin) {

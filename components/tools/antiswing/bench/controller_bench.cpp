@@ -1,11 +1,13 @@
-// One control step of each controller setting, and one whole closed-loop eval run.
+// One control step of each controller setting, and one whole eval flight of the composed graph
+// (deploy/graphs/sim.yaml in lockstep): its speed is the counter x_real_time (simulated
+// scenario seconds per wall second; power-up and arming not counted).
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
 
 #include "antiswing/config/yaml_loader.hpp"
 #include "antiswing/control/factory.hpp"
-#include "antiswing/tools/closed_loop.hpp"
+#include "antiswing/tools/graph_flight.hpp"
 
 namespace {
 
@@ -42,12 +44,14 @@ void BM_EvalRun20s(benchmark::State& st) {
   const auto vehicle = antiswing::config::load_file<antiswing::sim::VehicleParams>(kRoot / scenario.vehicle);
   const auto cfg = load("anti_swing");
   antiswing::tools::RunOptions ro;
+  ro.root = kRoot;
   ro.record_trace = false;
   for (auto _ : st) {
     auto r = antiswing::tools::run_closed_loop(vehicle, scenario, "anti_swing", cfg, 0, ro);
     benchmark::DoNotOptimize(r);
   }
+  st.counters["x_real_time"] = benchmark::Counter(scenario.duration, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_EvalRun20s)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EvalRun20s)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

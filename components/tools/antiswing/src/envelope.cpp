@@ -10,7 +10,7 @@
 
 #include "antiswing/math/rotation.hpp"
 #include "antiswing/simulator/sensors.hpp"
-#include "antiswing/tools/closed_loop.hpp"
+#include "antiswing/tools/graph_flight.hpp"
 #include "antiswing/tools/metrics.hpp"
 
 namespace antiswing::tools {
@@ -223,9 +223,13 @@ EnvelopeCase draw_case(const EnvelopeConfig& env, const sim::VehicleParams& nomi
   return c;
 }
 
-CaseMetrics run_case(const EnvelopeCase& c, const std::string& name, const control::ControllerConfig& cfg) {
+CaseMetrics run_case(const EnvelopeCase& c, const std::string& name, const control::ControllerConfig& cfg,
+                     const RunOptions& run) {
   CaseMetrics m;
-  ClosedLoop loop(c.vehicle, c.scenario, name, cfg, c.seed, c.rate_hz);
+  RunOptions ro;
+  ro.root = run.root;
+  ro.graph = run.graph;
+  GraphFlight loop(c.vehicle, c.scenario, name, cfg, c.seed, c.rate_hz, ro);
   const Setpoint sp = loop.setpoint();
   double t_last_start = 0.0;
   for (const auto& e : c.scenario.events)
@@ -239,6 +243,12 @@ CaseMetrics run_case(const EnvelopeCase& c, const std::string& name, const contr
   std::uint64_t n = 0;
   while (!loop.done()) {
     loop.step();
+    if (!loop.not_armed().empty()) {
+      m.diverged = true;
+      m.t_diverged = 0.0;
+      m.reason = loop.not_armed();
+      break;
+    }
     const double t = loop.time();
     const State8& x = loop.truth();
     std::string why = divergence_reason(x);

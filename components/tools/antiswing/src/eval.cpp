@@ -29,7 +29,12 @@ std::vector<ControllerRuns> run_eval(
     ControllerRuns cr{name, {}};
     for (int k = 0; k < opt.seeds; ++k) {
       const std::uint64_t seed = opt.first_seed + static_cast<std::uint64_t>(k);
-      const RunResult r = run_closed_loop(in.vehicle, in.scenario, name, cfg, seed, opt.run);
+      RunOptions ro = opt.run;
+      if (!opt.mcap_dir.empty()) {
+        std::filesystem::create_directories(opt.mcap_dir / name);
+        ro.mcap = opt.mcap_dir / name / ("seed_" + std::to_string(seed) + ".mcap");
+      }
+      const RunResult r = run_closed_loop(in.vehicle, in.scenario, name, cfg, seed, ro);
       if (on_run) on_run(name, seed, r);
       cr.runs.push_back(r.metrics);
     }

@@ -1,7 +1,7 @@
 /// `antiswing`: the project's command-line tool.
 ///   antiswing [--root DIR] eval --scenario S --controller NAME [--controller NAME ...] --seeds N --out DIR
 ///   antiswing [--root DIR] eval --envelope E --controller NAME [...] [--cases N] --out DIR
-///             [--state estimated|truth]
+///             [--graph deploy/graphs/sim.yaml] [--mcap]
 ///   antiswing [--root DIR] tune --controller NAME --scenario S --budget N --seeds K --out FILE
 ///   antiswing [--root DIR] tune --controller NAME --envelope E --search cmaes --cases N --budget B --out FILE
 ///   antiswing config-docs
@@ -95,7 +95,7 @@ int envelope_command(const fs::path& root, const std::string& file, const tools:
   for (const auto& name : opt.controllers) {
     const auto cfg = config::load_file<control::ControllerConfig>(root / opt.config_dir / (name + ".yaml"));
     std::vector<tools::CaseMetrics> ms;
-    for (const auto& c : cs) ms.push_back(tools::run_case(c, name, cfg));
+    for (const auto& c : cs) ms.push_back(tools::run_case(c, name, cfg, opt.run));
     int div = 0;
     for (const auto& m : ms) div += m.diverged ? 1 : 0;
     spdlog::info("{}: {} cases, {} diverged", name, ms.size(), div);
@@ -121,6 +121,7 @@ struct TuneArgs {
   std::vector<double> also_rates;
   std::string envelope, search = "es";
   int cases = 12;
+  std::string graph = "deploy/graphs/sim.yaml";
 };
 
 /// Tuning over a fixed sample of the tuning envelope with CMA-ES (same budget for every setting).
@@ -134,9 +135,12 @@ int tune_envelope_command(const fs::path& root, const TuneArgs& a) {
                     "envelope, never on an evaluation envelope)",
                     (root / a.envelope).string()));
   const control::ControllerConfig init = config::load_file<control::ControllerConfig>(root / a.from);
-  auto cost = [&cs, &a](const control::ControllerConfig& cfg) {
+  tools::RunOptions run;
+  run.root = root;
+  run.graph = a.graph;
+  auto cost = [&cs, &a, &run](const control::ControllerConfig& cfg) {
     double s = 0.0;
-    for (const auto& c : cs) s += tools::case_cost(tools::run_case(c, a.name, cfg), c);
+    for (const auto& c : cs) s += tools::case_cost(tools::run_case(c, a.name, cfg, run), c);
     return s / static_cast<double>(cs.size());
   };
   tools::CmaesOptions co;
@@ -199,6 +203,8 @@ int tune_command(const fs::path& root, const TuneArgs& a) {
   opt.seeds = tools::tuning_seeds(a.seeds);
   opt.rng_seed = a.rng_seed;
   opt.run.controller_rate_hz = a.rate;
+  opt.run.root = root;
+  opt.run.graph = a.graph;
   opt.also_rates_hz = a.also_rates;
   const double main_rate = a.rate > 0.0 ? a.rate : init.rate_hz;
   std::string rate_flags = a.rate > 0.0 ? fmt::format(" --rate {:g}", a.rate) : std::string();
@@ -323,11 +329,10 @@ int main(int argc, char** argv) {
                    "controller rate, Hz (default: the controller config's rate_hz)");
   eval->add_option("--duration", eopt.run.duration, "override the scenario duration, s");
   eval->add_flag("--no-plots", no_plots, "do not call gnuplot");
-  std::string state_kind = "estimated";
-  eval->add_option("--state", state_kind,
-                   "controller input: estimated (the estimator core on the modelled sensors) or truth (the true state "
-                   "sampled and delayed as the sensors deliver it)")
-      ->check(CLI::IsMember({"estimated", "truth"}));
+  eval->add_option("--graph", eopt.run.graph, "graph file flown (composed in one process, docs/eval.md)");
+  bool mcap = false;
+  eval->add_flag("--mcap", mcap,
+                 "also write every flight's bus traffic as MCAP: <out>/mcap/<controller>/seed_<k>.mcap");
 
   auto* tune = app.add_subcommand("tune", "automated gain search on a tuning scenario");
   TuneArgs targs;
@@ -355,6 +360,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"es", "cmaes"}));
   tune->add_option("--cases", targs.cases, "with --envelope: the first N cases are the sample of every evaluation")
       ->check(CLI::Range(1, 100000));
+  tune->add_option("--graph", targs.graph, "graph file flown (composed in one process)");
 
   auto* docs = app.add_subcommand("config-docs", "print the key tables of every config struct");
   return runtime::run_main("antiswing", app, argc, argv, [&] {
@@ -362,7 +368,8 @@ int main(int argc, char** argv) {
       eopt.root = root;
       eopt.scenario = scenario;
       eopt.config_dir = config_dir;
-      eopt.run.state = state_kind == "truth" ? tools::StateKind::kTruth : tools::StateKind::kEstimated;
+      eopt.run.root = root;
+      if (mcap) eopt.mcap_dir = fs::path(out) / "mcap";
       if (!envelope.empty()) return envelope_command(root, envelope, eopt, env_cases, out);
       return eval_command(eopt, out, format, !no_plots);
     }

@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -15,13 +16,13 @@
 #include "antiswing/config/yaml_loader.hpp"
 #include "antiswing/config/yaml_writer.hpp"
 #include "antiswing/math/rotation.hpp"
+#include "antiswing/recording/flight_plot.hpp"
+#include "antiswing/recording/mcap.hpp"
 #include "antiswing/simulator/simulation.hpp"
-#include "antiswing/tools/closed_loop.hpp"
 #include "antiswing/tools/cost.hpp"
-#include "antiswing/tools/estimated_state_source.hpp"
+#include "antiswing/tools/graph_flight.hpp"
 #include "antiswing/tools/metrics.hpp"
 #include "antiswing/tools/report.hpp"
-#include "antiswing/tools/state_source.hpp"
 #include "antiswing/tools/tune.hpp"
 
 namespace antiswing::tools {
@@ -51,6 +52,13 @@ int run_tool(const std::string& args, const fs::path& out, const fs::path& err) 
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+/// Run options that fly the repository's graph (deploy/graphs/sim.yaml).
+RunOptions in_repo() {
+  RunOptions ro;
+  ro.root = kRoot;
+  return ro;
+}
+
 std::string root_arg() { return "--root '" + kRoot.string() + "'"; }
 
 class TempDir : public ::testing::Test {
@@ -66,36 +74,9 @@ class TempDir : public ::testing::Test {
   fs::path dir_;
 };
 
-TEST(DelayedTruthSource, DeliversTruthAtTheSensorSampleTimes) {
-  sim::Simulation s(vehicle(), scenario(), 3);
-  DelayedTruthSource src;
-  std::vector<std::pair<double, State8>> hist;
-  const Vector4d hover = sim::hover_rotor_speeds(vehicle(), true);
-  int checked = 0;
-  EXPECT_FALSE(src.state().has_value());  // nothing delivered yet
-  for (int k = 0; k < 3000; ++k) {
-    s.step(hover);
-    src.observe(s);
-    hist.emplace_back(s.time(), s.truth());
-    if (s.mocap() && s.mocap()->tracking_valid && src.state()) {
-      const double ts = s.mocap()->t_sample;
-      ASSERT_LT(ts, s.time());  // latency: a past sample
-      for (auto it = hist.rbegin(); it != hist.rend(); ++it) {
-        if (it->first <= ts + 1e-9) {
-          EXPECT_EQ(src.state()->q.head<3>(), it->second.q.head<3>());
-          EXPECT_EQ(src.state()->qd.head<3>(), it->second.qd.head<3>());
-          break;
-        }
-      }
-      ++checked;
-    }
-  }
-  EXPECT_GT(checked, 300);  // ~120 Hz for 3 s, minus dropouts
-}
-
-TEST(ClosedLoop, AdaptiveGainsBoundedOver60s) {
+TEST(GraphFlight, AdaptiveGainsBoundedOver60s) {
   // (2.21) and kappa_hat_i >= 0 in a 60 s closed-loop run with pushes and wind.
-  RunOptions ro;
+  RunOptions ro = in_repo();
   ro.duration = 60.0;
   const RunResult r =
       run_closed_loop(vehicle(), scenario(), "anti_swing", controller("tune_init/anti_swing.yaml"), 5, ro);
@@ -110,8 +91,8 @@ TEST(ClosedLoop, AdaptiveGainsBoundedOver60s) {
   }
 }
 
-TEST(ClosedLoop, ThesisVerbatimFallsWithoutGravityCompensation) {
-  RunOptions ro;
+TEST(GraphFlight, ThesisVerbatimFallsWithoutGravityCompensation) {
+  RunOptions ro = in_repo();
   ro.duration = 5.0;
   const RunResult r =
       run_closed_loop(vehicle(), scenario(), "anti_swing_thesis", controller("anti_swing_thesis.yaml"), 0, ro);
@@ -119,44 +100,27 @@ TEST(ClosedLoop, ThesisVerbatimFallsWithoutGravityCompensation) {
   EXPECT_EQ(r.metrics.divergence_reason, "ground (z < 0)");
 }
 
-TEST(ClosedLoop, SameSeedSameResult) {
-  RunOptions ro;
+TEST(GraphFlight, SameSeedSameResult) {
+  RunOptions ro = in_repo();
   ro.duration = 3.0;
   const auto cfg = controller("tune_init/pid.yaml");
-  const auto a = run_closed_loop(vehicle(), scenario(), "pid", cfg, 7, ro).metrics;
-  const auto b = run_closed_loop(vehicle(), scenario(), "pid", cfg, 7, ro).metrics;
-  EXPECT_EQ(a.rms_pos, b.rms_pos);
-  EXPECT_EQ(a.rms_swing_deg, b.rms_swing_deg);
-}
-
-TEST(ClosedLoop, FliesOnTheEstimatedStateCloseToTheTruthFedRun) {
-  // pid on the estimator's output (modelled sensors) against pid on the delayed truth.
-  RunOptions ro;
-  ro.duration = 6.0;
-  ro.record_trace = false;
-  const auto cfg = controller("pid.yaml");
-  const auto truth = run_closed_loop(vehicle(), scenario(), "pid", cfg, 3, ro).metrics;
-  ro.state = StateKind::kEstimated;
-  const auto est = run_closed_loop(vehicle(), scenario(), "pid", cfg, 3, ro).metrics;
-  ASSERT_FALSE(est.diverged) << est.divergence_reason;
-  for (int i = 0; i < 3; ++i)
-    EXPECT_NEAR(est.rms_pos[static_cast<std::size_t>(i)], truth.rms_pos[static_cast<std::size_t>(i)], 0.005);
-  for (int i = 0; i < 2; ++i)
-    EXPECT_NEAR(est.rms_swing_deg[static_cast<std::size_t>(i)], truth.rms_swing_deg[static_cast<std::size_t>(i)], 0.5);
-  EXPECT_NE(est.rms_pos, truth.rms_pos);  // a different state source really was used
-}
-
-TEST(EstimatedStateSource, NeedsMocapAndImuAndDecodesPotCounts) {
-  sim::SensorConfig s;
-  s.mocap.enabled = false;
-  EXPECT_THROW(EstimatedStateSource({}, s), std::invalid_argument);
-  s = {};
-  const EstimatedStateSource src({}, s);
-  sim::SwingSensorModel pot(s.swing, 1);
-  for (int c : {0, 100, 511, 512, 1023}) {
-    EXPECT_NEAR(src.counts_to_beta({c, c})[0], pot.decode(c), 1e-12);  // the simulated pot's calibration
+  const auto a = run_closed_loop(vehicle(), scenario(), "pid", cfg, 7, ro);
+  const auto b = run_closed_loop(vehicle(), scenario(), "pid", cfg, 7, ro);
+  ASSERT_FALSE(a.metrics.diverged) << a.metrics.divergence_reason;
+  // Bit-identical: every metric and every trace row.
+  EXPECT_EQ(a.metrics.rms_pos, b.metrics.rms_pos);
+  EXPECT_EQ(a.metrics.rms_att_deg, b.metrics.rms_att_deg);
+  EXPECT_EQ(a.metrics.rms_swing_deg, b.metrics.rms_swing_deg);
+  EXPECT_EQ(a.metrics.effort, b.metrics.effort);
+  ASSERT_EQ(a.trace.size(), b.trace.size());
+  for (std::size_t i = 0; i < a.trace.size(); ++i) {
+    ASSERT_EQ(a.trace[i].e_p, b.trace[i].e_p) << i;
+    ASSERT_EQ(a.trace[i].swing_deg, b.trace[i].swing_deg) << i;
+    ASSERT_EQ(a.trace[i].u1, b.trace[i].u1) << i;
   }
-  EXPECT_FALSE(src.state());  // nothing observed yet
+  // Another seed is another flight (the seed reaches the composed graph's simulator).
+  const auto c = run_closed_loop(vehicle(), scenario(), "pid", cfg, 8, ro);
+  EXPECT_NE(a.metrics.rms_pos, c.metrics.rms_pos);
 }
 
 TEST_F(TempDir, YamlWriterRoundTrips) {
@@ -231,6 +195,7 @@ TEST(Tune, NeverWorseThanTheStartAndUsesTheBudget) {
   sim::Scenario s = config::load_file<sim::Scenario>(kRoot / "config/scenarios/tune_push.yaml");
   s.duration = 2.5;
   TuneOptions opt;
+  opt.run = in_repo();
   opt.budget = 4;
   opt.seeds = {10001};
   const auto init = controller("tune_init/pid.yaml");
@@ -245,6 +210,7 @@ TEST(Tune, CostOverSeveralRatesIsTheMeanOverRatesAndSeeds) {
   s.duration = 2.5;
   const auto init = controller("tune_init/pid.yaml");
   TuneOptions one;
+  one.run = in_repo();
   one.seeds = {10001, 10002};
   one.run.controller_rate_hz = 250.0;
   TuneOptions other = one;
@@ -468,6 +434,47 @@ TEST(Tune, SeedsAndCostFormulaHaveOneDefinition) {
   EXPECT_EQ(tuning_cost_formula(),
             "cost = ||RMS pos||/0.05 m + ||RMS att||/5 deg + ||RMS swing||/5 deg + residual swing/2 deg"
             " (+100..200 if diverged)");
+}
+
+}  // namespace
+}  // namespace antiswing::tools
+
+namespace antiswing::tools {
+namespace {
+
+TEST_F(TempDir, EvalMcapIsTheFlightsBusTrafficAsTheRecorderWritesIt) {
+  const int rc = run_tool(
+      "eval " + root_arg() + " --duration 2 --seeds 1 --controller pid --no-plots --mcap --out '" + dir_.string() + "'",
+      dir_ / "out.txt", dir_ / "err.txt");
+  ASSERT_EQ(rc, 0) << slurp(dir_ / "err.txt");
+  const fs::path file = dir_ / "mcap" / "pid" / "seed_0.mcap";
+  ASSERT_TRUE(fs::exists(file));
+  std::ifstream in(file, std::ios::binary);
+  const std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const recording::McapContents c = recording::read_mcap(bytes);
+  EXPECT_TRUE(c.has_summary);
+  EXPECT_FALSE(c.truncated);
+  std::map<std::string, std::uint16_t> by_topic;
+  for (const auto& [id, ch] : c.channels) {
+    by_topic[ch.topic] = id;
+    EXPECT_EQ(ch.message_encoding, "cdr") << ch.topic;
+    EXPECT_EQ(c.schemas.at(ch.schema_id).encoding, "omgidl") << ch.topic;
+  }
+  for (const char* t : {"vehicle/state", "control/wrench", "actuators/motors", "safety/status", "mocap/pose",
+                        "payload/swing", "sensors/imu", "setpoint", "command/arming"})
+    EXPECT_TRUE(by_topic.contains(t)) << t;
+  // publish_time = timestamp_sample; log times increase with the simulated time.
+  const auto trace = recording::extract_flight_trace(c);
+  EXPECT_TRUE(trace.had_setpoint);
+  EXPECT_EQ(trace.undecodable, 0u);
+  EXPECT_GT(trace.rows.size(), 500u);  // 250 Hz vehicle/state over power-up + 2 s
+  ASSERT_FALSE(trace.safety.empty());
+  EXPECT_EQ(trace.safety.back().state, 0) << trace.safety.back().reason;  // NOMINAL at the end
+  std::uint64_t last = 0;
+  for (const auto& m : c.messages) {
+    ASSERT_GE(m.log_time, last);
+    last = m.log_time;
+  }
 }
 
 }  // namespace

@@ -79,6 +79,17 @@ std::string resolve_controller_file(const std::string& file, const std::string& 
 /// Throws config::ConfigError.
 control::ControllerConfig load_gains(const ControllerNodeConfig& cfg, const std::string& resolved_file);
 
+/// What both runners construct a ControllerNode from (the process main and the lockstep
+/// runner, components/launch/lockstep): the node config, the resolved gains file, its gains.
+struct ControllerSetup {
+  ControllerNodeConfig cfg;
+  std::string gains_file;  ///< resolved path
+  control::ControllerConfig gains;
+};
+/// Loads `config_file` (empty: the defaults) and the gains file it names (resolve_controller_file
+/// against `repo_root`), checked as the process checks them. Throws config::ConfigError.
+ControllerSetup load_controller_setup(const std::string& config_file, const std::string& repo_root);
+
 /// Flight mode the node is in (from safety/status, control::FlightRules).
 using Mode = control::FlightMode;
 

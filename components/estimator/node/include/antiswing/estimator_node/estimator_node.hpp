@@ -22,6 +22,7 @@
 ///      rejection, OK otherwise.
 #include <cstdint>
 #include <optional>
+#include <string>
 
 #include "antiswing/bus/bus.hpp"
 #include "antiswing/config/schema.hpp"
@@ -39,6 +40,10 @@ struct EstimatorNodeConfig {
   estimator::EstimatorParams filter;  ///< the core's tuning and limits
 };
 void visit_config(config::Visitor& v, EstimatorNodeConfig& c);
+
+/// Loads `config_file` (empty: the defaults): what both runners (the process main and the
+/// lockstep runner) construct an EstimatorNode from. Throws config::ConfigError.
+EstimatorNodeConfig load_estimator_config(const std::string& config_file);
 
 /// Counters of the node (the core's are in core().stats()).
 struct EstimatorNodeStats {

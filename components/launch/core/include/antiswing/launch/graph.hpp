@@ -56,11 +56,21 @@ struct ComponentSpec {
 };
 void visit_config(config::Visitor& v, ComponentSpec& c);
 
+/// A delivery delay of one topic in the lockstep runner (components/launch/lockstep): its
+/// samples become visible to subscribers this much later than the next tick. The process
+/// runner ignores it (DDS on loopback has its own).
+struct TopicLatency {
+  std::string topic;       ///< a topic some component of the graph publishes, e.g. "vehicle/state"
+  double latency_s = 0.0;  ///< s, >= 0
+};
+void visit_config(config::Visitor& v, TopicLatency& t);
+
 /// A whole graph file.
 struct GraphSpec {
   std::string name;         ///< e.g. "sim"
   std::string description;  ///< one line for the user
   std::vector<ComponentSpec> components;
+  std::vector<TopicLatency> latencies;  ///< optional: per-topic delivery delays of the lockstep runner
 };
 void visit_config(config::Visitor& v, GraphSpec& g);
 
@@ -91,7 +101,8 @@ using BinaryExists = std::function<bool(const ComponentSpec&)>;
 /// problem: duplicate or empty names, unknown kind, vendor different from the kind's,
 /// a safety-critical component whose policy is not stop_graph, unknown `after` names, a
 /// missing binary, a required subscription with no publisher in the graph, a cycle in the
-/// start order, real-time settings out of range for the scheduler.
+/// start order, real-time settings out of range for the scheduler, a latency on a topic no
+/// component of the graph publishes or given twice.
 void check_graph(const GraphSpec& g, const std::string& file, const BinaryExists& exists);
 
 /// Component indices in start order: every component after those it names in `after`;

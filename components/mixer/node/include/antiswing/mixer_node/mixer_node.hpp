@@ -32,6 +32,7 @@
 #include "antiswing/pwm/sysfs_pwm.hpp"
 #include "antiswing/runtime/heartbeat.hpp"
 #include "antiswing/runtime/loop.hpp"
+#include "antiswing/simulator/vehicle_params.hpp"
 
 namespace antiswing::mixer_node {
 
@@ -71,9 +72,21 @@ std::string resolve_vehicle_file(const std::string& file, const std::string& nod
                                  const std::string& repo_root);
 /// Loads the vehicle file (sim::VehicleParams schema) and checks it. Throws config::ConfigError.
 MixerVehicle load_vehicle(const std::string& resolved_file);
+/// What the mixer takes of checked vehicle parameters (load_vehicle after the check).
+MixerVehicle mixer_vehicle(const sim::VehicleParams& p);
 /// Cross-key checks (pwm channels, pwm_period_us above the longest pulse). Throws
 /// config::ConfigError naming `origin`.
 void check_config(const MixerNodeConfig& cfg, const MixerVehicle& vehicle, const std::string& origin);
+
+/// What both runners construct a MixerNode from (the process main and the lockstep runner).
+struct MixerSetup {
+  MixerNodeConfig cfg;
+  std::string vehicle_file;  ///< resolved path
+  MixerVehicle vehicle;
+};
+/// Loads `config_file` (empty: the defaults) and the vehicle file it names (resolved against
+/// `repo_root`), with check_config. Throws config::ConfigError.
+MixerSetup load_mixer_setup(const std::string& config_file, const std::string& repo_root);
 
 /// Counters of the node.
 struct MixerNodeStats {

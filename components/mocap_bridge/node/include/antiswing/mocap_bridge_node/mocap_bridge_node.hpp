@@ -56,6 +56,10 @@ void visit_config(config::Visitor& v, MocapBridgeConfig& c);
 /// config::ConfigError (one line: file, key, value, expectation).
 void check_addresses(const MocapBridgeConfig& c, const std::string& origin);
 
+/// Loads `config_file` (empty: the defaults) with check_addresses: what both runners (the
+/// process main and the lockstep runner) construct a MocapBridgeNode from. Throws config::ConfigError.
+MocapBridgeConfig load_mocap_bridge_config(const std::string& config_file);
+
 /// The core's configuration from the node's.
 mocap::CoreConfig core_config(const MocapBridgeConfig& c);
 

@@ -36,6 +36,10 @@ struct SafetyMonitorConfig {
 };
 void visit_config(config::Visitor& v, SafetyMonitorConfig& c);
 
+/// Loads `config_file` (empty: the defaults) with safety::check: what both runners (the process
+/// main and the lockstep runner) construct a SafetyMonitorNode from. Throws config::ConfigError.
+SafetyMonitorConfig load_safety_monitor_config(const std::string& config_file);
+
 /// Everything that arrived since the last step (the node clears it before each read).
 struct MonitorInputs {
   std::vector<safety::StateSample> states;            ///< vehicle/state

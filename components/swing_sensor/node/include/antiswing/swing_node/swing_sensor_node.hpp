@@ -79,6 +79,10 @@ void visit_config(config::Visitor& v, SwingSensorNodeConfig& c);
 /// naming `origin`.
 void check_config(const SwingSensorNodeConfig& c, const std::string& origin);
 
+/// Loads `config_file` (empty: the defaults) with check_config: what both runners (the
+/// process main and the lockstep runner) construct a SwingSensorNode from. Throws config::ConfigError.
+SwingSensorNodeConfig load_swing_sensor_config(const std::string& config_file);
+
 struct SwingSensorNodeStats {
   std::uint64_t readings = 0;        ///< frames / swing_raw samples taken
   std::uint64_t accepted = 0;        ///< readings given to the filter

@@ -18,6 +18,7 @@
 #include "antiswing/control/factory.hpp"
 #include "antiswing/simulator/scenario.hpp"
 #include "antiswing/simulator/vehicle_params.hpp"
+#include "antiswing/tools/graph_flight.hpp"
 
 namespace antiswing::tools {
 
@@ -108,7 +109,9 @@ struct CaseMetrics {
 };
 
 /// Flies one case with one controller setting.
-CaseMetrics run_case(const EnvelopeCase& c, const std::string& name, const control::ControllerConfig& cfg);
+/// `run`: the graph flown and where it is (root, graph); its other fields are not used.
+CaseMetrics run_case(const EnvelopeCase& c, const std::string& name, const control::ControllerConfig& cfg,
+                     const RunOptions& run = {});
 
 /// Scalar cost of a case for the search (docs/eval.md): ||rms_pos||/0.05 + ||rms_att||/5 +
 /// ||rms_swing||/5 + min(settling, 8)/2 (8 if not settled; 0 without payload) + max_tilt/30 +

@@ -12,7 +12,7 @@
 #include "antiswing/control/factory.hpp"
 #include "antiswing/simulator/scenario.hpp"
 #include "antiswing/simulator/vehicle_params.hpp"
-#include "antiswing/tools/closed_loop.hpp"
+#include "antiswing/tools/graph_flight.hpp"
 #include "antiswing/tools/report.hpp"
 
 namespace antiswing::tools {
@@ -24,7 +24,9 @@ struct EvalOptions {
   std::filesystem::path config_dir = "config/controller";
   int seeds = 20;
   std::uint64_t first_seed = 0;
-  RunOptions run;  ///< controller rate and duration overrides
+  RunOptions run;  ///< controller rate and duration overrides, the graph flown
+  /// Non-empty: every flight's bus traffic is written to <mcap_dir>/<controller>/seed_<k>.mcap.
+  std::filesystem::path mcap_dir;
 };
 
 /// Everything an eval reads, validated.

@@ -1,7 +1,7 @@
 #pragma once
 /// What one closed-loop flight is judged by: the divergence rules and the metrics of the
 /// eval (RMS errors, settling after the push, residual swing, effort), accumulated step by
-/// step from the true state, independent of how the flight is run (closed_loop.hpp).
+/// step from the true state, independent of how the flight is run (graph_flight.hpp).
 #include <array>
 #include <cstdint>
 #include <limits>

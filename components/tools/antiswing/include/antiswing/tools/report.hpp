@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "antiswing/tools/closed_loop.hpp"
+#include "antiswing/tools/graph_flight.hpp"
 
 namespace antiswing::tools {
 

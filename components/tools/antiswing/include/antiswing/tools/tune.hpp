@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "antiswing/tools/closed_loop.hpp"
 #include "antiswing/tools/cmaes.hpp"
 #include "antiswing/tools/cost.hpp"
+#include "antiswing/tools/graph_flight.hpp"
 
 namespace antiswing::tools {
 
