@@ -75,11 +75,12 @@ class TempDir : public ::testing::Test {
 };
 
 TEST(GraphFlight, AdaptiveGainsBoundedOver60s) {
-  // (2.21) and kappa_hat_i >= 0 in a 60 s closed-loop run with pushes and wind.
+  // (2.21) and kappa_hat_i >= 0 in a 60 s flight of the composed graph with pushes and wind, with
+  // the shipped gains (the tune_init start point falls on the composed graph: the monitor's
+  // FAILSAFE and the mixer's descent take it to the ground).
   RunOptions ro = in_repo();
   ro.duration = 60.0;
-  const RunResult r =
-      run_closed_loop(vehicle(), scenario(), "anti_swing", controller("tune_init/anti_swing.yaml"), 5, ro);
+  const RunResult r = run_closed_loop(vehicle(), scenario(), "anti_swing", controller("anti_swing.yaml"), 5, ro);
   ASSERT_FALSE(r.metrics.diverged) << r.metrics.divergence_reason;
   ASSERT_GT(r.trace.size(), 5000u);
   for (const auto& row : r.trace) {
@@ -91,13 +92,18 @@ TEST(GraphFlight, AdaptiveGainsBoundedOver60s) {
   }
 }
 
-TEST(GraphFlight, ThesisVerbatimFallsWithoutGravityCompensation) {
+TEST(GraphFlight, ThesisVerbatimIsNeverArmed) {
+  // Without gravity compensation the thesis law's wrench is absurd from the start: the
+  // controller node does not publish it, the monitor sees control/wrench stale and holds
+  // FAILSAFE, so the operator never gets NOMINAL and the vehicle stays on the stand.
   RunOptions ro = in_repo();
   ro.duration = 5.0;
+  ro.arm_timeout_s = 6.0;
   const RunResult r =
       run_closed_loop(vehicle(), scenario(), "anti_swing_thesis", controller("anti_swing_thesis.yaml"), 0, ro);
   EXPECT_TRUE(r.metrics.diverged);
-  EXPECT_EQ(r.metrics.divergence_reason, "ground (z < 0)");
+  EXPECT_EQ(r.metrics.divergence_reason.rfind("not armed within the arm timeout (safety state 2", 0), 0u)
+      << r.metrics.divergence_reason;
 }
 
 TEST(GraphFlight, SameSeedSameResult) {
