@@ -30,7 +30,7 @@ class GraphFile : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
   std::string write(const std::string& text) {
-    const std::string path = (dir_ / "graph.yaml").string();
+    std::string path = (dir_ / "graph.yaml").string();
     std::ofstream(path) << text;
     return path;
   }
