@@ -77,6 +77,7 @@ Supervisor::Child* Supervisor::find(const std::string& name) {
 bool Supervisor::spawn(Child& c) {
   const auto argv_s = command_line(*c.spec, opt_);
   std::vector<char*> argv;
+  argv.reserve(argv_s.size() + 1);
   for (const auto& a : argv_s) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
 
