@@ -99,7 +99,7 @@ class BridgeProcess : public antiswing::testing::ProcessFixture {
       if (!sub.wait_for_sample(500ms)) continue;
       const auto& s = sub.latest();
       last = std::to_string(s.state()) + ": " + std::string(antiswing::bus::get_text(s.diagnosis()));
-      const std::string diag(antiswing::bus::get_text(s.diagnosis()));
+      std::string diag(antiswing::bus::get_text(s.diagnosis()));
       if (s.state() == state && diag.find(needle) != std::string::npos) return diag;
     }
     ADD_FAILURE() << "state " << int(state) << " not reached; last " << last << "\n" << bridge_->stderr_text();

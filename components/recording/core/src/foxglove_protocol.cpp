@@ -126,7 +126,12 @@ void FoxgloveServer::on_text(ClientId client, const std::string& text) {
           status(client, 2, "client publish on '" + topic + "' is not allowed (allowed: sim/command)");
         } else if (encoding != "cdr") {
           ++counters_.refused_publishes;
-          status(client, 2, "client channel on '" + topic + "': encoding '" + encoding + "' refused, only cdr");
+          status(client, 2,
+                 std::string("client channel on '")
+                     .append(topic)
+                     .append("': encoding '")
+                     .append(encoding)
+                     .append("' refused, only cdr"));
         } else {
           c.advertised[id] = topic;
         }

@@ -31,7 +31,8 @@ void resolve(const std::string& name, const IdlLoader& load, std::set<std::strin
     if (i != std::string::npos && line.compare(i, 8, "#include") == 0) {
       const std::size_t a = line.find_first_of("\"<", i + 8);
       const std::size_t b = a == std::string::npos ? a : line.find_first_of("\">", a + 1);
-      if (b == std::string::npos) throw IdlError("bad #include line in " + name + ": " + line);
+      if (b == std::string::npos)
+        throw IdlError(std::string("bad #include line in ").append(name).append(": ").append(line));
       resolve(line.substr(a + 1, b - a - 1), load, done, stack, out);
       continue;
     }
