@@ -41,6 +41,6 @@ antiswing_add_gtest(antiswing_launch_flight_test SOURCES test/launch_flight_test
   LIBS antiswing::test_support antiswing::launch_node antiswing::bus_fastdds LABELS integration
   PROPERTIES RESOURCE_LOCK antiswing_flight_graph)  # one whole graph at a time on the 2 cores
 target_compile_definitions(antiswing_launch_flight_test PRIVATE LAUNCH_BIN="$<TARGET_FILE:antiswing_launch>")
-add_dependencies(antiswing_launch_flight_test antiswing_launch antiswing_record antiswing_simulator
+add_dependencies(antiswing_launch_flight_test antiswing antiswing_launch antiswing_record antiswing_simulator
   antiswing_mocap_bridge antiswing_swing_sensor antiswing_estimator antiswing_controller antiswing_mixer
   antiswing_safety_monitor)

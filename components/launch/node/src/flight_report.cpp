@@ -62,7 +62,7 @@ FlightReport flight_report(const rec::McapContents& file, const FlightReportOpti
   bool have_truth = false, have_state = false;
   for (const auto& [id, ch] : file.channels) {
     if (ch.topic != "sim/ground_truth" && ch.topic != "vehicle/state" && ch.topic != "actuators/status" &&
-        ch.topic != "safety/status") {
+        ch.topic != "actuators/motors" && ch.topic != "safety/status") {
       continue;
     }
     const auto s = file.schemas.find(ch.schema_id);
@@ -88,6 +88,10 @@ FlightReport flight_report(const rec::McapContents& file, const FlightReportOpti
 
   std::vector<StateRow> rows;
   std::optional<double> t_arm_ns, t_end_ns;
+  // The last armed motor command: a mixer stopped while ARMED (the launcher stops it first at
+  // the end of a run) publishes no DISARMED status, and what the plant does after its last
+  // command (rotors stop, the vehicle falls) is the shutdown, not the flight.
+  std::optional<double> t_last_armed_motor_ns;
   std::vector<std::pair<double, SafetyEvent>> safety_raw;  // (timestamp_sample ns, event)
   int last_safety = -1;
   for (const auto& m : file.messages) {
@@ -106,6 +110,9 @@ FlightReport flight_report(const rec::McapContents& file, const FlightReportOpti
         out.mixer_final_state = state;
         if (state == kMixerArmed && !t_arm_ns) t_arm_ns = ts;
         if (state != kMixerArmed && t_arm_ns && !t_end_ns) t_end_ns = ts;
+      } else if (r->second == "actuators/motors") {
+        // Its timestamp_sample is the state's it was computed from; when it was sent is `timestamp`.
+        if (s.number("armed") != 0.0 && t_arm_ns && !t_end_ns) t_last_armed_motor_ns = s.number("timestamp");
       } else if (r->second == "safety/status") {
         const int state = static_cast<int>(s.number("state"));
         if (state != last_safety) {
@@ -121,7 +128,8 @@ FlightReport flight_report(const rec::McapContents& file, const FlightReportOpti
   std::sort(rows.begin(), rows.end(), [](const StateRow& a, const StateRow& b) { return a.t_ns < b.t_ns; });
   out.armed = t_arm_ns.has_value();
   const double t0 = t_arm_ns.value_or(rows.empty() ? 0.0 : rows.front().t_ns);
-  const double t1 = t_end_ns.value_or(rows.empty() ? t0 : rows.back().t_ns);
+  double t1 = t_end_ns.value_or(rows.empty() ? t0 : rows.back().t_ns);
+  if (t_last_armed_motor_ns && *t_last_armed_motor_ns < t1) t1 = *t_last_armed_motor_ns;
   for (auto& [ts, e] : safety_raw) {
     e.t_s = (ts - t0) * 1e-9;
     out.safety.push_back(e);

@@ -54,6 +54,14 @@ class Recording {
     add("sim/ground_truth", "antiswing::msg::SimGroundTruth", "sim_ground_truth.idl");
     add("actuators/status", "antiswing::msg::MixerStatus", "mixer_status.idl");
     add("safety/status", "antiswing::msg::SafetyStatus", "safety_status.idl");
+    add("actuators/motors", "antiswing::msg::MotorCommand", "motor_command.idl");
+  }
+  void motors(std::uint64_t ts, bool armed) {
+    Cdr c;
+    c.put(ts).put(ts);
+    for (int i = 0; i < 4; ++i) c.put(armed ? 800.0 : 0.0);
+    c.put(std::uint8_t{armed ? std::uint8_t{1} : std::uint8_t{0}});
+    message(3, ts, c.bytes());
   }
   void truth(std::uint64_t ts, const double q[8]) {
     Cdr c;
@@ -145,6 +153,30 @@ TEST(FlightReport, RmsHoverAndSwingDampingOfTheArmedFlight) {
   EXPECT_NE(text.find("flight: 10.0 s armed, 1001 samples of sim/ground_truth"), std::string::npos) << text;
   EXPECT_NE(text.find("| flight | 2.0 cm | 0.0 cm | 0.0 cm |"), std::string::npos) << text;
   EXPECT_NE(text.find("damped below 2 deg 1.6"), std::string::npos) << text;
+}
+
+// The launcher stops the mixer first at the end of a run: its last status says ARMED, and the
+// plant, without rotor commands, falls while the rest of the graph is still recorded. The flight
+// ends with the last armed motor command, so the fall is not in its figures.
+TEST(FlightReport, AMixerStoppedWhileArmedEndsTheFlightAtItsLastArmedCommand) {
+  Recording r;
+  r.mixer(at(-1.0), 0);
+  r.safety(at(-1.0), 0, "");
+  for (int k = -100; k <= 800; ++k) {
+    const double t = k * 0.01;
+    double q[8] = {0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    if (t > 5.0) q[2] = 1.0 - 4.9 * (t - 5.0) * (t - 5.0);  // free fall after the mixer stopped
+    if (k == 0) r.mixer(at(0.0), 1);
+    if (k >= 0 && t <= 5.0) r.motors(at(t), true);
+    r.truth(at(t), q);
+  }
+  r.safety(at(5.1), 2, "FAILSAFE: liveness: mixer STOPPING");
+  const auto rep = flight_report(r.contents, push_at_2s());
+  ASSERT_TRUE(rep.armed);
+  EXPECT_EQ(rep.mixer_final_state, 1);
+  EXPECT_NEAR(rep.flight_s, 5.0, 1e-9);
+  EXPECT_NEAR(rep.rms_p_m[2], 0.0, 1e-12);  // the fall is not in it
+  EXPECT_EQ(rep.worst_safety_state, 0);     // nor the monitor's reaction to the stop
 }
 
 TEST(FlightReport, ASwingThatIsStillLargeAtTheEndIsNotDamped) {
