@@ -83,5 +83,5 @@ if(ANTISWING_WITH_DDS)
     COMMAND $<TARGET_FILE:antiswing_launch> ${ANTISWING_SOURCE_DIR}/deploy/graphs/hil.yaml --dry-run
       --root ${ANTISWING_SOURCE_DIR})
   set_tests_properties(launch_vehicle_graph_dry_run launch_hil_graph_dry_run PROPERTIES LABELS functional
-    PASS_REGULAR_EXPRESSION "7\\. controller +antiswing-controller")
+    PASS_REGULAR_EXPRESSION " 8\\. controller +antiswing-controller")  # 1. is the recorder of --record
 endif()

@@ -232,7 +232,12 @@ TEST(Plan, DescribesEveryComponentInStartOrderAndTheTopicLinks) {
 
 TEST(Kinds, EveryKindPublishesItsHeartbeatAndTheSafetyCriticalOnesAreMixerAndMonitor) {
   for (const auto& k : component_kinds()) {
-    EXPECT_NE(std::find(k.publishes.begin(), k.publishes.end(), "component/status"), k.publishes.end()) << k.kind;
+    // The recorder is an observer: no heartbeat, it is up when it prints its ready line.
+    if (k.kind == "recorder") {
+      EXPECT_FALSE(k.ready_stdout.empty());
+    } else {
+      EXPECT_NE(std::find(k.publishes.begin(), k.publishes.end(), "component/status"), k.publishes.end()) << k.kind;
+    }
     EXPECT_EQ(k.safety_critical, k.kind == "mixer" || k.kind == "safety_monitor") << k.kind;
   }
   EXPECT_EQ(find_kind("nope"), nullptr);

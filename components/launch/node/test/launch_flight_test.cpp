@@ -263,7 +263,7 @@ TEST_F(LaunchFlight, SimGraphFliesHoverPushWindWithAntiSwingLikeTheComposedGraph
   const std::string scenario_text = read_text(scenario);
   ASSERT_TRUE(std::regex_search(scenario_text, seed, std::regex("\nseed: ([0-9]+)")));
   const std::string eval_dir = (dir_ / "eval").string();
-  ChildProcess ev({(fs::path(LAUNCH_BIN).parent_path() / "antiswing").string(), "--log-level", "warn", "eval",
+  ChildProcess ev({(fs::path(LAUNCH_BIN).parent_path() / "antiswing").string(), "--root", ANTISWING_SOURCE_DIR, "--log-level", "warn", "eval",
                    "--scenario", scenario, "--controller", "anti_swing", "--seeds", "1", "--first-seed", seed[1].str(),
                    "--out", eval_dir, "--no-plots"});
   const auto erc = ev.wait_for_exit(120s);

@@ -187,10 +187,18 @@ TEST(Envelope, OneCaseFliesAndDivergenceIsPenalised) {
   env.classes.clasp = env.classes.unclasp = env.classes.gust = 0.0;  // pushes only
   env.classes.settle_window = 4.0;
   const sim::VehicleParams nominal;
+  // Without mocap dropouts: on the composed graph a dropout burst longer than the estimator's
+  // pose timeout invalidates vehicle/state, the monitor fails safe and the mixer's latched
+  // descent lands the vehicle, which the envelope counts as diverged (docs/results.md,
+  // section 0). This test is about run_case and the cost.
+  env.ranges.mocap_dropout = {0.0, 0.0};
+  env.ranges.mocap_burst_probability = {0.0, 0.0};
   const EnvelopeCase c = draw_case(env, nominal, 3);
   ASSERT_EQ(c.kind, "pushes");
   const auto cfg = config::load_file<control::ControllerConfig>(repo_file("config/controller/lqr.yaml"));
-  const CaseMetrics m = run_case(c, "lqr", cfg);
+  RunOptions run;
+  run.root = ANTISWING_SOURCE_DIR;  // the graph and its configs, wherever CTest runs the test
+  const CaseMetrics m = run_case(c, "lqr", cfg, run);
   EXPECT_FALSE(m.diverged) << m.reason << " " << c.summary;
   EXPECT_GT(m.peak_swing_deg, 0.0);
   const double cost = case_cost(m, c);
