@@ -263,9 +263,9 @@ TEST_F(LaunchFlight, SimGraphFliesHoverPushWindWithAntiSwingLikeTheComposedGraph
   const std::string scenario_text = read_text(scenario);
   ASSERT_TRUE(std::regex_search(scenario_text, seed, std::regex("\nseed: ([0-9]+)")));
   const std::string eval_dir = (dir_ / "eval").string();
-  ChildProcess ev({(fs::path(LAUNCH_BIN).parent_path() / "antiswing").string(), "--root", ANTISWING_SOURCE_DIR, "--log-level", "warn", "eval",
-                   "--scenario", scenario, "--controller", "anti_swing", "--seeds", "1", "--first-seed", seed[1].str(),
-                   "--out", eval_dir, "--no-plots"});
+  ChildProcess ev({(fs::path(LAUNCH_BIN).parent_path() / "antiswing").string(), "--root", ANTISWING_SOURCE_DIR,
+                   "--log-level", "warn", "eval", "--scenario", scenario, "--controller", "anti_swing", "--seeds", "1",
+                   "--first-seed", seed[1].str(), "--out", eval_dir, "--no-plots"});
   const auto erc = ev.wait_for_exit(120s);
   ASSERT_TRUE(erc.has_value() && *erc == 0) << ev.stdout_text() << ev.stderr_text();
   const std::string json = read_text(fs::path(eval_dir) / "results.json");
