@@ -45,3 +45,14 @@ add_test(NAME reproduce_short
   COMMAND ${ANTISWING_SOURCE_DIR}/deploy/reproduce.sh --short --bin $<TARGET_FILE_DIR:antiswing>
     --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_short)
 set_tests_properties(reproduce_short PROPERTIES LABELS functional TIMEOUT 120)
+# The eval writes MCAP (issue 10): a flight of the composed graph, recorded with --mcap, gives
+# `antiswing info` its channels and `antiswing plot` the thesis's three figures and the safety
+# state, from the recording alone (the same plotting as for a launched flight's recording).
+add_test(NAME eval_mcap_plot
+  COMMAND bash -c "set -e; d=$(mktemp -d); trap 'rm -rf \"$d\"' EXIT; t='$<TARGET_FILE:antiswing>';
+    \"$t\" --root '${ANTISWING_SOURCE_DIR}' --log-level error eval --scenario config/scenarios/hover_push_wind.yaml --controller pid --seeds 1 --duration 4 --mcap --no-plots --out \"$d\" > /dev/null;
+    \"$t\" info \"$d/mcap/pid/seed_0.mcap\" | grep -q 'sim/ground_truth';
+    \"$t\" info \"$d/mcap/pid/seed_0.mcap\" | grep -q 'summary:     yes';
+    \"$t\" plot \"$d/mcap/pid/seed_0.mcap\" --out \"$d/plots\" > /dev/null;
+    for f in position_error attitude_error swing_angles safety_state; do test -s \"$d/plots/$f.png\"; done; echo ok")
+set_tests_properties(eval_mcap_plot PROPERTIES LABELS functional TIMEOUT 120)
