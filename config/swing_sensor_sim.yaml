@@ -5,3 +5,4 @@ source: swing_raw
 device_path: /tmp/antiswing_swing_pot
 rate_hz: 250.0
 attitude_source: mocap_pose
+attitude_timeout_s: 0.3          # s, above the longest mocap dropout the estimator dead-reckons through

@@ -24,7 +24,7 @@ filter:
   initial_rate_std: 1.0          # rad/s
   max_gap_s: 0.1                 # s
 attitude_source: mocap_pose      # R_WB for the body-to-world step
-attitude_timeout_s: 0.1          # s
+attitude_timeout_s: 0.3          # s, above the longest mocap dropout the estimator dead-reckons through
 stale_timeout_s: 0.05            # s
 reconnect_min_s: 0.1             # s
 reconnect_max_s: 2.0             # s

@@ -107,8 +107,9 @@ TEST_F(SwingNodeTest, AttitudeFromMocapTurnsBodyAnglesIntoWorldAngles) {
   EXPECT_TRUE(s->valid());
   EXPECT_NEAR(s->alpha_x(), 0.0, 2e-3);
   EXPECT_NEAR(s->alpha_y(), 0.2, 2e-3);
-  // The attitude stops (mocap gone): readings go on, but valid = false after attitude_timeout_s.
-  for (int k = 0; k < 30; ++k) {
+  // The attitude stops (mocap gone): readings go on, but valid = false after attitude_timeout_s
+  // (0.3 s by default): 0.4 s of readings.
+  for (int k = 0; k < 80; ++k) {
     dev.push(frame(t - kMs, counts_of(0.2), counts_of(0.0)));
     node.step(t);
     t += 5 * kMs;

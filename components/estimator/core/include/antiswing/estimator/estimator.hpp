@@ -71,7 +71,7 @@ struct EstimatorParams {
   int reset_after_rejections = 10;  ///< consecutive gated measurements of one kind: re-initialise from it
   // Timing.
   double history_s = 0.3;        ///< s, how far back a late measurement is still fused
-  double pose_timeout_s = 0.2;   ///< s, no pose for this long: pose not valid (predicts until then)
+  double pose_timeout_s = 0.3;   ///< s, no pose for this long: pose not valid (predicts on the IMU until then)
   double imu_timeout_s = 0.05;   ///< s, no IMU sample for this long: pose not valid
   double swing_timeout_s = 0.1;  ///< s, no swing measurement for this long: swing not valid
   double max_imu_gap_s = 0.1;    ///< s, a longer gap between IMU samples: navigation re-initialised

@@ -65,7 +65,7 @@ struct SwingSensorNodeConfig {
   swing::SwingCalibration calibration;
   swing::SwingFilterConfig filter;
   std::string attitude_source = "mocap_pose";  ///< "mocap_pose", "vehicle_state" or "level"
-  double attitude_timeout_s = 0.1;             ///< attitude older than this is not fresh, s
+  double attitude_timeout_s = 0.3;             ///< attitude older than this is not fresh, s
   double stale_timeout_s = 0.05;               ///< no accepted reading for this long: stale, s
   double reconnect_min_s = 0.1;                ///< first reopen delay, s
   double reconnect_max_s = 2.0;                ///< largest reopen delay (doubling backoff), s
