@@ -5,7 +5,8 @@
 #     three figures (seed 0): flights of the composed graph deploy/graphs/sim.yaml (lockstep);
 #   - section 4: the table of the check variants (config/controller/checks, seeds 0-4);
 #   - section 0: the envelope report (config/envelope/eval.yaml, first 60 cases, every
-#     shipped setting) and the Table 3.1 reproduction (hover_push_wind, seeds 0-9).
+#     shipped setting) and the Table 3.1 reproduction (hover_push_wind, seeds 0-9);
+#   - docs/img/recording_*.png (docs/recording.md): `antiswing plot` on an eval flight's MCAP.
 # Only the text between the marker comments `<!-- generated:NAME -->` and
 # `<!-- /generated:NAME -->` is rewritten; the rest of docs/results.md is prose and tables
 # of history (tuning rounds, rate sweep, benchmarks) that this script does not touch.
@@ -78,6 +79,17 @@ if ((short)); then
 fi
 results_in=docs/results.md
 results_new="$out/results.md.new"
+
+# docs/recording.md: the figures `antiswing plot` draws from a recording alone, here the MCAP of
+# one composed-graph flight of hover_push_wind (anti_swing, seed 0).
+rec_args=(--seeds 1)
+((short)) && rec_args=(--seeds 1 --duration 4)
+"$tool" --log-level error eval --scenario config/scenarios/hover_push_wind.yaml --controller anti_swing \
+  "${rec_args[@]}" --mcap --no-plots --out "$out/recording" > /dev/null
+"$tool" plot "$out/recording/mcap/anti_swing/seed_0.mcap" --out "$out/recording/plots" > /dev/null
+for f in position_error attitude_error swing_angles safety_state; do
+  cp "$out/recording/plots/$f.png" "$docs_out/img/recording_$f.png"
+done
 
 # replace_block NAME FILE: the lines between the NAME markers of $results_new become FILE.
 replace_block() {
