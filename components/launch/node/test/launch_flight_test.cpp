@@ -153,6 +153,16 @@ class LaunchFlight : public antiswing::testing::ProcessFixture {
     op.poll();
     return done();
   }
+  /// The operator's recovery from a failsafe: DISARM, SIM_RESET (the vehicle back on its stand),
+  /// then waits for a NOMINAL safety status stamped more than `settle` after the reset.
+  static bool recover_to_nominal(ChildProcess& launcher, Operator& op, std::chrono::nanoseconds settle,
+                                 std::chrono::milliseconds timeout) {
+    op.arming(msg::ARM_DISARM);
+    op.sim_reset();
+    const std::uint64_t after = now_ns() + static_cast<std::uint64_t>(settle.count());
+    return wait(
+        launcher, op, [&] { return op.safety_state() == msg::SAFETY_NOMINAL && op.safety.back().ts > after; }, timeout);
+  }
   /// The pid the launcher reported for `name`'s latest start.
   static pid_t pid_of(ChildProcess& launcher, const std::string& name) {
     const std::regex re("started " + name + " \\(pid ([0-9]+)\\)");
@@ -179,13 +189,7 @@ class LaunchFlight : public antiswing::testing::ProcessFixture {
       if (attempt > 0) {
         std::printf("[fly] the flight failed safe before the fault (%s); recovering (attempt %d)\n",
                     op.safety.empty() ? "" : op.safety.back().reason.c_str(), attempt);
-        op.arming(msg::ARM_DISARM);
-        op.sim_reset();
-        const std::uint64_t t_reset = now_ns();
-        ASSERT_TRUE(wait(
-            launcher, op,
-            [&] { return op.safety_state() == msg::SAFETY_NOMINAL && op.safety.back().ts > t_reset + 1'500'000'000; },
-            20s));
+        ASSERT_TRUE(recover_to_nominal(launcher, op, 1500ms, 20s));
         op.arming(msg::ARM_ARM);
       }
       ASSERT_TRUE(wait(
@@ -421,12 +425,7 @@ TEST_F(LaunchFlight, SigstopOfTheEstimatorFor300MsIsDetectedAndFailsSafe) {
               s.reason.c_str(), m ? m->reason.c_str() : "still ARMED");
   EXPECT_LT(detect_ms, 500.0);
   ASSERT_TRUE(m.has_value());  // failed safe
-  op.arming(msg::ARM_DISARM);
-  op.sim_reset();
-  const std::uint64_t t_reset = now_ns();
-  ASSERT_TRUE(wait(
-      p, op, [&] { return op.safety_state() == msg::SAFETY_NOMINAL && op.safety.back().ts > t_reset; }, 15s))
-      << op.safety.back().reason;
+  ASSERT_TRUE(recover_to_nominal(p, op, 0ms, 15s)) << op.safety.back().reason;
   EXPECT_EQ(p.stdout_text().find("estimator exited"), std::string::npos) << p.stdout_text();
   EXPECT_EQ(pid_of(p, "estimator"), est);
   p.terminate();
@@ -452,12 +451,7 @@ TEST_F(LaunchFlight, RestartEstimatorMidFlightReturnsTheGraphToNominal) {
   EXPECT_NE(restart.stdout_text().find("ok: estimator restarted and up"), std::string::npos);
   EXPECT_NE(pid_of(p, "estimator"), before);
   ASSERT_TRUE(op.safety_after(t_restart, msg::SAFETY_FAILSAFE).has_value());
-  op.arming(msg::ARM_DISARM);
-  op.sim_reset();
-  const std::uint64_t t_reset = now_ns();
-  ASSERT_TRUE(wait(
-      p, op, [&] { return op.safety_state() == msg::SAFETY_NOMINAL && op.safety.back().ts > t_reset; }, 15s))
-      << op.safety.back().reason;
+  ASSERT_TRUE(recover_to_nominal(p, op, 0ms, 15s)) << op.safety.back().reason;
   const double back_s = static_cast<double>(op.safety.back().ts - t_restart) * 1e-9;
   std::printf("[restart] estimator restarted; NOMINAL again %.1f s after the restart request\n", back_s);
   op.arming(msg::ARM_ARM);
