@@ -29,18 +29,18 @@ position_error:              # |p_WB - setpoint|, once a set-point arrived
   armed_only: true
   limit_m: 1.0
   clear_m: 0.7
-swing_angle:                 # human safety: sqrt(alpha_x^2 + alpha_y^2)
+swing_angle:                 # human safety: sqrt(alpha_x^2 + alpha_y^2); 70 deg is above the ~62 deg of the envelope's largest push, below cable slack (90)
   severity: failsafe
   trigger_time_s: 0.05
   clear_time_s: 1.0
-  limit_deg: 30.0
-  clear_deg: 20.0
-swing_rate:                  # human safety: sqrt(alpha_x_rate^2 + alpha_y_rate^2)
-  severity: failsafe
+  limit_deg: 70.0
+  clear_deg: 50.0
+swing_rate:                  # sqrt(alpha_x_rate^2 + alpha_y_rate^2): a warning (pushes on short cables and unclasps exceed any useful limit)
+  severity: warning
   trigger_time_s: 0.05
   clear_time_s: 1.0
-  limit_deg_s: 120.0
-  clear_deg_s: 80.0
+  limit_deg_s: 400.0
+  clear_deg_s: 300.0
 stale_data:                  # per topic timeout, s; 0 = not watched
   severity: failsafe
   trigger_time_s: 0.0

@@ -26,7 +26,8 @@ ranges:
   turbulence: [0.0, 0.5]           # m/s
   push_impulse: [0.05, 0.5]        # N s (thesis: 0.25 N s)
   push_duration: [0.1, 0.3]        # s
-  push_max_dv: 2.5                 # m/s: impulse <= 2.5 m/s x payload mass (twice the thesis's 0.25 N s / 0.2 kg)
+  push_max_dv: 2.5                 # m/s: impulse <= 2.5 m/s x sqrt(L / 0.6 m) x payload mass (twice the thesis's 0.25 N s / 0.2 kg on 0.6 m)
+  push_reference_cable: 0.6        # m: the cap scales with sqrt(cable / this): the same swing amplitude (~62 deg free) on every cable
   gust_peak: [1.0, 5.0]            # m/s
   gust_duration: [0.5, 2.0]        # s
   rates_hz: [120, 200, 250, 500, 1000]

@@ -2,7 +2,7 @@
 // estimator, swing sensor and controller (Fast DDS publishers), arms the mixer, then violates
 // a rule and measures the time from the violating sample to the motors in the failsafe or
 // killed state. Repeated trials; median and worst are printed (docs/safety.md reports them).
-//   FAILSAFE trial: payload swing 40 deg (> 30, swing_angle, severity failsafe). Latency: from
+//   FAILSAFE trial: payload swing 40 deg (> the 30 deg this test sets, swing_angle, severity failsafe). Latency: from
 //     the violating payload/swing sample's timestamp_sample to the first actuators/motors
 //     sample published at or after the mixer's FAILSAFE transition.
 //   KILL trial: tilt 80 deg in vehicle/state (> 60, tilt, severity kill). Latency: from the
@@ -66,7 +66,7 @@ TEST_F(SafetyMixer, FastDdsMixerObeysTheCycloneMonitor) {
                  "stale_data:\n  mocap_pose_s: 0\n  swing_s: 0\n  vehicle_state_s: 0\n  control_wrench_s: 0\n"
                  "liveness:\n  components: []\n  use_dds_liveliness: false\n"
                  "tilt:\n  trigger_time_s: 0.0\n  clear_time_s: 0.1\n"
-                 "swing_angle:\n  trigger_time_s: 0.0\n  clear_time_s: 0.1\n"
+                 "swing_angle:\n  trigger_time_s: 0.0\n  clear_time_s: 0.1\n  limit_deg: 30.0\n  clear_deg: 20.0\n"
                  "position_error:\n  enabled: false\nsaturation:\n  enabled: false\n");
   const std::string mixer_cfg = write_file(
       "mixer.yaml", "command_timeout_s: 0.5\nmonitor_timeout_s: 0.5\nfailsafe_hold_s: 30\nstatus_period_s: 0.1\n");

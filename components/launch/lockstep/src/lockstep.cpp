@@ -257,7 +257,10 @@ void LockstepGraph::stop_component(const std::string& name) {
 void LockstepGraph::operator_step(std::int64_t t_ns) {
   safety_sub_->poll();
   mixer_sub_->poll();
-  if (safety_sub_->has_sample()) safety_state_ = safety_sub_->latest().state();
+  if (safety_sub_->has_sample()) {
+    safety_state_ = safety_sub_->latest().state();
+    if (*safety_state_ >= msg::SAFETY_FAILSAFE) safety_alarm_ = bus::get_text(safety_sub_->latest().reason());
+  }
   if (mixer_sub_->has_sample()) mixer_state_ = mixer_sub_->latest().state();
   const auto now = static_cast<std::uint64_t>(t_ns);
   if (setpoint_pub_) {
@@ -269,6 +272,12 @@ void LockstepGraph::operator_step(std::int64_t t_ns) {
     setpoint_pub_->publish(sp);
   }
   if (!armed_at_ns_ && mixer_state_ == msg::MIXER_ARMED) armed_at_ns_ = t_ns;
+  if (armed_at_ns_ && failsafe_reason_.empty() &&
+      (mixer_state_ == msg::MIXER_FAILSAFE || mixer_state_ == msg::MIXER_KILLED)) {
+    failsafe_reason_ = "mixer " + std::string(mixer_state_ == msg::MIXER_FAILSAFE ? "FAILSAFE" : "KILLED") + " (" +
+                       std::string(bus::get_text(mixer_sub_->latest().reason())) + ")";
+    if (!safety_alarm_.empty()) failsafe_reason_ += "; last safety alarm: " + safety_alarm_;
+  }
   if (!op_.arm || armed_at_ns_ || safety_state_ != msg::SAFETY_NOMINAL) return;
   if (last_arm_ns_ && t_ns - *last_arm_ns_ < static_cast<std::int64_t>(std::llround(op_.arm_retry_s * 1e9))) return;
   msg::ArmingCommand a;

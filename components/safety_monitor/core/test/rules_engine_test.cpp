@@ -27,6 +27,12 @@ SafetyConfig quiet_config() {
   auto& s = c.stale_data;
   s.mocap_pose_s = s.imu_s = s.swing_s = s.vehicle_state_s = s.control_wrench_s = s.motors_s = s.allocation_s = 0.0;
   c.liveness.components.clear();
+  // The swing thresholds these tests were written for (the shipped ones are wider: config.hpp).
+  c.swing_angle.limit_deg = 30.0;
+  c.swing_angle.clear_deg = 20.0;
+  c.swing_rate.common.severity = "failsafe";
+  c.swing_rate.limit_deg_s = 120.0;
+  c.swing_rate.clear_deg_s = 80.0;
   return c;
 }
 

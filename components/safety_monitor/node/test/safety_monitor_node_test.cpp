@@ -193,7 +193,7 @@ TEST(SafetyMonitorNode, MixerStateGatesArmedOnlyRules) {
 TEST(SafetyMonitorNode, InconsistentRulesAreRefused) {
   FakePorts ports;
   auto cfg = quiet();
-  cfg.rules.swing_angle.clear_deg = 40.0;
+  cfg.rules.swing_angle.clear_deg = cfg.rules.swing_angle.limit_deg + 5.0;  // clear above the limit
   EXPECT_THROW(SafetyMonitorNode(ports, cfg), std::invalid_argument);
 }
 

@@ -58,7 +58,7 @@ TEST_F(SafetyMonitorProcess, CycloneMonitorDecidesOnFastDdsTopicsAndAFastDdsRead
                                    "stale_data:\n  mocap_pose_s: 0\n  swing_s: 0\n  control_wrench_s: 0\n"
                                    "  vehicle_state_s: 5.0\n  clear_time_s: 0.1\n"
                                    "liveness:\n  components:\n    - {name: controller, timeout_s: 1.0}\n"
-                                   "swing_angle:\n  clear_time_s: 0.1\n"
+                                   "swing_angle:\n  clear_time_s: 0.1\n  limit_deg: 30\n  clear_deg: 20\n"
                                    "non_finite:\n  clear_time_s: 0.2\n");
   ChildProcess monitor({SAFETY_MONITOR_BIN, "--config", f, "--domain", std::to_string(kDomain), "--log-level", "info"});
   ASSERT_TRUE(monitor.wait_for_stdout("ready", 20s)) << monitor.stderr_text();

@@ -42,7 +42,13 @@ void visit_config(config::Visitor& v, EnvelopeRanges& c) {
         {.unit = "m/s",
          .min = 0.0,
          .max = 100.0,
-         .description = "cap of a push's impulse: at most push_max_dv * payload mass (0: no cap)"});
+         .description = "cap of a push's impulse: at most push_max_dv * sqrt(cable / push_reference_cable) * payload "
+                        "mass (0: no cap)"});
+  field(v, "push_reference_cable", c.push_reference_cable,
+        {.unit = "m",
+         .min = 0.05,
+         .max = 10.0,
+         .description = "cable length at which push_max_dv applies unscaled (the thesis's 0.6 m)"});
   r("gust_peak", c.gust_peak, "m/s", 0.0, 50.0, "gust peak air velocity");
   r("gust_duration", c.gust_duration, "s", 0.05, 20.0, "gust duration");
   field(v, "rates_hz", c.rates_hz,
@@ -88,14 +94,16 @@ struct Draw {
   }
 };
 
-/// A push on the payload of mass `m_payload` (kg), its impulse capped (push_max_dv).
-sim::TimelineEvent push_event(Draw& d, const EnvelopeRanges& r, double t, double m_payload) {
+/// A push on the payload of mass `m_payload` (kg) on a cable of `cable` (m), its impulse
+/// capped (push_max_dv, push_reference_cable).
+sim::TimelineEvent push_event(Draw& d, const EnvelopeRanges& r, double t, double m_payload, double cable) {
   sim::TimelineEvent e;
   e.kind = sim::EventKind::kPush;
   e.t = t;
   e.duration = d.u(r.push_duration);
   double impulse = d.u(r.push_impulse);
-  if (r.push_max_dv > 0.0) impulse = std::min(impulse, r.push_max_dv * m_payload);
+  if (r.push_max_dv > 0.0)
+    impulse = std::min(impulse, r.push_max_dv * std::sqrt(cable / r.push_reference_cable) * m_payload);
   const Vector3d f = d.horizontal(impulse / e.duration);
   e.force = {f.x(), f.y(), f.z()};
   return e;
@@ -192,10 +200,10 @@ EnvelopeCase draw_case(const EnvelopeConfig& env, const sim::VehicleParams& nomi
     e.kind = sim::EventKind::kClasp;
     e.t = d.u(2.0, 4.0);
     s.events.push_back(e);
-    if (d.u(0.0, 1.0) < 0.5) s.events.push_back(push_event(d, r, e.t + d.u(2.0, 4.0), p.mass_payload));
+    if (d.u(0.0, 1.0) < 0.5) s.events.push_back(push_event(d, r, e.t + d.u(2.0, 4.0), p.mass_payload, p.cable_length));
   } else if (c.kind == "unclasp") {
     s.payload_attached = true;
-    const sim::TimelineEvent push = push_event(d, r, d.u(1.5, 3.0), p.mass_payload);
+    const sim::TimelineEvent push = push_event(d, r, d.u(1.5, 3.0), p.mass_payload, p.cable_length);
     s.events.push_back(push);
     sim::TimelineEvent e;
     e.kind = sim::EventKind::kUnclasp;
@@ -207,7 +215,7 @@ EnvelopeCase draw_case(const EnvelopeConfig& env, const sim::VehicleParams& nomi
     const int n = 1 + static_cast<int>(d.u(0.0, 3.0));
     double t = d.u(1.5, 3.0);
     for (int i = 0; i < n; ++i) {
-      const sim::TimelineEvent e = push_event(d, r, t, p.mass_payload);
+      const sim::TimelineEvent e = push_event(d, r, t, p.mass_payload, p.cable_length);
       s.events.push_back(e);
       t = e.t + e.duration + d.u(0.3, 4.0);
     }
@@ -215,7 +223,8 @@ EnvelopeCase draw_case(const EnvelopeConfig& env, const sim::VehicleParams& nomi
     s.payload_attached = true;
     const sim::TimelineEvent g = gust_event(d, r, d.u(2.0, 5.0));
     s.events.push_back(g);
-    if (d.u(0.0, 1.0) < 0.5) s.events.push_back(push_event(d, r, g.t + d.u(0.0, g.duration + 2.0), p.mass_payload));
+    if (d.u(0.0, 1.0) < 0.5)
+      s.events.push_back(push_event(d, r, g.t + d.u(0.0, g.duration + 2.0), p.mass_payload, p.cable_length));
   }
   for (const auto& e : s.events)
     if (is_disturbance(e)) t_end = std::max(t_end, end_of(e));
@@ -263,6 +272,7 @@ CaseMetrics run_case(const EnvelopeCase& c, const std::string& name, const contr
     const Errors e = errors(x, sp);
     if (why.empty() && e.e_p.norm() > 5.0) why = "position lost (> 5 m)";
     if (!why.empty()) {
+      if (!loop.failsafe_reason().empty()) why += " after a failsafe landing: " + loop.failsafe_reason();
       m.diverged = true;
       m.t_diverged = t;
       m.reason = why;
@@ -314,6 +324,16 @@ namespace {
 /// attitude loop behind the delays (hundreds of rad/s) costs as much as a diverged axis of
 /// RMS, a calm hover (~5-20 rad/s) almost nothing.
 constexpr double kEffortScale = 50.0;
+/// Settling terms: the product's goal is the swing below 2 deg within kSettleGoal after the
+/// last disturbance (issue 11). Each second of settling costs as much as 5 cm of RMS position
+/// error, and missing the goal costs kSettleMissed more: with the first weights (settling/2 s,
+/// swing RMS/5 deg) the search bought robustness with an underdamped swing (0 of 20
+/// hover_push_wind flights settled).
+constexpr double kSettleCap = 8.0;      ///< s, also the value of "not settled"
+constexpr double kSettleScale = 1.0;    ///< s
+constexpr double kSettleGoal = 3.0;     ///< s
+constexpr double kSettleMissed = 4.0;   ///< cost units
+constexpr double kSwingRmsScale = 2.5;  ///< deg
 }  // namespace
 
 double case_cost(const CaseMetrics& m, const EnvelopeCase& c) {
@@ -325,10 +345,21 @@ double case_cost(const CaseMetrics& m, const EnvelopeCase& c) {
     return std::sqrt(s);
   };
   double settle = 0.0;
-  if (m.has_swing) settle = std::isfinite(m.settling) ? std::min(m.settling, 8.0) : 8.0;
-  const double cost = norm(m.rms_pos) / 0.05 + norm(m.rms_att_deg) / 5.0 + norm(m.rms_swing_deg) / 5.0 + settle / 2.0 +
-                      m.max_tilt_deg / 30.0 + m.altitude_loss / 0.1 + m.effort / kEffortScale;
+  if (m.has_swing) {
+    const double ts = std::isfinite(m.settling) ? std::min(m.settling, kSettleCap) : kSettleCap;
+    settle = ts / kSettleScale + (ts > kSettleGoal ? kSettleMissed : 0.0);
+  }
+  const double cost = norm(m.rms_pos) / 0.05 + norm(m.rms_att_deg) / 5.0 + norm(m.rms_swing_deg) / kSwingRmsScale +
+                      settle + m.max_tilt_deg / 30.0 + m.altitude_loss / 0.1 + m.effort / kEffortScale;
   return std::isfinite(cost) ? cost : 1e3;
+}
+
+std::string case_cost_formula() {
+  return fmt::format(
+      "||rms pos||/0.05 m + ||rms att||/5 deg + ||rms swing||/{:g} deg + min(settling, {:g} s)/{:g} s + {:g} if "
+      "settling > {:g} s (not settled: {:g} s; no payload: 0) + max tilt/30 deg + altitude loss/0.1 m + effort/{:g} "
+      "rad/s; diverged 200..300",
+      kSwingRmsScale, kSettleCap, kSettleScale, kSettleMissed, kSettleGoal, kSettleCap, kEffortScale);
 }
 
 namespace {
@@ -454,6 +485,16 @@ std::string envelope_report(const EnvelopeConfig& env, const std::vector<Envelop
   return o.str();
 }
 
+namespace {
+/// A CSV field (RFC 4180): quoted, with its quotes doubled, when it holds a comma, a quote or a line break.
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char ch : s) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return q + "\"";
+}
+}  // namespace
+
 std::string envelope_csv(const std::vector<EnvelopeCase>& cases,
                          const std::vector<std::pair<std::string, std::vector<CaseMetrics>>>& results) {
   std::ostringstream o;
@@ -470,7 +511,7 @@ std::string envelope_csv(const std::vector<EnvelopeCase>& cases,
           name, c.seed, c.kind, c.rate_hz, c.vehicle.mass_payload, c.scenario.payload_attached, c.vehicle.cable_length,
           c.vehicle.mass_vehicle, c.vehicle.rotor_time_constant, c.scenario.sensors.imu.latency,
           c.scenario.sensors.swing.latency, c.scenario.sensors.mocap.latency, c.scenario.command_latency, m.diverged,
-          std::isfinite(m.t_diverged) ? fmt::format("{:.3f}", m.t_diverged) : "", m.reason, m.max_tilt_deg,
+          std::isfinite(m.t_diverged) ? fmt::format("{:.3f}", m.t_diverged) : "", csv_field(m.reason), m.max_tilt_deg,
           m.altitude_loss, m.peak_swing_deg, std::isfinite(m.settling) ? fmt::format("{:.3f}", m.settling) : "",
           m.rms_pos[0], m.rms_pos[1], m.rms_pos[2], m.rms_att_deg[0], m.rms_att_deg[1], m.rms_att_deg[2],
           m.rms_swing_deg[0], m.rms_swing_deg[1], m.effort, m.max_kappa, case_cost(m, c));

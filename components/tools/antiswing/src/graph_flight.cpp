@@ -230,6 +230,7 @@ RunResult run_closed_loop(const sim::VehicleParams& vehicle, const sim::Scenario
     const double t = loop.time();
     const State8& x = loop.truth();
     if (std::string why = divergence_reason(x); !why.empty()) {
+      if (!loop.failsafe_reason().empty()) why += " after a failsafe landing: " + loop.failsafe_reason();
       acc.diverge(t, why);
       break;
     }

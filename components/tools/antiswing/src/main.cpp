@@ -171,8 +171,7 @@ int tune_envelope_command(const fs::path& root, const TuneArgs& a) {
               "{} restarts; mean case cost initial {:.4f} -> best {:.4f}\n",
               env.name, cs.front().seed, cs.back().seed, res.evaluations, res.accepted, restarts, res.initial_cost,
               res.best_cost)
-       << "# case cost (envelope.hpp case_cost): ||rms pos||/0.05 m + ||rms att||/5 deg + ||rms swing||/5 deg + "
-          "min(settling, 8 s)/2 s + max tilt/30 deg + altitude loss/0.1 m + effort/50 rad/s; diverged 200..300\n";
+       << "# case cost (envelope.cpp case_cost): " << tools::case_cost_formula() << "\n";
     config::write_yaml(os, c);
   };
   write(a.out, best, "");

@@ -145,9 +145,11 @@ TEST(Envelope, DrawsStayInTheRangesAndTuningAndEvalShareNoSeed) {
       if (e.kind == sim::EventKind::kPush) {
         const double impulse = std::hypot(e.force[0], e.force[1]) * e.duration;
         EXPECT_LE(impulse, 0.5 + 1e-9);
-        // push_max_dv: the payload's velocity change is at most 2.5 m/s.
-        EXPECT_LE(impulse / c.vehicle.mass_payload, 2.5 + 1e-9);
-        if (impulse / c.vehicle.mass_payload > 2.5 - 1e-9) ++capped;
+        // push_max_dv: the payload's velocity change is at most 2.5 m/s x sqrt(L / 0.6 m), the
+        // thesis's cable: dv / sqrt(g L) <= 2.5 / sqrt(9.81 x 0.6) = 1.03 on every cable.
+        const double dv_max = 2.5 * std::sqrt(c.vehicle.cable_length / 0.6);
+        EXPECT_LE(impulse / c.vehicle.mass_payload, dv_max + 1e-9);
+        if (impulse / c.vehicle.mass_payload > dv_max - 1e-9) ++capped;
       }
   }
   EXPECT_GT(capped, 0);  // the cap acts on some light payloads (0.5 N s / 0.05 kg would be 10 m/s)

@@ -110,6 +110,9 @@ class LockstepGraph {
   [[nodiscard]] std::optional<std::uint8_t> safety_state() const { return safety_state_; }
   /// The last actuators/status state the operator saw (msg::MIXER_*; nullopt: none yet).
   [[nodiscard]] std::optional<std::uint8_t> mixer_state() const { return mixer_state_; }
+  /// Why the mixer left ARMED for FAILSAFE or KILLED after arming, the first time: the mixer's
+  /// transition reason and the monitor's reason of that moment ("" while it has not happened).
+  [[nodiscard]] const std::string& failsafe_reason() const { return failsafe_reason_; }
 
  private:
   struct Entry;
@@ -137,6 +140,8 @@ class LockstepGraph {
   std::unique_ptr<bus::Publisher<msg::ArmingCommand>> arming_pub_;
   std::unique_ptr<bus::Publisher<msg::Setpoint>> setpoint_pub_;
   std::optional<std::uint8_t> safety_state_, mixer_state_;
+  std::string failsafe_reason_;
+  std::string safety_alarm_;  ///< reason of the last safety/status at FAILSAFE or KILL the operator saw
   std::optional<std::int64_t> armed_at_ns_, last_arm_ns_;
   std::uint32_t command_id_ = 0;
 };

@@ -53,18 +53,25 @@ struct PositionErrorRule {
   double clear_m = 0.7;  ///< m
 };
 
-/// Payload swing angle sqrt(alpha_x^2 + alpha_y^2): the human-safety rule.
+/// Payload swing angle sqrt(alpha_x^2 + alpha_y^2): the human-safety rule. 70 deg: above the
+/// ~62 deg that the largest push of the envelope (twice the thesis's impulse) gives a free
+/// pendulum, below the 90 deg where the cable goes slack and the payload can reach the rotor
+/// plane. The thesis's own push swings the payload ~30 deg: a limit there lands on every push
+/// the product is meant to absorb (docs/safety.md).
 struct SwingAngleRule {
   RuleCommon common{.severity = "failsafe", .trigger_time_s = 0.05, .clear_time_s = 1.0};
-  double limit_deg = 30.0;  ///< deg
-  double clear_deg = 20.0;  ///< deg
+  double limit_deg = 70.0;  ///< deg
+  double clear_deg = 50.0;  ///< deg
 };
 
-/// Payload swing rate sqrt(alpha_x_rate^2 + alpha_y_rate^2): the human-safety rule.
+/// Payload swing rate sqrt(alpha_x_rate^2 + alpha_y_rate^2): a warning by default. The rate
+/// alone cannot tell a hazard from a push on a short cable (2.5 m/s on 0.3 m is ~480 deg/s)
+/// or from an unclasp (the sensor's stick springs back to its centre: ~900 deg/s measured);
+/// the energy that matters shows in the swing angle, which lands.
 struct SwingRateRule {
-  RuleCommon common{.severity = "failsafe", .trigger_time_s = 0.05, .clear_time_s = 1.0};
-  double limit_deg_s = 120.0;  ///< deg/s
-  double clear_deg_s = 80.0;   ///< deg/s
+  RuleCommon common{.severity = "warning", .trigger_time_s = 0.05, .clear_time_s = 1.0};
+  double limit_deg_s = 400.0;  ///< deg/s
+  double clear_deg_s = 300.0;  ///< deg/s
 };
 
 /// Per topic: no new sample (timestamp_sample advanced, finite) received for timeout_s, or

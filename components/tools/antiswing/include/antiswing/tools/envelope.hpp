@@ -41,13 +41,17 @@ struct EnvelopeRanges {
   std::array<double, 2> turbulence{0.0, 0.5};                ///< m/s std per axis
   std::array<double, 2> push_impulse{0.05, 0.5};             ///< N s (thesis: 0.25)
   std::array<double, 2> push_duration{0.1, 0.3};             ///< s
-  /// Largest velocity change of the payload by one push, m/s: the drawn impulse is capped at
-  /// push_max_dv * payload mass (twice the thesis's 0.25 N s on 0.2 kg = 2.5 m/s). Without it
-  /// 0.5 N s on a 0.05-0.1 kg payload (5-10 m/s) swings the payload over 90 deg by itself,
-  /// whatever the vehicle does. 0: no cap.
+  /// Largest velocity change of the payload by one push on a cable of push_reference_cable,
+  /// m/s: the drawn impulse is capped at push_max_dv * sqrt(L / push_reference_cable) *
+  /// payload mass (twice the thesis's 0.25 N s on 0.2 kg = 2.5 m/s on its 0.6 m cable). The
+  /// sqrt(L) keeps dv / sqrt(g L), i.e. the swing amplitude a push gives a free pendulum
+  /// (~62 deg at the cap), the same on every cable. Without the cap 0.5 N s on a 0.05-0.1 kg
+  /// payload (5-10 m/s), or 2.5 m/s on a 0.3 m cable, throws the payload over the top by
+  /// itself, whatever the vehicle does. 0: no cap.
   double push_max_dv = 2.5;
-  std::array<double, 2> gust_peak{1.0, 5.0};                         ///< m/s
-  std::array<double, 2> gust_duration{0.5, 2.0};                     ///< s
+  double push_reference_cable = 0.6;              ///< m, cable length at which push_max_dv applies unscaled
+  std::array<double, 2> gust_peak{1.0, 5.0};      ///< m/s
+  std::array<double, 2> gust_duration{0.5, 2.0};  ///< s
   std::vector<double> rates_hz{120.0, 200.0, 250.0, 500.0, 1000.0};  ///< control rates, drawn uniformly
 };
 void visit_config(config::Visitor& v, EnvelopeRanges& c);
@@ -118,11 +122,12 @@ struct CaseMetrics {
 CaseMetrics run_case(const EnvelopeCase& c, const std::string& name, const control::ControllerConfig& cfg,
                      const RunOptions& run = {});
 
-/// Scalar cost of a case for the search (docs/eval.md): ||rms_pos||/0.05 + ||rms_att||/5 +
-/// ||rms_swing||/5 + min(settling, 8)/2 (8 if not settled; 0 without payload) + max_tilt/30 +
-/// altitude_loss/0.1 + effort/50 (rad/s: a chattering attitude loop behind the delays is a
-/// failure even where it does not diverge); diverged: 200 + 100 (1 - t_div/T) instead.
+/// Scalar cost of a case for the search (docs/eval.md; the formula: case_cost_formula()).
+/// Effort (rad/s) is in it because a chattering attitude loop behind the delays is a failure
+/// even where it does not diverge; diverged: 200 + 100 (1 - t_div/T) instead.
 double case_cost(const CaseMetrics& m, const EnvelopeCase& c);
+/// case_cost as one line of text, for reports and the header of a tuned file.
+std::string case_cost_formula();
 
 /// The per-controller Markdown report of an envelope run.
 std::string envelope_report(const EnvelopeConfig& env, const std::vector<EnvelopeCase>& cases,

@@ -88,6 +88,8 @@ class GraphFlight {
   [[nodiscard]] std::uint64_t rejected_states() const;
   /// Why the flight never started ("" while it did or may still).
   [[nodiscard]] const std::string& not_armed() const { return not_armed_; }
+  /// Why the mixer left ARMED (FAILSAFE or KILLED), "" while it flies (LockstepGraph::failsafe_reason).
+  [[nodiscard]] const std::string& failsafe_reason() const { return graph_->failsafe_reason(); }
   [[nodiscard]] lockstep::LockstepGraph& graph() { return *graph_; }
 
  private:
