@@ -91,6 +91,7 @@ TEST(Lockstep, TheControllerFallingSilentIsAFailsafeOfTheMonitorAndTheMixer) {
   g.run_until(*g.armed_at() + ns(2.0));
   ASSERT_EQ(g.mixer()->state(), mixer::ArmingState::kArmed);
   const std::int64_t t_kill = g.now();
+  EXPECT_EQ(g.failsafe_reason(), "") << "flying: no failsafe yet";
   g.stop_component("controller");  // kill -9
   std::optional<std::int64_t> mixer_failsafe, monitor_failsafe;
   while (g.now() < t_kill + ns(1.0)) {
@@ -103,6 +104,8 @@ TEST(Lockstep, TheControllerFallingSilentIsAFailsafeOfTheMonitorAndTheMixer) {
   // The mixer's command timeout (0.1 s in config/mixer.yaml) and the monitor's stale rule.
   EXPECT_LE(*mixer_failsafe - t_kill, ns(0.15));
   EXPECT_LE(*monitor_failsafe - t_kill, ns(0.6));
+  // Why the mixer left ARMED, as the eval reports it for a failsafe landing.
+  EXPECT_EQ(g.failsafe_reason().rfind("mixer FAILSAFE (", 0), 0u) << g.failsafe_reason();
   // The descent profile ends with the rotors stopped: the mixer disarms on its own.
   g.run_until(t_kill + ns(5.0));
   EXPECT_NE(g.mixer()->state(), mixer::ArmingState::kArmed);
