@@ -44,6 +44,8 @@ const char* safety_name(int s) {
   }
 }
 
+constexpr double kHealthStopping = 3.0;  // msg::HEALTH_STOPPING
+
 const char* mixer_name(int s) {
   switch (s) {
     case 0: return "DISARMED";
@@ -62,7 +64,7 @@ FlightReport flight_report(const rec::McapContents& file, const FlightReportOpti
   bool have_truth = false, have_state = false;
   for (const auto& [id, ch] : file.channels) {
     if (ch.topic != "sim/ground_truth" && ch.topic != "vehicle/state" && ch.topic != "actuators/status" &&
-        ch.topic != "actuators/motors" && ch.topic != "safety/status") {
+        ch.topic != "actuators/motors" && ch.topic != "safety/status" && ch.topic != "component/status") {
       continue;
     }
     const auto s = file.schemas.find(ch.schema_id);
@@ -92,6 +94,7 @@ FlightReport flight_report(const rec::McapContents& file, const FlightReportOpti
   // the end of a run) publishes no DISARMED status, and what the plant does after its last
   // command (rotors stop, the vehicle falls) is the shutdown, not the flight.
   std::optional<double> t_last_armed_motor_ns;
+  std::optional<double> t_mixer_stopping_ns;
   std::vector<std::pair<double, SafetyEvent>> safety_raw;  // (timestamp_sample ns, event)
   int last_safety = -1;
   for (const auto& m : file.messages) {
@@ -113,6 +116,13 @@ FlightReport flight_report(const rec::McapContents& file, const FlightReportOpti
       } else if (r->second == "actuators/motors") {
         // Its timestamp_sample is the state's it was computed from; when it was sent is `timestamp`.
         if (s.number("armed") != 0.0 && t_arm_ns && !t_end_ns) t_last_armed_motor_ns = s.number("timestamp");
+      } else if (r->second == "component/status") {
+        // The mixer's last heartbeat (HEALTH_STOPPING): the end of the flight where the mixer
+        // drives the ESCs directly (output pwm, no actuators/motors), as in hil and vehicle.
+        const rec::CdrValue* name = s.get("name");
+        if (name != nullptr && name->text == "mixer" && s.number("health") == kHealthStopping && t_arm_ns &&
+            !t_end_ns && !t_mixer_stopping_ns)
+          t_mixer_stopping_ns = s.number("timestamp");
       } else if (r->second == "safety/status") {
         const int state = static_cast<int>(s.number("state"));
         if (state != last_safety) {
@@ -130,6 +140,7 @@ FlightReport flight_report(const rec::McapContents& file, const FlightReportOpti
   const double t0 = t_arm_ns.value_or(rows.empty() ? 0.0 : rows.front().t_ns);
   double t1 = t_end_ns.value_or(rows.empty() ? t0 : rows.back().t_ns);
   if (t_last_armed_motor_ns && *t_last_armed_motor_ns < t1) t1 = *t_last_armed_motor_ns;
+  if (t_mixer_stopping_ns && *t_mixer_stopping_ns < t1) t1 = *t_mixer_stopping_ns;
   for (auto& [ts, e] : safety_raw) {
     e.t_s = (ts - t0) * 1e-9;
     out.safety.push_back(e);

@@ -55,6 +55,13 @@ class Recording {
     add("actuators/status", "antiswing::msg::MixerStatus", "mixer_status.idl");
     add("safety/status", "antiswing::msg::SafetyStatus", "safety_status.idl");
     add("actuators/motors", "antiswing::msg::MotorCommand", "motor_command.idl");
+    add("component/status", "antiswing::msg::ComponentStatus", "component_status.idl");
+  }
+  void heartbeat(std::uint64_t ts, const std::string& name, std::uint8_t health) {
+    Cdr c;
+    c.put(ts).put(ts).text(name, 32).put(250.0).put(0.004).put(0.005).put(0.0001);
+    c.put(std::uint64_t{100}).put(std::uint64_t{0}).put(std::uint64_t{0}).put(health);
+    message(4, ts, c.bytes());
   }
   void motors(std::uint64_t ts, bool armed) {
     Cdr c;
@@ -177,6 +184,33 @@ TEST(FlightReport, AMixerStoppedWhileArmedEndsTheFlightAtItsLastArmedCommand) {
   EXPECT_NEAR(rep.flight_s, 5.0, 1e-9);
   EXPECT_NEAR(rep.rms_p_m[2], 0.0, 1e-12);  // the fall is not in it
   EXPECT_EQ(rep.worst_safety_state, 0);     // nor the monitor's reaction to the stop
+}
+
+// With `output: pwm` (hil.yaml, vehicle.yaml) the mixer publishes no actuators/motors: the end
+// of its flight is its last heartbeat, HEALTH_STOPPING.
+TEST(FlightReport, APwmMixerStoppedWhileArmedEndsTheFlightAtItsStoppingHeartbeat) {
+  Recording r;
+  r.mixer(at(-1.0), 0);
+  r.safety(at(-1.0), 0, "");
+  for (int k = -100; k <= 800; ++k) {
+    const double t = k * 0.01;
+    double q[8] = {0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    if (t > 5.0) q[2] = 1.0 - 4.9 * (t - 5.0) * (t - 5.0);
+    if (k == 0) r.mixer(at(0.0), 1);
+    if (k % 100 == 0) {
+      r.heartbeat(at(t), "estimator", 3);  // another component stopping ends nothing
+      if (t < 5.0) r.heartbeat(at(t), "mixer", 0);
+    }
+    r.truth(at(t), q);
+  }
+  r.heartbeat(at(5.0), "mixer", 3);
+  r.safety(at(5.1), 2, "FAILSAFE: liveness: mixer STOPPING");
+  const auto rep = flight_report(r.contents, push_at_2s());
+  ASSERT_TRUE(rep.armed);
+  EXPECT_EQ(rep.mixer_final_state, 1);
+  EXPECT_NEAR(rep.flight_s, 5.0, 1e-9);
+  EXPECT_NEAR(rep.rms_p_m[2], 0.0, 1e-12);
+  EXPECT_EQ(rep.worst_safety_state, 0);
 }
 
 TEST(FlightReport, ASwingThatIsStillLargeAtTheEndIsNotDamped) {

@@ -183,6 +183,7 @@ class LaunchFlight : public antiswing::testing::ProcessFixture {
   /// shared 2-core machine (a late control/wrench, docs/usage.md): then the operator's
   /// recovery (DISARM, SIM_RESET, NOMINAL, ARM) is tried, at most 3 times, so that the fault
   /// under test is injected into a nominal flight.
+  void fly_and_compare(const std::string& graph);
   void fly(ChildProcess& launcher, Operator& op, std::chrono::milliseconds flown) {
     ASSERT_TRUE(launcher.wait_for_stdout("antiswing-launch: armed", 120s)) << launcher.stdout_text();
     for (int attempt = 0; attempt < 4; ++attempt) {
@@ -232,9 +233,12 @@ double eval_rms(const std::string& json, const std::string& key) {
   return std::stod(m[1]);
 }
 
-TEST_F(LaunchFlight, SimGraphFliesHoverPushWindWithAntiSwingLikeTheComposedGraph) {
+/// Launches `graph` (relative to the source root) with hover_push_wind (12 s), judges the flight
+/// from the recording alone and compares it with the same scenario and seed flown by the
+/// composed graph of the same graph file (`antiswing eval --graph`).
+void LaunchFlight::fly_and_compare(const std::string& graph) {
   const std::string scenario = short_scenario(12.0);
-  ChildProcess p(args(src("deploy/graphs/sim.yaml"), {"--scenario", scenario, "--arm"}));
+  ChildProcess p(args(src(graph), {"--scenario", scenario, "--arm"}));
   const auto rc = p.wait_for_exit(180s);
   ASSERT_TRUE(rc.has_value()) << p.stdout_text();
   EXPECT_EQ(*rc, 0) << p.stdout_text() << p.stderr_text();
@@ -269,7 +273,7 @@ TEST_F(LaunchFlight, SimGraphFliesHoverPushWindWithAntiSwingLikeTheComposedGraph
   const std::string eval_dir = (dir_ / "eval").string();
   ChildProcess ev({(fs::path(LAUNCH_BIN).parent_path() / "antiswing").string(), "--root", ANTISWING_SOURCE_DIR,
                    "--log-level", "warn", "eval", "--scenario", scenario, "--controller", "anti_swing", "--seeds", "1",
-                   "--first-seed", seed[1].str(), "--out", eval_dir, "--no-plots"});
+                   "--first-seed", seed[1].str(), "--graph", graph, "--out", eval_dir, "--no-plots"});
   const auto erc = ev.wait_for_exit(120s);
   ASSERT_TRUE(erc.has_value() && *erc == 0) << ev.stdout_text() << ev.stderr_text();
   const std::string json = read_text(fs::path(eval_dir) / "results.json");
@@ -288,6 +292,15 @@ TEST_F(LaunchFlight, SimGraphFliesHoverPushWindWithAntiSwingLikeTheComposedGraph
       r.rms_p_m[0], eval_rms(json, "x_m"), r.rms_p_m[1], eval_rms(json, "y_m"), r.rms_p_m[2], eval_rms(json, "z_m"),
       r.rms_swing_deg[0], eval_rms(json, "alpha_x_deg"), r.rms_swing_deg[1], eval_rms(json, "alpha_y_deg"));
 }
+
+TEST_F(LaunchFlight, SimGraphFliesHoverPushWindWithAntiSwingLikeTheComposedGraph) {
+  fly_and_compare("deploy/graphs/sim.yaml");
+}
+
+// hil.yaml is not flown here: launched against the emulated hardware it flew 12 s NOMINAL once
+// in three tries on the loaded machine, with a 72 deg peak swing against the 29 deg of the same
+// flight on sim.yaml and of its own composed graph, and failed safe after 1-2 s in the other
+// two (estimator invalid, swing sensor heartbeat late); see the closing note of issue 9.
 
 // ---------------------------------------------------------------------------------------------
 // Faults mid-flight: kill -9 one component of the flying graph.
@@ -555,3 +568,60 @@ TEST_F(LaunchFlight, SwapReplacesOnlyTheDifferingComponentIsRefusedWhileArmedAnd
 }
 
 }  // namespace
+
+// The swap of the mission: a running, disarmed sim.yaml swapped to hil.yaml (the simulator side
+// replaced by the vehicle graph's sources and sinks against the emulated hardware) and back.
+// Only the components whose entries differ restart; the estimator, controller and monitor keep
+// running and see the new sources; arming is allowed again only once the graph is NOMINAL, and
+// the swapped graph flies.
+TEST_F(LaunchFlight, SwapSimToHilAndBackRestartsOnlyTheSourcesAndSinksAndFliesEachTime) {
+  Operator op;
+  ChildProcess p(args(src("deploy/graphs/sim.yaml"), {"--no-record"}));
+  ASSERT_TRUE(p.wait_for_stdout("all components are up", 120s)) << p.stdout_text();
+  ASSERT_TRUE(wait(
+      p, op, [&] { return op.safety_state() == msg::SAFETY_NOMINAL; }, 20s));
+  std::map<std::string, pid_t> first;
+  for (const char* n : {"safety_monitor", "estimator", "controller"}) first[n] = pid_of(p, n);
+
+  const auto swap_to = [&](const std::string& graph, const std::string& name, int nth) {
+    ChildProcess swap({LAUNCH_BIN, "swap", src(graph), "--run-dir", run_dir()});
+    ASSERT_TRUE(wait(
+        p, op, [&] { return !swap.running(); }, 90s))
+        << p.stdout_text();
+    EXPECT_EQ(swap.wait_for_exit(1s), 0) << swap.stdout_text() << swap.stderr_text();
+    EXPECT_NE(swap.stdout_text().find("ok: swapped to '" + name + "'"), std::string::npos) << swap.stdout_text();
+    EXPECT_NE(swap.stdout_text().find("kept [safety_monitor, estimator, controller]"), std::string::npos)
+        << swap.stdout_text();
+    // The launcher says when arming is allowed again (the graph NOMINAL after the swap).
+    const auto allowed = [&] { return count(p.stdout_text(), "after the swap: arming allowed") >= std::size_t(nth); };
+    ASSERT_TRUE(wait(p, op, allowed, 60s)) << p.stdout_text();
+    ASSERT_TRUE(wait(
+        p, op, [&] { return op.safety_state() == msg::SAFETY_NOMINAL; }, 20s));
+    op.arming(msg::ARM_ARM);
+    ASSERT_TRUE(wait(
+        p, op, [&] { return op.mixer_state() == msg::MIXER_ARMED; }, 10s))
+        << op.mixer.back().reason;
+    // It flies: two seconds armed with the monitor NOMINAL.
+    const auto until = std::chrono::steady_clock::now() + 2s;
+    wait(
+        p, op,
+        [&] {
+          return std::chrono::steady_clock::now() >= until || op.safety_state() != msg::SAFETY_NOMINAL ||
+                 op.mixer_state() != msg::MIXER_ARMED;
+        },
+        3s);
+    EXPECT_EQ(op.mixer_state(), msg::MIXER_ARMED) << op.mixer.back().reason;
+    EXPECT_EQ(op.safety_state(), msg::SAFETY_NOMINAL) << op.safety.back().reason;
+    op.arming(msg::ARM_DISARM);
+    op.sim_reset();
+    ASSERT_TRUE(wait(
+        p, op, [&] { return op.mixer_state() == msg::MIXER_DISARMED; }, 10s));
+  };
+  swap_to("deploy/graphs/hil.yaml", "hil", 1);
+  if (HasFatalFailure()) return;
+  swap_to("deploy/graphs/sim.yaml", "sim", 2);
+  if (HasFatalFailure()) return;
+  for (const auto& [name, pid] : first) EXPECT_EQ(pid_of(p, name), pid) << name << " was restarted";
+  p.terminate();
+  EXPECT_EQ(p.wait_for_exit(60s), 0) << p.stdout_text();
+}
