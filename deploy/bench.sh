@@ -202,7 +202,12 @@ graph_run() {  # tag rate duration scenario realtime(keep|strip) steadiness(0|1)
   if ! "$bin/antiswing-bench" latency "$d/run/run.mcap" --rate "$rate" > "$d/latency.json" 2> "$d/latency.err"; then
     fail "graph $tag: latency analysis ($(cat "$d/latency.err"))"
   fi
-  meta "{\"graphs\": {\"tag\": \"$tag\", \"rate\": $rate, \"duration\": $dur, \"realtime\": \"$rtl\", \"steadiness\": $steady, \"proc\": $procs, \"rc\": $rc, \"cmd\": \"$cmd\"}}"
+  # The launcher's own summary of the flight (docs/graph.md "The flight's figures"): its first line
+  # and every safety transition after arming.
+  local flight
+  flight=$({ grep -m1 '^flight:' "$d/launch.log" || true; awk '$1 == "safety:" && $2 + 0 >= 0' "$d/launch.log"; } | tr '\n' '\t')
+  meta "$(python3 -c "import json,sys; print(json.dumps({'graphs': {'tag': sys.argv[1], 'rate': int(sys.argv[2]), 'duration': float(sys.argv[3]), 'realtime': sys.argv[4], 'steadiness': int(sys.argv[5]), 'proc': int(sys.argv[6]), 'rc': int(sys.argv[7]), 'cmd': sys.argv[8], 'flight': [x for x in sys.argv[9].split(chr(9)) if x]}}))" \
+    "$tag" "$rate" "$dur" "$rtl" "$steady" "$procs" "$rc" "$cmd" "$flight")"
   if [[ $procs -eq 1 && "$rate" == 250 || $short -eq 1 ]]; then
     local nshm bshm
     nshm=$(grep -c '^-' "$d/dev_shm.txt" 2>/dev/null || true)

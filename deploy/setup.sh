@@ -15,6 +15,7 @@ PACKAGES=(
   libzstd-dev liblz4-dev libwebsocketpp-dev libboost-dev nlohmann-json3-dev nodejs
   clang libclang-rt-14-dev
   clang-format clang-tidy
+  linux-perf
 )
 
 missing=()

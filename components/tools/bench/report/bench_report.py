@@ -246,6 +246,13 @@ def report(work, md_out, command, root):
     P("")
     P("The machine is shared: the load average above is what the figures ran under (noisy).")
     P("")
+    P("How to run: `deploy/bench.sh` (this file, minutes); `deploy/bench.sh --short` checks every stage with tiny counts "
+      "(CTest `bench_short`, labels integration and bench; docs/ untouched); `--work DIR` keeps every raw result (JSON per stage, "
+      "the flights' MCAP recordings and logs, perf data). The bench runs itself in a private network namespace (loopback only, "
+      "private /dev/shm) when it may; DDS domains 130 (Fast DDS ping-pong), 131 (ddsperf), 132 (the graph). "
+      "Pieces: `antiswing-bench ping|pong|latency` and `stack_bench` (components/tools/bench), Cyclone's `ddsperf`, the "
+      "Google Benchmark targets, `antiswing-launch`, `antiswing eval`, `perf`.")
+    P("")
 
     # 1 raw hops
     P("## 1. Raw DDS one-hop latency (payload the size of `vehicle/state`)")
@@ -288,17 +295,19 @@ def report(work, md_out, command, root):
     P("The estimator stamps `vehicle/state` with the newest IMU sample it fused, so the chain is followed from the IMU sample "
       "(`sensors/imu` timestamp_sample = that of the state = of the wrench = of the motor command). The mocap sample is followed to "
       "the first state published after the pose was (the first that can have fused it) and on to that state's motor command. "
-      "Stamps are read back from the flight's MCAP recording (`antiswing-bench latency`); only the armed flight counts.")
+      "Stamps are read back from the flight's MCAP recording (`antiswing-bench latency`); the window is from the first armed motor command to the last motor command "
+      "(a flight that fell into FAILSAFE and was disarmed is still measured to the end; a state the estimator marks invalid gets no wrench, so it starts no chain).")
     P("")
     graphs = meta.get("graphs", [])
-    P("| rate | realtime | armed s | chains | IMU sample -> published (simulator) | -> state (estimator) | -> wrench (controller) | -> motors (mixer) | IMU published -> motors: median / p99 / p99.9 / max | 3 raw hops (median / p99) | ratio (median, p99) | mocap exposure -> motors median / p99 / p99.9 / max |")
-    P("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    P("| rate | realtime | armed s / window s | chains | IMU sample -> published (simulator) | -> state (estimator) | -> wrench (controller) | -> motors (mixer) | IMU published -> motors: median / p99 / p99.9 / max | 3 raw hops (median / p99) | ratio (median, p99) |")
+    P("|---|---|---|---|---|---|---|---|---|---|---|")
+    mocap_rows = []
     goal_p99_500 = None
     ratios = []
     for g in graphs:
         j = load(f"{work}/{g['tag']}/latency.json")
         if j is None:
-            P(f"| {g['rate']} Hz | {g['realtime']} | failed (exit {g.get('rc', '?')}) | | | | | | | | | |")
+            P(f"| {g['rate']} Hz | {g['realtime']} | failed (exit {g.get('rc', '?')}) | | | | | | | | |")
             continue
         c = j["chain"]
         raw_hop = fd.get(("periodic", "best_effort", float(g["rate"])))
@@ -314,15 +323,31 @@ def report(work, md_out, command, root):
         else:
             rawtxt, rtxt = "n/a", "n/a"
         pm = c["pose_to_motors"]
-        P(f"| {g['rate']} Hz | {g['realtime']} | {j['armed_s']:.0f} | {c['imu_chains']} | {hop('imu_publish')} | {hop('imu_to_state')} | {hop('state_to_wrench')} | {hop('wrench_to_motors')} | "
-          f"{us(t['median_us'])} / {us(t['p99_us'])} / {us(t['p999_us'])} / {us(t['max_us'])} | {rawtxt} | {rtxt} | {us(pm['median_us'])} / {us(pm['p99_us'])} / {us(pm['p999_us'])} / {us(pm['max_us'])} |")
+        P(f"| {g['rate']} Hz | {g['realtime']} | {j['armed_s']:.0f} / {j.get('window_s', j['armed_s']):.0f} | {c['imu_chains']} | {hop('imu_publish')} | {hop('imu_to_state')} | {hop('state_to_wrench')} | {hop('wrench_to_motors')} | "
+          f"{us(t['median_us'])} / {us(t['p99_us'])} / {us(t['p999_us'])} / {us(t['max_us'])} | {rawtxt} | {rtxt} |")
+        mocap_rows.append(f"| {g['rate']} Hz | {g['realtime']} | {c['pose_chains']} | {hop('pose_publish')} | {hop('pose_to_state')} | "
+                          f"{us(pm['median_us'])} / {us(pm['p99_us'])} / {us(pm['p999_us'])} / {us(pm['max_us'])} |")
         if g["rate"] == 500 and g["realtime"] == "as in the graph":
             goal_p99_500 = t["p99_us"]
     P("")
     P("Each hop column is median / p99 of `timestamp` differences: the hop's DDS delivery plus the time the sample waits for the next tick of "
       "the receiving loop (every node runs a fixed-rate loop and polls its readers: docs/runtime.md) plus its work. The ratio divides the "
       "graph's part (IMU published -> motor command published, three DDS hops) by three raw Fast DDS hops measured in this run, periodic at the same rate, best effort. "
-      "The mocap column starts at the exposure time the bridge stamps (the scenario's simulated mocap latency included); its first share, exposure -> `mocap/pose` published, is in the JSON (`pose_publish`).")
+      "")
+    P("")
+    P("What each flight was (the launcher's summary from the recording, and every safety transition after arming):")
+    P("")
+    for g in graphs:
+        P(f"- {g['rate']} Hz, realtime {g['realtime']}: " + "; ".join(f"`{x.strip()}`" for x in g.get("flight", [])))
+    P("")
+    P("From the mocap sample (what the issue asks): exposure time as the bridge stamps it (so the simulated capture-to-delivery latency of the mocap model, "
+      "`MocapConfig::latency` in components/simulator/core/include/antiswing/simulator/sensors.hpp, is in the first column) "
+      "-> `mocap/pose` published -> the first `vehicle/state` published after it -> that state's motor command.")
+    P("")
+    P("| rate | realtime | poses followed | exposure -> pose published (NatNet, bridge) | pose published -> first state after it | exposure -> motors: median / p99 / p99.9 / max |")
+    P("|---|---|---|---|---|---|")
+    for row in mocap_rows:
+        P(row)
     P("")
 
     # 3 steadiness
@@ -342,12 +367,14 @@ def report(work, md_out, command, root):
             p = j["periods"][topic]
             P(f"| {g['rate']} Hz | {g['realtime']} | {hb.get('window_s', 0):.0f} s | {loop} (`{topic}`) | {hb.get('window_overruns', 'n/a')} of {hb.get('window_iterations', 'n/a')} | {p['intervals']} | "
               f"{p['mean_s'] * 1e3:.3f} ms | {p['jitter_s'] * 1e6:.1f} us | {p['p999_s'] * 1e3:.3f} ms | {p['max_s'] * 1e3:.3f} ms | {p['late']} |")
-            if g["rate"] == 1000 and g["realtime"] == "as in the graph" and loop == "controller":
-                miss_1k = (hb.get("window_overruns", 0) or 0) + p["late"]
+            if g["rate"] == 1000 and g["realtime"] == "as in the graph":
+                miss_1k = (miss_1k or 0) + (hb.get("window_overruns", 0) or 0) + (p["late"] if loop == "mixer" else 0)
     P("")
     P("A deadline miss is counted two ways: an overrun (the loop's work ended after the next tick was due: `component/status.overruns`, "
       "difference over the armed window) and a published interval longer than 1.5 periods (from the recorded publish stamps; "
-      "`vehicle/state` is best effort, so a sample the recorder dropped also shows as a long interval there).")
+      "`vehicle/state` is best effort, so a sample the recorder dropped also shows as a long interval there; the controller publishes no "
+      "wrench while it has no valid state, so its intervals measure the loop only when the flight stayed NOMINAL, while the mixer "
+      "publishes every tick). The window runs from the first armed motor command to the last motor command of the run.")
     P("")
 
     # 4 compute
@@ -467,7 +494,7 @@ def report(work, md_out, command, root):
         if goal_p99_500 >= 1000:
             missed.add("latency")
     if miss_1k is not None:
-        P(f"| no deadline misses at 1 kHz over 60 s (controller overruns + late intervals) | {miss_1k} | {verdict(miss_1k == 0)} |")
+        P(f"| no deadline misses at 1 kHz over 60 s (overruns of the estimator, controller and mixer loops + motor-command intervals > 1.5 periods) | {miss_1k:.0f} | {verdict(miss_1k == 0)} |")
         if miss_1k:
             missed.add("steadiness")
     if "BM_ControlStep/anti_swing" in vals:

@@ -46,7 +46,7 @@ json status_json(const Status& s) {
 }
 
 /// The chain's stamps, the publish stamps of the loops and the heartbeats of a recording;
-/// only what was published while the mixer was armed (first to last armed motor command).
+/// only what was published from the first armed motor command to the last motor command.
 json analyse(const std::string& path, double rate_hz) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read " + path);
@@ -90,11 +90,11 @@ json analyse(const std::string& path, double rate_hz) {
     }
   }
   if (armed_motors.empty()) throw std::runtime_error(path + ": no armed actuators/motors sample (was --arm given?)");
+  // The window: from the first armed motor command to the last motor command (armed or not:
+  // a flight that fell into FAILSAFE and was disarmed still ran its loops to the end).
   std::uint64_t t0 = armed_motors.front().publish_ns, t1 = t0;
-  for (const auto& m : armed_motors) {
-    t0 = std::min(t0, m.publish_ns);
-    t1 = std::max(t1, m.publish_ns);
-  }
+  for (const auto& m : armed_motors) t0 = std::min(t0, m.publish_ns);
+  for (const auto& m : stamps["actuators/motors"]) t1 = std::max(t1, m.publish_ns);
   const auto window = [&](const std::vector<bench::Stamp>& v) {
     std::vector<bench::Stamp> out;
     for (const auto& s : v) {
@@ -107,12 +107,15 @@ json analyse(const std::string& path, double rate_hz) {
   c.pose = window(stamps["mocap/pose"]);
   c.state = window(stamps["vehicle/state"]);
   c.wrench = window(stamps["control/wrench"]);
-  c.motors = armed_motors;
+  c.motors = window(stamps["actuators/motors"]);
   const bench::ChainLatency l = bench::chain_latency(c);
 
   json out;
   out["file"] = path;
-  out["armed_s"] = static_cast<double>(t1 - t0) * 1e-9;
+  out["window_s"] = static_cast<double>(t1 - t0) * 1e-9;
+  std::uint64_t last_armed = t0;
+  for (const auto& m : armed_motors) last_armed = std::max(last_armed, m.publish_ns);
+  out["armed_s"] = static_cast<double>(last_armed - t0) * 1e-9;
   out["samples"] = {{"sensors/imu", c.imu.size()},
                     {"mocap/pose", c.pose.size()},
                     {"vehicle/state", c.state.size()},

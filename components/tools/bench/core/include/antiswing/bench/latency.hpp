@@ -38,7 +38,7 @@ struct ChainStamps {
   std::vector<Stamp> pose;    ///< mocap/pose (mocap bridge): sample = exposure time
   std::vector<Stamp> state;   ///< vehicle/state: sample = newest IMU sample fused
   std::vector<Stamp> wrench;  ///< control/wrench: sample = that of the state
-  std::vector<Stamp> motors;  ///< actuators/motors: sample = that of the wrench (armed ones only)
+  std::vector<Stamp> motors;  ///< actuators/motors: sample = that of the wrench
 };
 
 /// Latency of the chain sensor -> estimator -> controller -> mixer, per hop.
