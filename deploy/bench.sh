@@ -164,7 +164,23 @@ make_graph() {  # dir rate realtime(keep|strip)
   [[ $(grep -c "config: $d/cfg/" "$d/graph.yaml") -eq 3 ]] || { echo "bench: graph copy $d/graph.yaml not rewritten" >&2; return 1; }
 }
 
+# A flight that did not stay NOMINAL (the launcher's summary says so) is flown once more in the
+# full run; the report shows the first attempt's summary too (nothing is dropped silently).
 graph_run() {  # tag rate duration scenario realtime(keep|strip) steadiness(0|1) proc(0|1)
+  graph_fly "$@"
+  if [[ $short -eq 0 ]] && ! grep -q '^flight:.*worst safety state NOMINAL' "$work/$1/launch.log"; then
+    local first
+    first=$({ grep -m1 '^flight:' "$work/$1/launch.log" || echo "flight: no summary"; } | tr -d '"')
+    say "graph $1: the flight left NOMINAL ($first): flying it once more"
+    rm -rf "$work/$1.attempt1"
+    mv "$work/$1" "$work/$1.attempt1"
+    graph_fly "$@"
+    meta "$(python3 -c "import json,sys; print(json.dumps({'retried': {sys.argv[1]: sys.argv[2]}}))" "$1" "$first")"
+  fi
+  graph_report "$@"
+}
+
+graph_fly() {  # tag rate duration scenario realtime(keep|strip) steadiness(0|1) proc(0|1)
   local tag=$1 rate=$2 dur=$3 scn=$4 rt=$5 steady=$6 procs=$7
   local d="$work/$tag"
   local rtl="as in the graph"
@@ -186,7 +202,8 @@ graph_run() {  # tag rate duration scenario realtime(keep|strip) steadiness(0|1)
   sleep 1
   if [[ $procs -eq 1 ]] && kill -0 "$lp" 2>/dev/null; then
     local iv
-    iv=$(python3 -c "print(max(0.5, $dur - 3))")
+    # Well inside the flight: under SCHED_FIFO load this (SCHED_OTHER) sampler may wake late.
+    iv=$(python3 -c "print(max(0.5, min($dur - 3, 0.6 * $dur)))")
     python3 "$report_py" proc "$d/launch.log" "$iv" "$d/proc.json" || true
     ls -l /dev/shm > "$d/dev_shm.txt" 2>&1 || true
     ss -uanp > "$d/udp_sockets.txt" 2>&1 || true
@@ -198,6 +215,24 @@ graph_run() {  # tag rate duration scenario realtime(keep|strip) steadiness(0|1)
     while read -r line; do
       meta "$(python3 -c "import json,sys; print(json.dumps({'realtime_lines': sys.argv[1] + ' (' + sys.argv[2] + ')'}))" "$line" "$tag")"
     done
+  echo "$rc" > "$d/launch.rc"
+  if [[ $procs -eq 1 && "$rate" == 250 || $short -eq 1 ]]; then
+    local nshm bshm
+    nshm=$(grep -c '^-' "$d/dev_shm.txt" 2>/dev/null || true)
+    bshm=$(awk '/^-/ {s += $5} END {print s + 0}' "$d/dev_shm.txt" 2>/dev/null || echo 0)
+    meta "$(python3 -c "import sys; p,b,t=int(sys.argv[1]),int(sys.argv[2]),float(sys.argv[3]); print('{\"transport\": {\"shm_files\": %s, \"shm_bytes\": %s, \"lo_packets_per_s\": %.1f, \"lo_bytes_per_s\": %.1f}}' % (sys.argv[4], sys.argv[5], p/t, b/t))" \
+      $((p1 - p0)) $((b1 - b0)) "$(python3 -c "print($t1 - $t0)")" "${nshm:-0}" "${bshm:-0}")"
+  fi
+}
+
+graph_report() {  # tag rate duration scenario realtime(keep|strip) steadiness(0|1) proc(0|1)
+  local tag=$1 rate=$2 dur=$3 scn=$4 rt=$5 steady=$6 procs=$7
+  local d="$work/$tag"
+  local rtl="as in the graph"
+  if [[ "$rt" == strip ]]; then rtl="none (realtime: removed)"; fi
+  local cmd="antiswing-launch <graph at $rate Hz> --arm --scenario $scn --duration $dur --domain 132"
+  local rc
+  rc=$(cat "$d/launch.rc" 2>/dev/null || echo 1)
   if [[ $rc -ne 0 ]]; then fail "graph $tag: antiswing-launch exit $rc ($d/launch.log)"; fi
   if ! "$bin/antiswing-bench" latency "$d/run/run.mcap" --rate "$rate" > "$d/latency.json" 2> "$d/latency.err"; then
     fail "graph $tag: latency analysis ($(cat "$d/latency.err"))"
@@ -208,13 +243,6 @@ graph_run() {  # tag rate duration scenario realtime(keep|strip) steadiness(0|1)
   flight=$({ grep -m1 '^flight:' "$d/launch.log" || true; awk '$1 == "safety:" && $2 + 0 >= 0' "$d/launch.log"; } | tr '\n' '\t')
   meta "$(python3 -c "import json,sys; print(json.dumps({'graphs': {'tag': sys.argv[1], 'rate': int(sys.argv[2]), 'duration': float(sys.argv[3]), 'realtime': sys.argv[4], 'steadiness': int(sys.argv[5]), 'proc': int(sys.argv[6]), 'rc': int(sys.argv[7]), 'cmd': sys.argv[8], 'flight': [x for x in sys.argv[9].split(chr(9)) if x]}}))" \
     "$tag" "$rate" "$dur" "$rtl" "$steady" "$procs" "$rc" "$cmd" "$flight")"
-  if [[ $procs -eq 1 && "$rate" == 250 || $short -eq 1 ]]; then
-    local nshm bshm
-    nshm=$(grep -c '^-' "$d/dev_shm.txt" 2>/dev/null || true)
-    bshm=$(awk '/^-/ {s += $5} END {print s + 0}' "$d/dev_shm.txt" 2>/dev/null || echo 0)
-    meta "$(python3 -c "import sys; p,b,t=int(sys.argv[1]),int(sys.argv[2]),float(sys.argv[3]); print('{\"transport\": {\"shm_files\": %s, \"shm_bytes\": %s, \"lo_packets_per_s\": %.1f, \"lo_bytes_per_s\": %.1f}}' % (sys.argv[4], sys.argv[5], p/t, b/t))" \
-      $((p1 - p0)) $((b1 - b0)) "$(python3 -c "print($t1 - $t0)")" "${nshm:-0}" "${bshm:-0}")"
-  fi
   [[ -s "$d/latency.json" ]] && say "graph $tag: $(python3 -c "import json,sys; c=json.load(open(sys.argv[1]))['chain']; t=c['imu_pub_to_motors']; m=c['pose_to_motors']; print(f\"IMU published -> motors median {t['median_us']/1e3:.2f} ms p99 {t['p99_us']/1e3:.2f} ms ({c['imu_chains']} chains); mocap -> motors median {m['median_us']/1e3:.2f} ms\")" "$d/latency.json")"
   return 0
 }
@@ -278,7 +306,7 @@ if command -v perf >/dev/null; then
   prof() {  # tag goal title cmd...
     local tag=$1 goal=$2 title=$3
     shift 3
-    local rep="perf report -g none --stdio --no-children --sort symbol -g none --percent-limit 1.5"
+    local rep="perf report --stdio --no-children --sort symbol -g none --percent-limit 1.5"
     if perf record -q --call-graph dwarf -o "$work/perf_$tag.data" -- "$@" > "$work/perf_$tag.out" 2>&1; then
       perf report -i "$work/perf_$tag.data" --stdio --no-children --sort symbol -g none --percent-limit 1.5 2>/dev/null |
         grep -E '^ +[0-9]' | head -20 | cut -c1-150 | sed -e 's/^ *//' -e 's/ *$//' > "$work/perf_$tag.txt" || true

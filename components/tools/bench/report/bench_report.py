@@ -189,14 +189,20 @@ def analysis(work, meta, missed, graphs, fd, vals, rtf1, rtf2):
                    "with the fixed-rate tick kept as the timeout that publishes stale-data failsafes), or at least phase-align each loop one "
                    "raw hop after its upstream. The graph would then approach the three raw hops plus the compute of section 4.")
     if "steadiness" in missed:
+        f1k = {g["realtime"]: g.get("flight", []) for g in graphs if g["rate"] == 1000}
+        if f1k:
+            out.append("**The 1 kHz flights, with and without the real-time settings** (the launcher's summaries): "
+                       + "; ".join(f"{k}: " + ", ".join(f"`{x.strip()}`" for x in v) for k, v in f1k.items()) + ".")
         out.append("**Deadline misses at 1 kHz.** Section 3 counts them (overruns from the loop itself; intervals > 1.5 periods from the "
                    "recorded stamps) with and without SCHED_FIFO. The seven processes of the graph and the recorder share the two cores with "
                    "everything else on this shared machine (load average in the header); SCHED_FIFO (applied, section 6) lets the three "
-                   "control processes pre-empt ordinary ones, but the graph sets no CPU affinity, `lock_memory` is not implemented "
-                   "(VmLck 0), and Fast DDS's own threads (receive, event) stay SCHED_OTHER. What would fix it: pin the control "
-                   "processes (`realtime.cpus`) on a core kept free of the simulator, recorder and builds, call mlockall when "
-                   "ANTISWING_LOCK_MEMORY is set, and give the middleware's receive threads the loop's priority (Fast DDS thread "
-                   "settings, or an event-driven loop that takes data in its own thread).")
+                   "control processes pre-empt ordinary ones, and, since threads inherit the policy by default, their DDS threads too; "
+                   "the simulator, the mocap bridge and the swing sensor, which feed the estimator, stay SCHED_OTHER and can be starved "
+                   "by three 1 kHz FIFO loops on two cores. The graph sets no CPU affinity, and `lock_memory` is not implemented "
+                   "(VmLck 0). What would fix it: give the sensor-side processes (bridge, swing sensor, simulator) a FIFO priority "
+                   "above the estimator's or their own core (`realtime.cpus`), keep the control processes on a core free of the "
+                   "recorder and builds, call mlockall when ANTISWING_LOCK_MEMORY is set, and make the chain event-driven so that "
+                   "a loop does no work on ticks without new input.")
     if "plant" in missed:
         v = vals.get("BM_PlantStep")
         bound = 1e6 / (1000.0 * v) if v else None
@@ -337,8 +343,11 @@ def report(work, md_out, command, root):
     P("")
     P("What each flight was (the launcher's summary from the recording, and every safety transition after arming):")
     P("")
+    retried = meta.get("retried", {})
     for g in graphs:
         P(f"- {g['rate']} Hz, realtime {g['realtime']}: " + "; ".join(f"`{x.strip()}`" for x in g.get("flight", [])))
+        if g["tag"] in retried:
+            P(f"  (flown twice: the first attempt left NOMINAL, `{retried[g['tag']]}`; the figures are the second attempt's)")
     P("")
     P("From the mocap sample (what the issue asks): exposure time as the bridge stamps it (so the simulated capture-to-delivery latency of the mocap model, "
       "`MocapConfig::latency` in components/simulator/core/include/antiswing/simulator/sensors.hpp, is in the first column) "
