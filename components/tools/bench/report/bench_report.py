@@ -210,17 +210,17 @@ def analysis(work, meta, missed, graphs, fd, vals, rtf1, rtf2):
                    "each of the four RK4 stages recomputes the Euler and swing trigonometry several times (mass matrix, its partials, "
                    "gravity, drag) and `mass_matrix_partials` fills eight dense 8x8 matrices of which four are non-zero and mostly zero "
                    "inside. What would fix it: compute the trigonometric terms once per stage and pass them down, form C(q, q')q' from "
-                   "the non-zero 3x3 / 3x2 blocks only, and solve M with its block structure (the 3x3 translational block is diagonal "
-                   "without a payload) instead of a general LDLT."
+                   "the non-zero 3x3 / 3x2 blocks only, and solve M with its block structure instead of a general LDLT."
                    + (f" The plant alone at the scenario's 1 kHz bounds the eval to {bound:.0f}x real time per core." if bound else ""))
     if "eval" in missed:
         out.append("**Eval real-time factor.** The composed graph runs single-threaded in lockstep; on two cores two processes at once "
                    f"gave {rtf2:.0f}x against {rtf1:.0f}x for one (a shared machine: the other core is not idle). The profile (above) is "
-                   "spread over the plant (see above), the estimator (Eigen's general `gebp_kernel`: products of dynamic-size matrices), "
+                   "spread over the plant (see above), the estimator (Eigen's general matrix-product kernel `gebp_kernel`, whose callers in the call graph include "
+                   "`Estimator::predict`'s covariance products), "
                    "allocation (`_int_malloc`) and the kernel. 1000x on two cores needs each process about 500x, i.e. one simulated "
                    "millisecond (plant step, sensors, estimator at its rate, controller, mixer, the in-memory bus) in about 2 us: the "
-                   "plant alone is above that (section 4). What would fix it: the plant work above; fixed-size Eigen types in the "
-                   "estimator's filters (no heap, no general GEMM); then seeds in parallel inside one eval (a `--jobs N` that keeps "
+                   "plant alone is above that (section 4). What would fix it: the plant work above; a covariance prediction that uses the "
+                   "structure of the transition matrix instead of full matrix products, and no heap allocation per step; then seeds in parallel inside one eval (a `--jobs N` that keeps "
                    "results identical to `--jobs 1`).")
     return "\n\n".join(out)
 
@@ -381,9 +381,9 @@ def report(work, md_out, command, root):
     P("")
     P("A deadline miss is counted two ways: an overrun (the loop's work ended after the next tick was due: `component/status.overruns`, "
       "difference over the armed window) and a published interval longer than 1.5 periods (from the recorded publish stamps; "
-      "`vehicle/state` is best effort, so a sample the recorder dropped also shows as a long interval there; the controller publishes no "
-      "wrench while it has no valid state, so its intervals measure the loop only when the flight stayed NOMINAL, while the mixer "
-      "publishes every tick). The window runs from the first armed motor command to the last motor command of the run.")
+      "`vehicle/state` is best effort, so a sample the recorder dropped also shows as a long interval there; the controller publishes a "
+      "wrench only for a state it accepted, and skips a state whose stamp did not advance (`min_dt_s`), so its intervals follow the "
+      "new IMU stamps, not its loop; the mixer publishes every tick). The window runs from the first armed motor command to the last motor command of the run.")
     P("")
 
     # 4 compute
