@@ -5,7 +5,8 @@
 #     three figures (seed 0): flights of the composed graph deploy/graphs/sim.yaml (lockstep);
 #   - section 4: the table of the check variants (config/controller/checks, seeds 0-4);
 #   - section 0: the envelope report (config/envelope/eval.yaml, first 60 cases, every
-#     shipped setting) and the Table 3.1 reproduction (hover_push_wind, seeds 0-9);
+#     shipped setting), the Table 3.1 reproduction (hover_push_wind, seeds 0-9) and the
+#     attitude-bandwidth comparison (the same 60 cases, anti_swing and two check variants);
 #   - docs/img/recording_*.png (docs/recording.md): `antiswing plot` on an eval flight's MCAP.
 # Only the text between the marker comments `<!-- generated:NAME -->` and
 # `<!-- /generated:NAME -->` is rewritten; the rest of docs/results.md is prose and tables
@@ -71,6 +72,10 @@ mkdir -p "$out"
 "$tool" --log-level warn eval "${envelope_args[@]}" "${section0_controllers[@]}" --out "$out/envelope" > /dev/null
 "$tool" --log-level warn eval --scenario config/scenarios/hover_push_wind.yaml "${section0_controllers[@]}" \
   "${table31_args[@]}" --out "$out/table31" --no-plots > /dev/null
+# Section 0, "Attitude bandwidth against delay": the tuned anti_swing against two check variants
+# with a faster attitude row and swing feedback of the damping sign (config/controller/checks).
+"$tool" --log-level warn eval "${envelope_args[@]}" --controller anti_swing --controller checks/as_att6 \
+  --controller checks/as_att10 --out "$out/bandwidth" > /dev/null
 
 docs_out=docs
 if ((short)); then
@@ -110,6 +115,7 @@ replace_block eval "$out/eval/table.md"
 replace_block checks "$out/checks/table.md"
 replace_block envelope "$out/envelope/envelope.md"
 replace_block table31 "$out/table31/table.md"
+replace_block bandwidth "$out/bandwidth/envelope.md"
 
 # Outside the markers nothing may change.
 strip() { awk '/^<!-- generated:/ { skip = 1; next } /^<!-- \/generated:/ { skip = 0; next } !skip' "$1"; }
@@ -127,7 +133,7 @@ for png in position_error.png attitude_error.png swing_angles.png; do
     ((short)) || exit 1
   fi
 done
-for block in eval checks envelope table31; do
+for block in eval checks envelope table31 bandwidth; do
   grep -qxF "<!-- generated:$block -->" "$docs_out/results.md" || { echo "reproduce: lost block $block" >&2; exit 1; }
 done
 grep -q '^| anti_swing |' "$docs_out/results.md" || { echo "reproduce: no anti_swing row in the eval table" >&2; exit 1; }
