@@ -10,8 +10,8 @@
 #                                           keys of the clean units (DIR: components tests)
 #   deploy/lint.sh tidy-keys BUILD_DIR [DIR...]  print every unit's key, run nothing
 #   deploy/lint.sh fix DIR...               clang-format -i (rewrite in place)
-# DIRs are relative to the repository root. Which DIRs the tests check is the CMake cache
-# variable ANTISWING_LINT_DIRS (cmake/Lint.cmake). Exits non-zero on any finding.
+# DIRs are relative to the repository root. Which DIRs the tests check are the CMake cache
+# variables ANTISWING_LINT_DIRS and ANTISWING_TIDY_DIRS (cmake/Lint.cmake). Exits non-zero on any finding.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode="${1:-}"

@@ -60,7 +60,8 @@ std::vector<Tok> tokenize(const std::string& t) {
       ++i;
     } else if (std::isspace(static_cast<unsigned char>(c))) {
       ++i;
-    } else if (c == '/' && i + 1 < t.size() && t[i + 1] == '/') {
+    } else if ((c == '/' && i + 1 < t.size() && t[i + 1] == '/') || c == '#') {
+      // a line comment, or a preprocessor line left after include resolution (#pragma...)
       while (i < t.size() && t[i] != '\n') ++i;
     } else if (c == '/' && i + 1 < t.size() && t[i + 1] == '*') {
       i += 2;
@@ -69,8 +70,6 @@ std::vector<Tok> tokenize(const std::string& t) {
         ++i;
       }
       i += 2;
-    } else if (c == '#') {  // preprocessor lines left after include resolution (#pragma...)
-      while (i < t.size() && t[i] != '\n') ++i;
     } else if (std::isalnum(static_cast<unsigned char>(c)) || c == '_') {
       std::size_t j = i;
       while (j < t.size() && (std::isalnum(static_cast<unsigned char>(t[j])) || t[j] == '_')) ++j;
@@ -138,7 +137,7 @@ class Parser {
     }
   }
   std::string identifier() {
-    const std::string s = next();
+    std::string s = next();
     if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_'))
       fail("expected a name, found '" + s + "'");
     return s;
