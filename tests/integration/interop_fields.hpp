@@ -124,6 +124,7 @@ class Checker {
   void operator()(const char* name, const V& got) {
     V expected{};
     filler_(name, expected);
+    // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): bitwise on purpose (doubles, no padding)
     if (std::memcmp(&expected, &got, sizeof(V)) != 0) {
       ok_ = false;
       if (!first_bad_.empty()) return;

@@ -9,7 +9,9 @@
 #include <cerrno>
 #include <csignal>
 #include <cstring>
+#include <iterator>
 #include <stdexcept>
+#include <utility>
 
 extern char** environ;
 
@@ -19,7 +21,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr std::chrono::milliseconds kKillGrace{1000};
 
-std::vector<std::string> merged_environment(const std::vector<std::string>& extra) {
+std::vector<std::string> merged_environment(std::vector<std::string> extra) {
   std::vector<std::string> out;
   for (char** e = environ; *e != nullptr; ++e) {
     const std::string_view cur(*e);
@@ -28,7 +30,7 @@ std::vector<std::string> merged_environment(const std::vector<std::string>& extr
     for (const auto& x : extra) replaced = replaced || x.substr(0, x.find('=')) == name;
     if (!replaced) out.emplace_back(cur);
   }
-  out.insert(out.end(), extra.begin(), extra.end());
+  out.insert(out.end(), std::make_move_iterator(extra.begin()), std::make_move_iterator(extra.end()));
   return out;
 }
 
@@ -37,11 +39,13 @@ std::vector<std::string> merged_environment(const std::vector<std::string>& extr
 ChildProcess::ChildProcess(std::vector<std::string> argv, std::vector<std::string> env) {
   if (argv.empty()) throw std::invalid_argument("ChildProcess: empty argv");
   // Everything the child needs is built before fork: after fork only async-signal-safe calls.
-  const std::vector<std::string> envs = merged_environment(env);
+  const std::vector<std::string> envs = merged_environment(std::move(env));
   std::vector<char*> c_argv;
+  c_argv.reserve(argv.size() + 1);
   for (auto& a : argv) c_argv.push_back(a.data());
   c_argv.push_back(nullptr);
   std::vector<char*> c_env;
+  c_env.reserve(envs.size() + 1);
   for (const auto& e : envs) c_env.push_back(const_cast<char*>(e.c_str()));
   c_env.push_back(nullptr);
 

@@ -142,9 +142,10 @@ std::vector<std::uint8_t> decompress(const std::string& compression, std::span<c
       std::size_t src = in.size() - in_pos, dst = out.size() - out_pos;
       ret = LZ4F_decompress(ctx, out.data() + out_pos, &dst, in.data() + in_pos, &src, nullptr);
       if (LZ4F_isError(ret)) {
-        const std::string e = LZ4F_getErrorName(ret);
+        std::string e = "lz4: ";
+        e += LZ4F_getErrorName(ret);
         LZ4F_freeDecompressionContext(ctx);
-        throw McapError("lz4: " + e + where);
+        throw McapError(e + where);
       }
       if (src == 0 && dst == 0) break;
       in_pos += src;

@@ -40,7 +40,7 @@ TEST(FlightPlot, ErrorsAgainstTheSetpointInForceAndSafetySteps) {
   w.write_message(ss, 0, 10, 0, safety(0));
   for (int i = 0; i < 10; ++i) {
     const double q[8] = {0.1, 0, 1.5, 0, 0, 0, 0.01 * i, 0};
-    const auto t = static_cast<std::uint64_t>(1'000'000'000 + i * 100'000'000);
+    const std::uint64_t t = 1'000'000'000 + static_cast<std::uint64_t>(i) * 100'000'000;
     w.write_message(vs, static_cast<std::uint32_t>(i), 20 + static_cast<std::uint64_t>(i) * 10, t,
                     test::vehicle_state_cdr(t, q));
     if (i == 4) w.write_message(sp, 1, 65, 0, setpoint(2.0));

@@ -72,7 +72,7 @@ std::filesystem::path find_idl_dir(const std::string& flag) {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
-    const fs::path share = exe.parent_path().parent_path() / "share" / "antiswing" / "idl";
+    fs::path share = exe.parent_path().parent_path() / "share" / "antiswing" / "idl";
     if (fs::exists(share / "vehicle_state.idl")) return share;
   }
   throw std::runtime_error("cannot find the idl/ directory (give --idl-dir)");

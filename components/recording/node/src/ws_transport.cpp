@@ -33,7 +33,7 @@ WsTransport::WsTransport(std::uint16_t port, std::string subprotocol, Handler& h
   d.server.init_asio(&d.io);
   d.server.set_reuse_addr(true);
   d.server.set_validate_handler([&d](websocketpp::connection_hdl h) {
-    const auto con = d.server.get_con_from_hdl(h);
+    const auto con = d.server.get_con_from_hdl(std::move(h));
     const auto& offered = con->get_requested_subprotocols();
     if (std::find(offered.begin(), offered.end(), d.subprotocol) == offered.end()) {
       con->set_status(websocketpp::http::status_code::bad_request);
@@ -42,13 +42,13 @@ WsTransport::WsTransport(std::uint16_t port, std::string subprotocol, Handler& h
     con->select_subprotocol(d.subprotocol);
     return true;
   });
-  d.server.set_open_handler([&d](websocketpp::connection_hdl h) {
+  d.server.set_open_handler([&d](const websocketpp::connection_hdl& h) {
     const std::uint64_t id = d.next_id++;
     d.ids[h] = id;
     d.hdls[id] = h;
     d.handler.ws_open(id);
   });
-  const auto closed = [&d](websocketpp::connection_hdl h) {
+  const auto closed = [&d](const websocketpp::connection_hdl& h) {
     const auto it = d.ids.find(h);
     if (it == d.ids.end()) return;
     const std::uint64_t id = it->second;
@@ -58,7 +58,7 @@ WsTransport::WsTransport(std::uint16_t port, std::string subprotocol, Handler& h
   };
   d.server.set_close_handler(closed);
   d.server.set_fail_handler(closed);
-  d.server.set_message_handler([&d](websocketpp::connection_hdl h, Server::message_ptr msg) {
+  d.server.set_message_handler([&d](const websocketpp::connection_hdl& h, const Server::message_ptr& msg) {
     const auto it = d.ids.find(h);
     if (it == d.ids.end()) return;
     const std::string& p = msg->get_payload();
