@@ -10,6 +10,7 @@
 #include <iterator>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -95,8 +96,8 @@ class Recording {
                                                                              .metadata = {}};
   }
   void message(std::uint16_t channel, std::uint64_t ts, std::vector<std::uint8_t> data) {
-    contents.messages.push_back(
-        rec::McapMessage{.channel_id = channel, .sequence = 0, .log_time = ts, .publish_time = ts, .data = data});
+    contents.messages.push_back(rec::McapMessage{
+        .channel_id = channel, .sequence = 0, .log_time = ts, .publish_time = ts, .data = std::move(data)});
   }
 };
 
