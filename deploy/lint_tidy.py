@@ -26,7 +26,7 @@ and generated headers in the build tree included, the latter with the paths take
 text). The file list is the one Ninja recorded when it compiled the unit if Ninja would not
 compile it again (`ninja -n`), else the compiler's own `-M` list from the compile command.
 So one ledger serves every checkout and every preset whose commands differ only in those flags
-(default and ci).
+(default and ci). A passing unit is recorded only if its key is unchanged after the run.
 
 Prints the findings, then one line of totals (wall time, CPU time of the clang-tidy processes)
 and the slowest units.
@@ -159,12 +159,12 @@ def compiler_deps(entry: dict):
 _file_hashes = {}
 
 
-def file_hash(path: Path, build: Path, root: Path) -> str:
+def file_hash(path: Path, build: Path, root: Path, memo: dict = _file_hashes) -> str:
     """Hash of a file's contents; of a file in the build tree (generated headers: the Cyclone
     ones name their own path and the IDL's in a comment, and make their include guard of the
     path, DDSC__WORK_..._BUILD_DEFAULT_IDL_GEN_..._H), with those paths taken out first."""
     key = str(path)
-    if key not in _file_hashes:
+    if key not in memo:
         try:
             data = path.read_bytes()
             if str(path).startswith(str(build) + "/"):
@@ -172,10 +172,10 @@ def file_hash(path: Path, build: Path, root: Path) -> str:
                 for p, name in ((build, "<BUILD>"), (root, "<ROOT>")):  # include guards made of the path
                     text = text.replace(re.sub(r"[^A-Za-z0-9]", "_", str(p)).upper(), name)
                 data = text.encode("utf-8", "surrogateescape")
-            _file_hashes[key] = hashlib.sha256(data).hexdigest()
+            memo[key] = hashlib.sha256(data).hexdigest()
         except OSError:
-            _file_hashes[key] = "missing"
-    return _file_hashes[key]
+            memo[key] = "missing"
+    return memo[key]
 
 
 def config_chain(source: Path, root: Path) -> str:
@@ -197,7 +197,7 @@ def tidy_version() -> str:
     return "\n".join(l for l in text.splitlines() if "Host CPU" not in l)
 
 
-def unit_key(base: str, entry: dict, build: Path, files: list, root: Path = ROOT) -> str:
+def unit_key(base: str, entry: dict, build: Path, files: list, root: Path = ROOT, memo: dict = _file_hashes) -> str:
     """The key of a unit: `base` (clang-tidy version and arguments), its .clang-tidy chain, its
     normalised command and the paths and contents of `files` (the unit and what it includes;
     relative paths are relative to the build directory), in a canonical order."""
@@ -211,7 +211,7 @@ def unit_key(base: str, entry: dict, build: Path, files: list, root: Path = ROOT
         p = Path(os.path.normpath(d if os.path.isabs(d) else build / d))
         seen[normalise(str(p), build, root)] = p
     for name in sorted(seen):
-        h.update(f"{name}\0{file_hash(seen[name], build, root)}\0".encode())
+        h.update(f"{name}\0{file_hash(seen[name], build, root, memo)}\0".encode())
     return h.hexdigest()
 
 
@@ -272,7 +272,8 @@ def main() -> int:
     xdg = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
     cache = Path(os.environ.get("ANTISWING_LINT_CACHE_DIR") or Path(xdg) / "antiswing" / "clang-tidy")
     jobs = max(1, int(os.environ.get("ANTISWING_LINT_JOBS", "2")))
-    keys, ledger = {}, read_ledger(ledger_path)
+    keys, ledger, unit_files = {}, read_ledger(ledger_path), {}
+    base = ""
     if use_cache:
         cache.mkdir(parents=True, exist_ok=True)
         base = tidy_version() + "\0" + " ".join(TIDY_ARGS) + "\0"
@@ -283,6 +284,7 @@ def main() -> int:
             files = deps.get(entry_output(e))
             if files is None:
                 files = compiler_deps(e)
+            unit_files[rel] = files
             return rel, (unit_key(base, e, build, files) if files is not None else None)
 
         with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
@@ -306,6 +308,9 @@ def main() -> int:
             if rc != 0 or text.strip():
                 failed.append(rel)
                 print(text if text.strip() else f"{rel}: clang-tidy exited {rc}", flush=True)
+            elif keys.get(rel) and unit_key(base, entries[rel], build, unit_files[rel], ROOT, {}) != keys[rel]:
+                # A file changed while the unit was checked: what passed may not be what the key names.
+                print(f"lint: {rel} changed during its run: not recorded as clean", flush=True)
             else:
                 passed.append(rel)
                 if keys.get(rel):

@@ -131,8 +131,10 @@ class KeyTest(unittest.TestCase):
                          "-I<build>/gen -I<root>/buildx")
 
 
-def run(root: Path, *args, cache: Path):
+def run(root: Path, *args, cache: Path, path_prefix: str = ""):
     env = dict(os.environ, ANTISWING_LINT_CACHE_DIR=str(cache))
+    if path_prefix:
+        env["PATH"] = path_prefix + os.pathsep + env["PATH"]
     env.pop("ANTISWING_LINT_LEDGER", None)
     proc = subprocess.run([sys.executable, str(root / "deploy/lint_tidy.py"), *args], cwd=root, env=env,
                           capture_output=True, text=True)
@@ -208,6 +210,21 @@ class LedgerTest(unittest.TestCase):
         rc, out = run(self.root, "build/default", "components", cache=self.cache())
         self.assertEqual(rc, 0, out)
         self.assertIn("0 skipped by the ledger, 0 skipped by the cache, 1 to run", out)
+
+    def test_unit_changed_during_its_run_not_recorded(self):
+        # A stand-in clang-tidy that passes the unit but edits its header meanwhile.
+        bin_dir = Path(self.tmp.name) / "bin"
+        bin_dir.mkdir()
+        fake = bin_dir / "clang-tidy"
+        fake.write_text(f'#!/bin/sh\n[ "$1" = --version ] && {{ echo fake 1; exit 0; }}\n'
+                        f'echo "// edited" >> "{self.tree.header}"\n')
+        fake.chmod(0o755)
+        cache = self.cache()
+        rc, out = run(self.root, "--ledger", "build/default", "components", cache=cache, path_prefix=str(bin_dir))
+        self.assertEqual(rc, 0, out)
+        self.assertIn("components/x/src/a.cpp changed during its run: not recorded as clean", out)
+        self.assertNotIn("components/x/src/a.cpp", (self.root / "deploy/tidy_ledger.txt").read_text())
+        self.assertEqual(list(cache.iterdir()), [])
 
 
 if __name__ == "__main__":
