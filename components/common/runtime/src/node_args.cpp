@@ -4,9 +4,11 @@
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string>
 
+#include "antiswing/runtime/lock_memory.hpp"
 #include "antiswing/runtime/shutdown.hpp"
 
 namespace antiswing::runtime {
@@ -45,6 +47,12 @@ int run_main(std::string_view name, CLI::App& app, int argc, char** argv, const 
     // The log level was validated by the CLI check above.
     const auto* level = app.get_option("--log-level");
     setup_logging(name, level->empty() ? "info" : level->as<std::string>());
+    const LockMemoryResult lock = apply_lock_memory_request(std::getenv(kLockMemoryEnv));
+    if (lock.applied) {
+      spdlog::info("{}", lock.message);
+    } else if (lock.requested) {
+      spdlog::warn("{}", lock.message);
+    }
     install_shutdown_handlers();
     return body();
   } catch (const config::ConfigError& e) {

@@ -1,11 +1,16 @@
 #include <gtest/gtest.h>
 
+#include <sys/mman.h>
+
 #include <cmath>
 #include <csignal>
+#include <fstream>
+#include <string>
 #include <vector>
 
 #include "antiswing/bus/fake_bus.hpp"
 #include "antiswing/runtime/heartbeat.hpp"
+#include "antiswing/runtime/lock_memory.hpp"
 #include "antiswing/runtime/loop.hpp"
 #include "antiswing/runtime/shutdown.hpp"
 
@@ -114,3 +119,35 @@ TEST(Heartbeat, PublishesAtItsPeriodWithTheLoopStatistics) {
 
 }  // namespace
 }  // namespace antiswing::runtime
+
+namespace {
+/// VmLck of this process, kB (/proc/self/status), -1 when unreadable.
+long locked_kb() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("VmLck:", 0) == 0) return std::stol(line.substr(6));
+  return -1;
+}
+}  // namespace
+
+// The launcher's lock_memory (ANTISWING_LOCK_MEMORY=1) locks the process's pages where the
+// process may, and says so where it may not; any other value does nothing.
+TEST(LockMemory, OnlyOneRequestsItAndAnAppliedLockShowsInVmLck) {
+  using antiswing::runtime::apply_lock_memory_request;
+  for (const char* v : {static_cast<const char*>(nullptr), "", "0", "yes"}) {
+    const auto r = apply_lock_memory_request(v);
+    EXPECT_FALSE(r.requested);
+    EXPECT_TRUE(r.message.empty());
+  }
+  EXPECT_EQ(locked_kb(), 0) << "nothing locked before the request";
+  const auto r = apply_lock_memory_request("1");
+  EXPECT_TRUE(r.requested);
+  if (r.applied) {
+    EXPECT_GT(locked_kb(), 0) << r.message;
+    EXPECT_EQ(::munlockall(), 0);
+  } else {
+    EXPECT_NE(r.message.find("lock_memory requested but not applied: "), std::string::npos) << r.message;
+    EXPECT_EQ(locked_kb(), 0);
+  }
+}

@@ -462,8 +462,9 @@ def report(work, md_out, command, root):
     else:
         P("    (no `antiswing-launch: realtime: ... not applied` line in the launcher's log: sched_setscheduler succeeded)")
     P("")
-    P("`lock_memory: true` only sets `ANTISWING_LOCK_MEMORY=1` in the process's environment; no component calls `mlockall` on it today, "
-      "so VmLck stays 0 (the column above). Latency and jitter with and without the settings: the rows marked `none (realtime: removed)` "
+    P("`lock_memory: true` sets `ANTISWING_LOCK_MEMORY=1` in the process's environment, and the process's `runtime::run_main` calls "
+      "`mlockall(MCL_CURRENT | MCL_FUTURE)` on it (logged; a refusal is a warning): the VmLck column above shows whether it held. "
+      "Latency and jitter with and without the settings: the rows marked `none (realtime: removed)` "
       "in sections 2 and 3 ran the same graph with every `realtime:` block removed.")
     P("")
 
