@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <numbers>
 #include <string>
@@ -163,10 +164,10 @@ TEST(FlightReport, RmsHoverAndSwingDampingOfTheArmedFlight) {
   EXPECT_NE(text.find("damped below 2 deg 1.6"), std::string::npos) << text;
 }
 
-// The launcher stops the mixer first at the end of a run: its last status says ARMED, and the
-// plant, without rotor commands, falls while the rest of the graph is still recorded. The flight
-// ends with the last armed motor command, so the fall is not in its figures.
-TEST(FlightReport, AMixerStoppedWhileArmedEndsTheFlightAtItsLastArmedCommand) {
+/// A mixer stopped while ARMED at 5 s: held 1 s, armed at 0 and flown at 1 m, then the plant
+/// falls freely after 5 s while the rest of the graph is still recorded. `tick(r, k, t)` adds
+/// what the mixer publishes at each 10 ms step (its end-of-flight marker).
+Recording stopped_while_armed_at_5s(const std::function<void(Recording&, int, double)>& tick) {
   Recording r;
   r.mixer(at(-1.0), 0);
   r.safety(at(-1.0), 0, "");
@@ -175,9 +176,15 @@ TEST(FlightReport, AMixerStoppedWhileArmedEndsTheFlightAtItsLastArmedCommand) {
     double q[8] = {0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     if (t > 5.0) q[2] = 1.0 - 4.9 * (t - 5.0) * (t - 5.0);  // free fall after the mixer stopped
     if (k == 0) r.mixer(at(0.0), 1);
-    if (k >= 0 && t <= 5.0) r.motors(at(t), true);
+    tick(r, k, t);
     r.truth(at(t), q);
   }
+  return r;
+}
+
+/// The flight of stopped_while_armed_at_5s ends at 5 s: neither the fall nor the monitor's
+/// reaction to the stop is in its figures.
+void expect_flight_ends_at_5s(Recording& r) {
   r.safety(at(5.1), 2, "FAILSAFE: liveness: mixer STOPPING");
   const auto rep = flight_report(r.contents, push_at_2s());
   ASSERT_TRUE(rep.armed);
@@ -187,31 +194,26 @@ TEST(FlightReport, AMixerStoppedWhileArmedEndsTheFlightAtItsLastArmedCommand) {
   EXPECT_EQ(rep.worst_safety_state, 0);     // nor the monitor's reaction to the stop
 }
 
+// The launcher stops the mixer first at the end of a run: its last status says ARMED, and the
+// plant, without rotor commands, falls while the rest of the graph is still recorded. The flight
+// ends with the last armed motor command, so the fall is not in its figures.
+TEST(FlightReport, AMixerStoppedWhileArmedEndsTheFlightAtItsLastArmedCommand) {
+  Recording r = stopped_while_armed_at_5s([](Recording& rec, int k, double t) {
+    if (k >= 0 && t <= 5.0) rec.motors(at(t), true);
+  });
+  expect_flight_ends_at_5s(r);
+}
+
 // With `output: pwm` (hil.yaml, vehicle.yaml) the mixer publishes no actuators/motors: the end
 // of its flight is its last heartbeat, HEALTH_STOPPING.
 TEST(FlightReport, APwmMixerStoppedWhileArmedEndsTheFlightAtItsStoppingHeartbeat) {
-  Recording r;
-  r.mixer(at(-1.0), 0);
-  r.safety(at(-1.0), 0, "");
-  for (int k = -100; k <= 800; ++k) {
-    const double t = k * 0.01;
-    double q[8] = {0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    if (t > 5.0) q[2] = 1.0 - 4.9 * (t - 5.0) * (t - 5.0);
-    if (k == 0) r.mixer(at(0.0), 1);
-    if (k % 100 == 0) {
-      r.heartbeat(at(t), "estimator", 3);  // another component stopping ends nothing
-      if (t < 5.0) r.heartbeat(at(t), "mixer", 0);
-    }
-    r.truth(at(t), q);
-  }
+  Recording r = stopped_while_armed_at_5s([](Recording& rec, int k, double t) {
+    if (k % 100 != 0) return;
+    rec.heartbeat(at(t), "estimator", 3);  // another component stopping ends nothing
+    if (t < 5.0) rec.heartbeat(at(t), "mixer", 0);
+  });
   r.heartbeat(at(5.0), "mixer", 3);
-  r.safety(at(5.1), 2, "FAILSAFE: liveness: mixer STOPPING");
-  const auto rep = flight_report(r.contents, push_at_2s());
-  ASSERT_TRUE(rep.armed);
-  EXPECT_EQ(rep.mixer_final_state, 1);
-  EXPECT_NEAR(rep.flight_s, 5.0, 1e-9);
-  EXPECT_NEAR(rep.rms_p_m[2], 0.0, 1e-12);
-  EXPECT_EQ(rep.worst_safety_state, 0);
+  expect_flight_ends_at_5s(r);
 }
 
 TEST(FlightReport, ASwingThatIsStillLargeAtTheEndIsNotDamped) {

@@ -183,6 +183,27 @@ class LaunchFlight : public antiswing::testing::ProcessFixture {
   /// shared 2-core machine (a late control/wrench, docs/usage.md): then the operator's
   /// recovery (DISARM, SIM_RESET, NOMINAL, ARM) is tried, at most 3 times, so that the fault
   /// under test is injected into a nominal flight.
+  /// Waits for the monitor's NOMINAL, sends ARM and waits until the mixer is ARMED.
+  static void arm_when_nominal(ChildProcess& launcher, Operator& op) {
+    ASSERT_TRUE(wait(
+        launcher, op, [&] { return op.safety_state() == msg::SAFETY_NOMINAL; }, 20s));
+    op.arming(msg::ARM_ARM);
+    ASSERT_TRUE(wait(
+        launcher, op, [&] { return op.mixer_state() == msg::MIXER_ARMED; }, 10s))
+        << op.mixer.back().reason;
+  }
+  /// Flies `flown`, or until the monitor leaves NOMINAL or the mixer ARMED; true if it held.
+  static bool stays_nominal(ChildProcess& launcher, Operator& op, std::chrono::milliseconds flown) {
+    const auto until = std::chrono::steady_clock::now() + flown;
+    wait(
+        launcher, op,
+        [&] {
+          return std::chrono::steady_clock::now() >= until || op.safety_state() != msg::SAFETY_NOMINAL ||
+                 op.mixer_state() != msg::MIXER_ARMED;
+        },
+        flown + 1s);
+    return op.safety_state() == msg::SAFETY_NOMINAL && op.mixer_state() == msg::MIXER_ARMED;
+  }
   void fly_and_compare(const std::string& graph);
   void fly(ChildProcess& launcher, Operator& op, std::chrono::milliseconds flown) {
     ASSERT_TRUE(launcher.wait_for_stdout("antiswing-launch: armed", 120s)) << launcher.stdout_text();
@@ -195,15 +216,7 @@ class LaunchFlight : public antiswing::testing::ProcessFixture {
       }
       ASSERT_TRUE(wait(
           launcher, op, [&] { return op.mixer_state() == msg::MIXER_ARMED; }, 10s));
-      const auto until = std::chrono::steady_clock::now() + flown;
-      wait(
-          launcher, op,
-          [&] {
-            return std::chrono::steady_clock::now() >= until || op.safety_state() != msg::SAFETY_NOMINAL ||
-                   op.mixer_state() != msg::MIXER_ARMED;
-          },
-          flown + 1s);
-      if (op.safety_state() == msg::SAFETY_NOMINAL && op.mixer_state() == msg::MIXER_ARMED) return;
+      if (stays_nominal(launcher, op, flown)) return;
     }
     FAIL() << "no nominal flight after 4 attempts: " << op.safety.back().reason;
   }
@@ -489,12 +502,8 @@ TEST_F(LaunchFlight, SwapReplacesOnlyTheDifferingComponentIsRefusedWhileArmedAnd
   Operator op;
   ChildProcess p(args(src("deploy/graphs/sim.yaml"), {"--no-record"}));
   ASSERT_TRUE(p.wait_for_stdout("all components are up", 120s)) << p.stdout_text();
-  ASSERT_TRUE(wait(
-      p, op, [&] { return op.safety_state() == msg::SAFETY_NOMINAL; }, 20s));
-  op.arming(msg::ARM_ARM);
-  ASSERT_TRUE(wait(
-      p, op, [&] { return op.mixer_state() == msg::MIXER_ARMED; }, 10s))
-      << op.mixer.back().reason;
+  arm_when_nominal(p, op);
+  if (HasFatalFailure()) return;
 
   // Armed: refused with the reason, nothing changes.
   {
@@ -557,17 +566,11 @@ TEST_F(LaunchFlight, SwapReplacesOnlyTheDifferingComponentIsRefusedWhileArmedAnd
   EXPECT_NE(p.stdout_text().find("--log-level debug"), std::string::npos);
   // Arming again once NOMINAL, and it flies.
   ASSERT_TRUE(p.wait_for_stdout("after the swap: arming allowed", 30s)) << p.stdout_text();
-  ASSERT_TRUE(wait(
-      p, op, [&] { return op.safety_state() == msg::SAFETY_NOMINAL; }, 20s));
-  op.arming(msg::ARM_ARM);
-  ASSERT_TRUE(wait(
-      p, op, [&] { return op.mixer_state() == msg::MIXER_ARMED; }, 10s))
-      << op.mixer.back().reason;
+  arm_when_nominal(p, op);
+  if (HasFatalFailure()) return;
   p.terminate();
   EXPECT_EQ(p.wait_for_exit(60s), 0) << p.stdout_text();
 }
-
-}  // namespace
 
 // The swap of the mission: a running, disarmed sim.yaml swapped to hil.yaml (the simulator side
 // replaced by the vehicle graph's sources and sinks against the emulated hardware) and back.
@@ -595,21 +598,10 @@ TEST_F(LaunchFlight, SwapSimToHilAndBackRestartsOnlyTheSourcesAndSinksAndFliesEa
     // The launcher says when arming is allowed again (the graph NOMINAL after the swap).
     const auto allowed = [&] { return count(p.stdout_text(), "after the swap: arming allowed") >= std::size_t(nth); };
     ASSERT_TRUE(wait(p, op, allowed, 60s)) << p.stdout_text();
-    ASSERT_TRUE(wait(
-        p, op, [&] { return op.safety_state() == msg::SAFETY_NOMINAL; }, 20s));
-    op.arming(msg::ARM_ARM);
-    ASSERT_TRUE(wait(
-        p, op, [&] { return op.mixer_state() == msg::MIXER_ARMED; }, 10s))
-        << op.mixer.back().reason;
+    arm_when_nominal(p, op);
+    if (HasFatalFailure()) return;
     // It flies: two seconds armed with the monitor NOMINAL.
-    const auto until = std::chrono::steady_clock::now() + 2s;
-    wait(
-        p, op,
-        [&] {
-          return std::chrono::steady_clock::now() >= until || op.safety_state() != msg::SAFETY_NOMINAL ||
-                 op.mixer_state() != msg::MIXER_ARMED;
-        },
-        3s);
+    stays_nominal(p, op, 2s);
     EXPECT_EQ(op.mixer_state(), msg::MIXER_ARMED) << op.mixer.back().reason;
     EXPECT_EQ(op.safety_state(), msg::SAFETY_NOMINAL) << op.safety.back().reason;
     op.arming(msg::ARM_DISARM);
@@ -625,3 +617,5 @@ TEST_F(LaunchFlight, SwapSimToHilAndBackRestartsOnlyTheSourcesAndSinksAndFliesEa
   p.terminate();
   EXPECT_EQ(p.wait_for_exit(60s), 0) << p.stdout_text();
 }
+
+}  // namespace

@@ -1,4 +1,5 @@
 // Unit tests of the CMA-ES (standard test functions) and of the envelope draws and runner.
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -180,6 +181,34 @@ TEST(Envelope, SettlingIsMeasuredFromAGustAndAClaspToo) {
   w.t = 0.0;
   s.events.push_back(w);
   EXPECT_DOUBLE_EQ(first_disturbance_start(s), 2.0);  // the steady wind is not a disturbance
+}
+
+// A diverged case's reason carries the failsafe's reasons, with commas and quotes: the CSV
+// quotes that field (RFC 4180) so that every row keeps the header's columns.
+TEST(Envelope, CsvQuotesAReasonWithCommasAndQuotes) {
+  EnvelopeCase c;
+  c.seed = 7;
+  c.kind = "pushes";
+  CaseMetrics m;
+  m.diverged = true;
+  m.t_diverged = 1.5;
+  m.reason = "ground (z < 0) after a failsafe landing: mixer FAILSAFE (a, \"b\")";
+  const std::string csv = envelope_csv({c}, {{"anti_swing", {m}}});
+  const std::string header = csv.substr(0, csv.find('\n'));
+  const std::string row = csv.substr(header.size() + 1);
+  EXPECT_NE(row.find(",\"ground (z < 0) after a failsafe landing: mixer FAILSAFE (a, \"\"b\"\")\","), std::string::npos)
+      << row;
+  // Commas outside quotes: as many as the header's.
+  int commas = 0;
+  bool quoted = false;
+  for (char ch : row) {
+    if (ch == '"') quoted = !quoted;
+    if (ch == ',' && !quoted) ++commas;
+  }
+  EXPECT_EQ(commas, static_cast<int>(std::count(header.begin(), header.end(), ',')));
+  // A plain reason stays unquoted.
+  m.reason = "tilt > 90 deg";
+  EXPECT_NE(envelope_csv({c}, {{"anti_swing", {m}}}).find(",tilt > 90 deg,"), std::string::npos);
 }
 
 TEST(Envelope, OneCaseFliesAndDivergenceIsPenalised) {

@@ -25,30 +25,25 @@ mx::MixerParams vehicle_mixer() {
   return p;
 }
 
-/// One allocation of a hover wrench (no rotor at a limit) with a small, changing torque.
-void BM_MixerAllocateHover(benchmark::State& st) {
+/// Allocates a wrench of `thrust_share` of the maximum thrust and torque `tau_B` (N m) once per
+/// iteration, the torque changing a little each time so that nothing is hoisted.
+void allocate_loop(benchmark::State& st, double thrust_share, const antiswing::Vector3d& tau_B) {
   mx::Mixer m(vehicle_mixer());
   antiswing::Wrench w;
-  w.u1 = 0.5 * m.max_thrust();
-  w.tau_B = antiswing::Vector3d(0.01, -0.02, 0.005);
+  w.u1 = thrust_share * m.max_thrust();
+  w.tau_B = tau_B;
   for (auto _ : st) {
     benchmark::DoNotOptimize(m.allocate(w));
     w.tau_B.x() += 1e-12;
   }
 }
+
+/// One allocation of a hover wrench (no rotor at a limit) with a small, changing torque.
+void BM_MixerAllocateHover(benchmark::State& st) { allocate_loop(st, 0.5, antiswing::Vector3d(0.01, -0.02, 0.005)); }
 BENCHMARK(BM_MixerAllocateHover);
 
 /// One allocation that saturates (roll/pitch scaled, collective shifted, yaw cut).
-void BM_MixerAllocateSaturated(benchmark::State& st) {
-  mx::Mixer m(vehicle_mixer());
-  antiswing::Wrench w;
-  w.u1 = 0.95 * m.max_thrust();
-  w.tau_B = antiswing::Vector3d(5.0, -4.0, 2.0);
-  for (auto _ : st) {
-    benchmark::DoNotOptimize(m.allocate(w));
-    w.tau_B.x() += 1e-12;
-  }
-}
+void BM_MixerAllocateSaturated(benchmark::State& st) { allocate_loop(st, 0.95, antiswing::Vector3d(5.0, -4.0, 2.0)); }
 BENCHMARK(BM_MixerAllocateSaturated);
 
 /// One tick of the safety monitor's rules engine with the default rules: a fresh
