@@ -219,6 +219,26 @@ TEST(RulesEngine, SwingAngleFromTheSwingSensorTriggersFailsafeAndClearsThroughTh
   EXPECT_EQ(h.last.state, SafetyState::kNominal);
 }
 
+// The shipped swing limits (the defaults of config.hpp, as in config/safety_monitor.yaml): a
+// 40 deg swing (above the thesis's push) flies on, a fast swing only warns, 75 deg lands.
+TEST(RulesEngine, ShippedSwingLimitsLandOnlyAbove70DegAndWarnOnRate) {
+  auto cfg = quiet_config();
+  const SafetyConfig shipped;
+  cfg.swing_angle = shipped.swing_angle;
+  cfg.swing_rate = shipped.swing_rate;
+  Harness h(cfg);
+  EXPECT_EQ(h.run(500, h.state([](StateSample& s) { s.q[6] = 40 * kDeg; })).state, SafetyState::kNominal);
+  auto d = h.run(500, h.state([](StateSample& s) {
+    s.q[6] = 20 * kDeg;
+    s.qd[6] = 500 * kDeg;
+  }));
+  EXPECT_EQ(d.state, SafetyState::kWarning);
+  EXPECT_EQ(d.worst_rule, static_cast<std::uint8_t>(SafetyRule::kSwingRate));
+  d = h.run(500, h.state([](StateSample& s) { s.q[6] = 75 * kDeg; }));
+  EXPECT_EQ(d.state, SafetyState::kFailsafe);
+  EXPECT_EQ(d.worst_rule, static_cast<std::uint8_t>(SafetyRule::kSwingAngle));
+}
+
 TEST(RulesEngine, SwingSamplesMarkedInvalidAreNotUsed) {
   Harness h(quiet_config());
   h.run(500, [&h](std::int64_t now) {
