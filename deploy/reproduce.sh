@@ -6,7 +6,7 @@
 #   - section 4: the table of the check variants (config/controller/checks, seeds 0-4);
 #   - section 0: the envelope report (config/envelope/eval.yaml, first 60 cases, every
 #     shipped setting), the Table 3.1 reproduction (hover_push_wind, seeds 0-9) and the
-#     attitude-bandwidth comparison (the same 60 cases, anti_swing and two check variants);
+#     attitude-bandwidth comparison (the same 60 cases, anti_swing and four check variants);
 #   - docs/img/recording_*.png (docs/recording.md): `antiswing plot` on an eval flight's MCAP.
 # Only the text between the marker comments `<!-- generated:NAME -->` and
 # `<!-- /generated:NAME -->` is rewritten; the rest of docs/results.md is prose and tables
@@ -72,10 +72,13 @@ mkdir -p "$out"
 "$tool" --log-level warn eval "${envelope_args[@]}" "${section0_controllers[@]}" --out "$out/envelope" > /dev/null
 "$tool" --log-level warn eval --scenario config/scenarios/hover_push_wind.yaml "${section0_controllers[@]}" \
   "${table31_args[@]}" --out "$out/table31" --no-plots > /dev/null
-# Section 0, "Attitude bandwidth against delay": the tuned anti_swing against two check variants
-# with a faster attitude row and swing feedback of the damping sign (config/controller/checks).
-"$tool" --log-level warn eval "${envelope_args[@]}" --controller anti_swing --controller checks/as_att6 \
-  --controller checks/as_att10 --out "$out/bandwidth" > /dev/null
+# Section 0, "Attitude bandwidth against delay": the shipped anti_swing (inner attitude loop,
+# Gamma_u of either sign) against the structures before it (config/controller/checks): the inner
+# loop with Gamma_u > 0, the previous round's thesis_rows setting, and two variants of it with a
+# faster attitude row and swing feedback of the damping sign.
+"$tool" --log-level warn eval "${envelope_args[@]}" --controller anti_swing --controller checks/as_inner_lag \
+  --controller checks/as_rows_r4 --controller checks/as_att6 --controller checks/as_att10 \
+  --out "$out/bandwidth" > /dev/null
 
 docs_out=docs
 if ((short)); then

@@ -1,12 +1,12 @@
 # CHECK VARIANT (docs/results.md, section 0, "Attitude bandwidth against delay"): the tuned
-# anti_swing as shipped (config/controller/anti_swing.yaml) with
+# anti_swing of the previous round (checks/as_rows_r4.yaml: attitude_loop thesis_rows) with
 #  - the x and y rows set for F_x = -2 x - 8 x' + s_u-signed swing terms of 4 N/rad
 #    (Lambda 5.07, Upsilon_a 1, Gamma_a 0.263, Gamma_u 0.00918 with swing_scale 57.3; by
 #    F = -(b/Ya)[(Lambda Ya + Ga) e' + Lambda Ga e + s_u (Lambda Yu + Gu) alpha' + s_u Lambda Gu alpha]),
 #  - the roll and pitch rows set for a PD of 6 rad/s at damping 1.3 on J = 0.0125 kg m^2
 #    (b_hat 0.02 forces damping >= sqrt(b_hat / J) = 1.26 in this law),
 #  - swing_sign -1.
-# The shipped rows give the attitude a slow pole (-0.76 1/s): robust to the envelope's delays, too
+# Those searched rows give the attitude a slow pole (-0.76 1/s): robust to the envelope's delays, too
 # slow to damp a 4 rad/s swing through the position loop.
 type: anti_swing
 rate_hz: 250

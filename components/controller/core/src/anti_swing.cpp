@@ -34,8 +34,12 @@ void visit_config(config::Visitor& v, AntiSwingParams& c) {
          .min = 0.0,
          .max = 1e4,
          .description = "Upsilon_u entries (x, alpha_x), (y, alpha_y), (2.6)"});
-  field(v, "gamma_u", c.gamma_u,
-        {.unit = "m/rad", .min = 0.0, .max = 1e5, .description = "Gamma_u entries (x, alpha_x), (y, alpha_y), (2.6)"});
+  field(
+      v, "gamma_u", c.gamma_u,
+      {.unit = "m/rad",
+       .min = -1e5,
+       .max = 1e5,
+       .description = "Gamma_u entries (x, alpha_x), (y, alpha_y), (2.6); < 0: phase lead of the swing terms (2.6')"});
   field(v, "lambda", c.lambda, {.unit = "1/s", .min = 1e-4, .max = 1e4, .description = "Lambda diagonal, (2.8)"});
   field(v, "b_hat", c.b_hat,
         {.unit = "see b_hat_reading", .min = 1e-6, .max = 1e4, .description = "b_hat diagonal (3.0.2)"});
@@ -92,6 +96,10 @@ void visit_config(config::Visitor& v, AntiSwingParams& c) {
         {.unit = "kg", .min = 0.0, .max = 50.0, .description = "projection: upper bound of m_hat"});
   field(v, "robust_adaptive", c.robust_adaptive,
         "false: Delta_tau = 0 and no adaptation (the anti_swing_linear ablation)");
+  config::choice(v, "attitude_loop", c.attitude_loop, kAttitudeLoopNames,
+                 "thesis_rows: attitude torques from the attitude rows of (2.6)-(2.8) (printed law); inner_pd: the "
+                 "translational rows are the outer loop over the inner attitude PD 'attitude' (2.8'')");
+  field(v, "attitude", c.attitude, "inner attitude PD, used when attitude_loop = inner_pd");
   field(v, "cascade", c.cascade, "tau_p -> u1, roll/pitch set-points");
   field(v, "unused", c.unused, "gains listed in 3.0.2 that chapter 2 does not use");
 }
@@ -141,6 +149,10 @@ AntiSwingTerms AntiSwingController::evaluate(const State8& x, const Vector6d& qa
   }
   t.r = Ya_.cwiseProduct(t.ed_a) + Ga_.cwiseProduct(t.e_a) + Yu_ud + Gu_u;  // (2.6)
   t.S_r = Ga_.cwiseProduct(t.ed_a) + Gu_ud;                                 // after (2.7)
+  if (p_.attitude_loop == AttitudeLoop::kInnerPd) {                         // (2.8''): the translational rows only
+    t.r.tail<3>().setZero();
+    t.S_r.tail<3>().setZero();
+  }
   t.xi << t.e_a, x.q.tail<2>(), t.ed_a, x.qd.tail<2>();
   t.chi << x.q.tail<2>(), x.qd.tail<2>();
   const double xn = t.xi.norm();
@@ -188,16 +200,24 @@ std::optional<Wrench> AntiSwingController::update(const State8& x, const Setpoin
   const CascadeOutput c1 = force_to_attitude(t1.tau.head<3>(), psi, R, p_.cascade);
   qd(idx::kPhi) = c1.phi_d;
   qd(idx::kTheta) = c1.theta_d;
-  // Pass 2: the law with this step's q_a^d.
-  const AntiSwingTerms t = evaluate(x, qd);
-  const CascadeOutput c = force_to_attitude(t.tau.head<3>(), psi, R, p_.cascade);
   phi_d_ = c1.phi_d;
   theta_d_ = c1.theta_d;
 
   Wrench w;
-  w.u1 = c.u1;
-  const Matrix3d W = math::euler_rate_to_body_rate(phi, theta);
-  w.tau_B = W.transpose().lu().solve(Vector3d(t.tau.tail<3>()));  // tau_B = W^-T tau_q
+  // thesis_rows, pass 2: the law with this step's q_a^d; its attitude rows give the torques.
+  // inner_pd (2.8''): the translational rows do not depend on phi^d, theta^d, so pass 1 is the law;
+  // the inner attitude PD tracks the cascade's set-points.
+  const bool inner = p_.attitude_loop == AttitudeLoop::kInnerPd;
+  const AntiSwingTerms t = inner ? t1 : evaluate(x, qd);
+  if (inner) {
+    w.u1 = c1.u1;
+    w.tau_B = attitude_pd(x, Vector3d(c1.phi_d, c1.theta_d, sp.psi), p_.attitude);
+  } else {
+    const CascadeOutput c = force_to_attitude(t.tau.head<3>(), psi, R, p_.cascade);
+    w.u1 = c.u1;
+    const Matrix3d W = math::euler_rate_to_body_rate(phi, theta);
+    w.tau_B = W.transpose().lu().solve(Vector3d(t.tau.tail<3>()));  // tau_B = W^-T tau_q
+  }
 
   // Adaptive laws (2.20a-b), exact exponential steps; no growth while saturated.
   const bool freeze = p_.freeze_on_saturation && sat.any();

@@ -397,5 +397,48 @@ TEST(RobustAdaptive, LinearAblationHasNoRobustTermAndNoAdaptation) {
   EXPECT_EQ(c.mass_estimate(), 1.7);
 }
 
+TEST(InnerAttitudeLoop, TranslationalRowsOnlyAndTheInnerPdGivesTheTorques) {
+  // attitude_loop = inner_pd (2.8''): the attitude rows of r and S_r are zero, so the robust
+  // term sees ||r|| of the translational rows only; the torques are the inner PD's.
+  AntiSwingParams p;  // 3.0.2 gains, verbatim reading: the hand values of hand(1.0) apply
+  p.attitude_loop = AttitudeLoop::kInnerPd;
+  p.attitude.kp = {40.0, 40.0, 10.0};
+  p.attitude.kd = {8.0, 8.0, 4.0};
+  p.attitude.inertia = {0.0125, 0.0125, 0.023};
+  AntiSwingController c("inner", p);
+  const Hand h = hand(1.0);
+  const AntiSwingTerms t = c.evaluate(sample_state(), Vector6d::Zero());
+  EXPECT_NEAR(t.r(0), h.r_x, 1e-12);
+  EXPECT_EQ(t.r(idx::kPhi), 0.0);
+  EXPECT_EQ(t.S_r(idx::kPhi), 0.0);
+  EXPECT_NEAR(t.xi.norm(), h.xi_norm, 1e-12);  // xi as printed, attitude error included
+  // Remark 3 with ||r|| = |r_x| (the phi row no longer counts), Lambda_x = 1:
+  const double dtau_x = h.rho * h.r_x / std::sqrt(h.r_x * h.r_x + 0.1);
+  EXPECT_NEAR(t.delta_tau(0), dtau_x, 1e-12);
+  EXPECT_NEAR(t.v(0), -h.r_x - h.Sr_x - dtau_x, 1e-12);
+  EXPECT_EQ(t.v(idx::kPhi), 0.0);
+
+  // Torques by hand: at theta = psi = 0 with only phi' non-zero, omega = W eta' = (phi', 0, 0)
+  // and omega x J omega = 0; W's rows are [1 0 0] and [0 cos(phi) sin(phi)]. With a = kp e - kd eta':
+  //   tau_x = J_xx (kp (phi_d - phi) - kd phi'),  tau_y = J_yy cos(phi) kp theta_d (yaw error 0).
+  const State8 x = sample_state();  // phi = 0.05, phi' = 0.1
+  const auto w = c.update(x, Setpoint{}, 0.004, {});
+  ASSERT_TRUE(w.has_value());
+  const double phi_d = c.status().attitude_desired(0);
+  const double theta_d = c.status().attitude_desired(1);
+  EXPECT_NEAR(phi_d, 0.0, 1e-12);      // no y error
+  EXPECT_GT(std::abs(theta_d), 1e-3);  // the x error and the swing ask for a pitch
+  EXPECT_NEAR(w->tau_B(0), 0.0125 * (40.0 * (phi_d - 0.05) - 8.0 * 0.1), 1e-12);
+  EXPECT_NEAR(w->tau_B(1), 0.0125 * std::cos(0.05) * 40.0 * theta_d, 1e-12);
+  // The printed law's attitude rows give another torque for the same state.
+  AntiSwingParams rows = p;
+  rows.attitude_loop = AttitudeLoop::kThesisRows;
+  AntiSwingController printed("rows", rows);
+  const auto w_rows = printed.update(x, Setpoint{}, 0.004, {});
+  ASSERT_TRUE(w_rows.has_value());
+  EXPECT_GT(std::abs(w_rows->tau_B(0) - w->tau_B(0)), 1e-3);
+  EXPECT_NEAR(w_rows->u1, w->u1, 1e-9);  // the same translational rows, the same thrust
+}
+
 }  // namespace
 }  // namespace antiswing::control

@@ -91,16 +91,22 @@ sim::Scenario base(bool payload) {
   return sc;
 }
 
-// The adaptive laws and the LQR (integral action) hold the position; the linear ablation,
-// whose gravity term is the nominal 1.7 kg without adaptation, cannot: it hangs off the
-// set-point once the payload is gone (measured 0.153 and 0.162 m with the gains of the
-// issue-11 envelope search, whose z row is stiffer than before: 2.3 m with the round-3 gains).
-// That is what the adaptation earns.
+// Every shipped setting holds the position within 15 cm over the last 30 s. The linear ablation
+// keeps the nominal 1.7 kg gravity term without adaptation, so without the payload it hangs
+// above the set-point by about (1.7 - m) g / K_z (K_z the z row's stiffness); the test below
+// checks that the adaptation of the gravity term (2.20e) removes most of that offset.
 void check_position(const std::string& setting, const HoverResult& r) {
-  if (setting == "anti_swing_linear") {
-    EXPECT_GT(r.max_pos_err_late, 0.13) << setting;
-  } else {
-    EXPECT_LT(r.max_pos_err_late, 0.15) << setting;
+  EXPECT_LT(r.max_pos_err_late, 0.15) << setting;
+}
+
+TEST(HoverWithoutPayload, TheAdaptiveGravityTermRemovesTheLinearAblationsOffset) {
+  for (std::uint64_t seed : {1u, 2u}) {
+    const HoverResult adaptive = fly("anti_swing", base(false), seed);
+    const HoverResult linear = fly("anti_swing_linear", base(false), seed);
+    ASSERT_FALSE(adaptive.diverged || linear.diverged) << seed;
+    EXPECT_LT(adaptive.max_pos_err_late, 0.6 * linear.max_pos_err_late)
+        << "seed " << seed << ": anti_swing " << adaptive.max_pos_err_late << " m, anti_swing_linear "
+        << linear.max_pos_err_late << " m";
   }
 }
 

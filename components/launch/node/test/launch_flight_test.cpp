@@ -226,10 +226,9 @@ class LaunchFlight : public antiswing::testing::ProcessFixture {
 // End to end: the launched graph flies hover_push_wind (12 s) with the product controller
 // anti_swing (config/controller_node.yaml), judged from the recording alone, and compared with
 // the same scenario and seed flown by the composed graph (`antiswing eval`, lockstep).
-//
-// What it does not check: the push's swing damped below 2 deg. With the shipped gains
-// anti_swing leaves the swing underdamped in the composed graph as well (docs/results.md,
-// section 2: 0/20 settled); the figure is printed, and the RMS of the swing angles is compared.
+// The push's swing must be damped below 2 deg (magnitude) within 6 s of the push's end and stay
+// there: the composed graph damps it in 3.4 +- 0.3 s (docs/results.md, section 0, Table 3.1
+// reproduction, seeds 0-9 of the 20 s flight); the launched loop adds the DDS hops and loop periods.
 
 /// `x` within `factor` of `ref` either way, or within `floor` of it (small RMS values).
 ::testing::AssertionResult within_factor(const char* what, double x, double ref, double factor, double floor) {
@@ -277,6 +276,7 @@ void LaunchFlight::fly_and_compare(const std::string& graph) {
   EXPECT_LT(r.peak_swing_deg, 45.0);     // and the loop held it
   std::printf("[flight] swing damped below 2 deg: %s\n",
               std::isnan(r.swing_damped_s) ? "no" : std::to_string(r.swing_damped_s).c_str());
+  EXPECT_LT(r.swing_damped_s, 6.0) << "NaN: not damped below 2 deg by the end of the flight";
 
   // The composed graph: the same scenario file and the simulator's seed (config/simulator.yaml
   // has seed 0: the scenario's `seed`), which is the eval's flight seed.

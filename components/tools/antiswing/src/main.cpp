@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -44,6 +45,25 @@ namespace fs = std::filesystem;
 using namespace antiswing;
 
 namespace {
+
+/// Creates the parent directories of an output file and checks that they can be written, before
+/// a long run (a tuning job must not end in an unwritable --out). Throws ConfigError (exit 2).
+void prepare_output(const fs::path& file, const std::string& key) {
+  const fs::path dir = file.has_parent_path() ? file.parent_path() : fs::path(".");
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || ::access(dir.c_str(), W_OK) != 0)
+    throw config::ConfigError(
+        fmt::format("{}: value '{}': expected a file in a directory that can be created and "
+                    "written ({})",
+                    key, file.string(), ec ? ec.message() : std::strerror(errno)));
+}
+
+/// Throws if the stream to `file` failed (opening, writing or flushing).
+void check_written(std::ofstream& os, const fs::path& file) {
+  os.flush();
+  if (!os) throw std::runtime_error(fmt::format("cannot write {}: {}", file.string(), std::strerror(errno)));
+}
 
 int eval_command(const tools::EvalOptions& opt, const fs::path& out, const std::string& format, bool plots) {
   const tools::EvalInputs in = tools::load_eval_inputs(opt);
@@ -138,6 +158,7 @@ int tune_envelope_command(const fs::path& root, const TuneArgs& a) {
                     "envelope, never on an evaluation envelope)",
                     (root / a.envelope).string()));
   const control::ControllerConfig init = config::load_file<control::ControllerConfig>(root / a.from);
+  prepare_output(root / a.out, "--out");
   tools::RunOptions run;
   run.root = root;
   run.graph = a.graph;
@@ -173,6 +194,7 @@ int tune_envelope_command(const fs::path& root, const TuneArgs& a) {
               res.best_cost)
        << "# case cost (envelope.cpp case_cost): " << tools::case_cost_formula() << "\n";
     config::write_yaml(os, c);
+    check_written(os, root / file);
   };
   write(a.out, best, "");
   if (a.name == "anti_swing") {
@@ -191,6 +213,7 @@ int tune_envelope_command(const fs::path& root, const TuneArgs& a) {
 }
 
 int tune_command(const fs::path& root, const TuneArgs& a) {
+  prepare_output(root / a.out, "--out");
   const fs::path scenario_path = root / a.scenario;
   const sim::Scenario scenario = config::load_file<sim::Scenario>(scenario_path);
   scenario.check();
@@ -236,6 +259,7 @@ int tune_command(const fs::path& root, const TuneArgs& a) {
               res.accepted)
        << "# " << tools::tuning_cost_formula() << "\n";
     config::write_yaml(os, c);
+    check_written(os, root / file);
   };
   write(a.out, best, "");
   if (a.name == "anti_swing") {
@@ -245,6 +269,7 @@ int tune_command(const fs::path& root, const TuneArgs& a) {
     os << "# anti_swing_no_gamma: the anti_swing gains with gamma held at 0 (the thesis' gamma ablation),\n"
        << "# written by antiswing tune --controller anti_swing: every key from the base, only use_gamma differs.\n"
        << "base: " << out.filename().string() << "\nanti_swing:\n  use_gamma: false\n";
+    check_written(os, root / out.parent_path() / "anti_swing_no_gamma.yaml");
   }
   std::cout << fmt::format("{}: cost {:.4f} -> {:.4f} in {} evaluations; wrote {}\n", a.name, res.initial_cost,
                            res.best_cost, res.evaluations, a.out);

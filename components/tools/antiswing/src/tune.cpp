@@ -36,6 +36,12 @@ Knob scalar(const std::string& name, Member m, bool log, double lo = 0, double h
   return k;
 }
 
+/// m/rad: the search range of Gamma_u with attitude_loop = inner_pd, [-span, span]. On
+/// hover_push_wind with the inner PD of the tuned setting the swing loop is unstable near
+/// -0.08 (negative swing stiffness beyond gravity's, Upsilon_u = 0.01) and damps less and
+/// less above +0.01 (docs/controller.md, (2.6')).
+constexpr double kInnerGammaUSpan = 0.1;
+
 }  // namespace
 
 std::vector<Knob> knobs_for(const ControllerConfig& init, double span) {
@@ -46,19 +52,35 @@ std::vector<Knob> knobs_for(const ControllerConfig& init, double span) {
     auto la = [](ControllerConfig& c) { return &c.anti_swing.lambda; };
     auto yu = [](ControllerConfig& c) { return &c.anti_swing.upsilon_u; };
     auto gu = [](ControllerConfig& c) { return &c.anti_swing.gamma_u; };
+    // attitude_loop = inner_pd: the attitude rows of the law are not used; the inner PD's are the knobs.
+    const bool inner = init.anti_swing.attitude_loop == control::AttitudeLoop::kInnerPd;
     k.push_back(group("upsilon_a.xy", ya, {0, 1}));
     k.push_back(group("upsilon_a.z", ya, {2}));
-    k.push_back(group("upsilon_a.roll_pitch", ya, {3, 4}));
+    if (!inner) k.push_back(group("upsilon_a.roll_pitch", ya, {3, 4}));
     k.push_back(group("gamma_a.xy", ga, {0, 1}));
     k.push_back(group("gamma_a.z", ga, {2}));
-    k.push_back(group("gamma_a.roll_pitch", ga, {3, 4}));
-    k.push_back(group("gamma_a.yaw", ga, {5}));
+    if (!inner) {
+      k.push_back(group("gamma_a.roll_pitch", ga, {3, 4}));
+      k.push_back(group("gamma_a.yaw", ga, {5}));
+    }
     k.push_back(group("lambda.xy", la, {0, 1}));
     k.push_back(group("lambda.z", la, {2}));
-    k.push_back(group("lambda.roll_pitch", la, {3, 4}));
-    k.push_back(group("lambda.yaw", la, {5}));
+    if (!inner) {
+      k.push_back(group("lambda.roll_pitch", la, {3, 4}));
+      k.push_back(group("lambda.yaw", la, {5}));
+    } else {
+      auto akp = [](ControllerConfig& c) { return &c.anti_swing.attitude.kp; };
+      auto akd = [](ControllerConfig& c) { return &c.anti_swing.attitude.kd; };
+      k.push_back(group("attitude.kp.roll_pitch", akp, {0, 1}));
+      k.push_back(group("attitude.kd.roll_pitch", akd, {0, 1}));
+    }
     k.push_back(group("upsilon_u", yu, {0, 1}));
     k.push_back(group("gamma_u", gu, {0, 1}));
+    if (inner) {  // (2.6'): Gamma_u of either sign, a negative one is phase lead for the inner loop's lag
+      k.back().log = false;
+      k.back().lo = -kInnerGammaUSpan;
+      k.back().hi = kInnerGammaUSpan;
+    }
     auto k0 = [](ControllerConfig& c) { return &c.anti_swing.kappa_hat0; };
     k.push_back(group("kappa_hat0", k0, {0, 1, 2}));
     k.push_back(scalar(

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -169,6 +170,25 @@ TEST_F(TempDir, TuningAntiSwingWritesTheAblationAsABaseFile) {
   EXPECT_EQ(ablation.rate_hz, tuned.rate_hz);
 }
 
+TEST_F(TempDir, TuneCreatesTheOutputDirectoryAndRefusesAnUnwritableOneBeforeRunning) {
+  // --out in a directory that does not exist yet: created, and the files land there.
+  const fs::path nested = dir_ / "new" / "dir" / "anti_swing.yaml";
+  int rc = run_tool(root_arg() + " tune --controller anti_swing --budget 1 --seeds 1 --out '" + nested.string() + "'",
+                    dir_ / "out.txt", dir_ / "err.txt");
+  ASSERT_EQ(rc, 0) << slurp(dir_ / "err.txt");
+  EXPECT_TRUE(fs::exists(nested));
+  EXPECT_TRUE(fs::exists(nested.parent_path() / "anti_swing_no_gamma.yaml"));
+  // A path under a regular file can never be created: one line, exit 2, no tuning run.
+  { std::ofstream(dir_ / "plain") << "x"; }
+  rc = run_tool(root_arg() + " tune --controller anti_swing --budget 1 --seeds 1 --out '" +
+                    (dir_ / "plain" / "anti_swing.yaml").string() + "'",
+                dir_ / "out2.txt", dir_ / "err2.txt");
+  EXPECT_EQ(rc, 2);
+  const std::string err = slurp(dir_ / "err2.txt");
+  EXPECT_NE(err.find("--out: value '"), std::string::npos) << err;
+  EXPECT_EQ(slurp(dir_ / "out2.txt").find("evaluations"), std::string::npos);
+}
+
 TEST(Tune, CostIsTheDocumentedWeightedSum) {
   Metrics m;
   m.rms_pos = {0.03, 0.04, 0.0};    // 0.05 m -> 1
@@ -193,6 +213,42 @@ TEST(Tune, KnobBoundsBracketTheStart) {
       if (k.log) {
         EXPECT_GT(k.lo, 0.0) << f << " " << k.name;
       }
+    }
+  }
+}
+
+TEST(Tune, InnerAttitudeLoopTunesTheInnerPdInsteadOfTheLawsAttitudeRows) {
+  auto names = [](const std::vector<Knob>& ks) {
+    std::set<std::string> n;
+    for (const Knob& k : ks) n.insert(k.name);
+    return n;
+  };
+  auto init = controller("tune_init/anti_swing.yaml");
+  init.anti_swing.attitude_loop = control::AttitudeLoop::kInnerPd;
+  const auto inner = names(knobs_for(init));
+  init.anti_swing.attitude_loop = control::AttitudeLoop::kThesisRows;
+  init.anti_swing.gamma_u = {0.05, 0.05};  // the printed rows: a log knob, so it must start > 0
+  const auto rows = names(knobs_for(init));
+  for (const char* n : {"attitude.kp.roll_pitch", "attitude.kd.roll_pitch"}) {
+    EXPECT_TRUE(inner.count(n)) << n;
+    EXPECT_FALSE(rows.count(n)) << n;
+  }
+  for (const char* n : {"lambda.roll_pitch", "gamma_a.roll_pitch", "upsilon_a.roll_pitch", "lambda.yaw"}) {
+    EXPECT_FALSE(inner.count(n)) << n;
+    EXPECT_TRUE(rows.count(n)) << n;
+  }
+  EXPECT_TRUE(inner.count("gamma_u") && inner.count("upsilon_u") && inner.count("lambda.xy"));
+  // (2.6'): with the inner loop Gamma_u is searched over both signs (linear), else log and > 0.
+  for (const auto loop : {control::AttitudeLoop::kInnerPd, control::AttitudeLoop::kThesisRows}) {
+    init.anti_swing.attitude_loop = loop;
+    for (const Knob& k : knobs_for(init)) {
+      if (k.name != "gamma_u") continue;
+      const bool in = loop == control::AttitudeLoop::kInnerPd;
+      EXPECT_EQ(k.log, !in);
+      EXPECT_EQ(k.lo < 0.0, in) << k.lo;
+      control::ControllerConfig c = init;
+      k.set(c, -0.02);
+      EXPECT_EQ(c.anti_swing.gamma_u, (std::array<double, 2>{-0.02, -0.02}));
     }
   }
 }

@@ -54,9 +54,21 @@
 ///     ||Delta_tau|| <= rho_max whatever kh_i and ||xi|| (the kh_2 ||xi||^2 term is otherwise
 ///     a gain that grows with the error: behind a loop delay it is a high-gain loop).
 ///   robust_adaptive = false: Delta_tau = 0 and no adaptation (the anti_swing_linear ablation).
+///   Gamma_u of either sign (2.6'): the printed law has Gamma_u = 2.5 Upsilon_u > 0; a negative
+///     Gamma_u is allowed (config range), phase lead of the swing terms (docs/controller.md).
+///   attitude_loop = inner_pd (eq. 2.8''): the law's translational rows (x, y, z of r, S_r,
+///     Delta_tau, v, with the swing terms and the adaptation) are the outer loop; the cascade
+///     turns tau_p into u1 and phi^d, theta^d, and the attitude is tracked by the inner
+///     attitude PD of attitude_pd.hpp (the baselines' inner loop) instead of the attitude rows
+///     of (2.6)-(2.8). The attitude rows of r, S_r and Delta_tau are zero, so ||r||, rho and
+///     the adaptation see the translational error only; xi and chi are as printed. Reason:
+///     with b_hat = 0.02 > J the attitude rows cannot be both fast and robust to delay, and an
+///     attitude loop well above the swing frequency is what lets the position rows damp the
+///     swing (docs/controller.md). attitude_loop = thesis_rows (default) is the printed law.
 #include <string>
 
 #include "antiswing/config/schema.hpp"
+#include "antiswing/control/attitude_pd.hpp"
 #include "antiswing/control/cascade.hpp"
 #include "antiswing/control/controller.hpp"
 
@@ -73,6 +85,10 @@ struct UnusedThesisGains {
 void visit_config(config::Visitor& v, UnusedThesisGains& c);
 
 /// How b_hat is read (see above): "inverse" or "nominal_inertia" in the file.
+enum class AttitudeLoop { kThesisRows, kInnerPd };
+inline constexpr std::array<config::EnumName<AttitudeLoop>, 2> kAttitudeLoopNames{
+    {{AttitudeLoop::kThesisRows, "thesis_rows"}, {AttitudeLoop::kInnerPd, "inner_pd"}}};
+
 enum class BHatReading { kInverse, kNominalInertia };
 inline constexpr std::array<config::EnumName<BHatReading>, 2> kBHatReadingNames{
     {{BHatReading::kInverse, "inverse"}, {BHatReading::kNominalInertia, "nominal_inertia"}}};
@@ -81,7 +97,7 @@ struct AntiSwingParams {
   std::array<double, 6> upsilon_a{1, 1, 3, 2, 2, 2};             ///< Ya, diag, s (rate weight of r)
   std::array<double, 6> gamma_a{1, 1, 2, 4, 4, 4};               ///< Ga, diag
   std::array<double, 2> upsilon_u{0.02, 0.02};                   ///< Yu(x, alpha_x), Yu(y, alpha_y)
-  std::array<double, 2> gamma_u{0.05, 0.05};                     ///< Gu = 2.5 Yu (thesis 3.0.2)
+  std::array<double, 2> gamma_u{0.05, 0.05};                     ///< Gu = 2.5 Yu (thesis 3.0.2); < 0: (2.6')
   std::array<double, 6> lambda{1.0, 1.0, 1.2, 0.5, 0.5, 0.2};    ///< Lambda, diag, 1/s
   std::array<double, 6> b_hat{1.5, 1.5, 1.5, 0.02, 0.02, 0.04};  ///< b_hat values of 3.0.2
   BHatReading b_hat_reading = BHatReading::kInverse;             ///< inverse (verbatim) or nominal_inertia
@@ -106,6 +122,8 @@ struct AntiSwingParams {
   double mass_min = 0.0;             ///< projection bounds of m_hat, kg
   double mass_max = 5.0;             ///< kg
   bool robust_adaptive = true;       ///< false: Delta_tau = 0, no adaptation (anti_swing_linear)
+  AttitudeLoop attitude_loop = AttitudeLoop::kThesisRows;  ///< inner_pd: (2.8'') outer loop over attitude
+  AttitudePdParams attitude;                               ///< the inner loop of attitude_loop = inner_pd
   CascadeParams cascade;
   UnusedThesisGains unused;
 };
