@@ -23,7 +23,8 @@ filter:
   swing_gate_chi2: 25.0             # - [1, 1e6], Mahalanobis gate of a swing measurement (2 or 4 DoF)
   reset_after_rejections: 10        # - [1, 1000], consecutive gated measurements re-initialise that filter
   history_s: 0.3                    # s [0.01, 2], how far back a late measurement is still fused
-  pose_timeout_s: 0.3               # s [0.005, 5], no fused pose for this long: pose_valid false (0.3: a 36-frame mocap dropout at 120 Hz is dead-reckoned on the IMU)
+  pose_timeout_s: 1.0               # s [0.005, 5], longest dead-reckoning on the IMU: no fused pose for this long, pose_valid false whatever the covariance (1.0: two or three chained 0.25 s mocap bursts are flown through; a real loss of mocap ends valid 1 s after the last pose)
+  max_position_std: 0.02            # m [1e-4, 10], pose_valid false while the position 1-sigma (largest axis) exceeds this; the first pose after that resets position and attitude instead of being gated
   imu_timeout_s: 0.05               # s [0.001, 5], no IMU sample for this long: pose_valid false
   swing_timeout_s: 0.1              # s [0.005, 5], no fused swing for this long: swing_valid false
   max_imu_gap_s: 0.1                # s [0.001, 5], a longer IMU gap re-initialises the navigation filter

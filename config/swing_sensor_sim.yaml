@@ -4,5 +4,5 @@
 source: swing_raw
 device_path: /tmp/antiswing_swing_pot
 rate_hz: 250.0
-attitude_source: mocap_pose
-attitude_timeout_s: 0.3          # s, above the longest mocap dropout the estimator dead-reckons through
+attitude_source: vehicle_state   # R_WB from the estimator (pose_valid): it dead-reckons the attitude through mocap occlusions (docs/estimator.md, "Validity"); a held mocap attitude would not be fresh after one
+attitude_timeout_s: 0.1          # s, no vehicle/state with pose_valid for this long: payload/swing valid = false

@@ -151,7 +151,17 @@ void visit_config(config::Visitor& v, EstimatorParams& p) {
   field(v, "history_s", p.history_s,
         {.unit = "s", .min = 0.01, .max = 2.0, .description = "how far back a late measurement is still fused"});
   field(v, "pose_timeout_s", p.pose_timeout_s,
-        {.unit = "s", .min = 0.005, .max = 5.0, .description = "no fused pose for this long: pose_valid false"});
+        {.unit = "s",
+         .min = 0.005,
+         .max = 5.0,
+         .description = "longest dead-reckoning on the IMU: no fused pose for this long, pose_valid false whatever "
+                        "the covariance"});
+  field(v, "max_position_std", p.max_position_std,
+        {.unit = "m",
+         .min = 1e-4,
+         .max = 10.0,
+         .description = "pose_valid false while the position 1-sigma (largest axis) exceeds this; the first pose "
+                        "after that resets the position instead of being gated"});
   field(v, "imu_timeout_s", p.imu_timeout_s,
         {.unit = "s", .min = 0.001, .max = 5.0, .description = "no IMU sample for this long: pose_valid false"});
   field(v, "swing_timeout_s", p.swing_timeout_s,
@@ -200,19 +210,33 @@ Vector2d swing_acceleration(const Vector4d& s, const Vector3d& a, double L) {
 // ---- Estimator ------------------------------------------------------------------------------
 
 Estimator::Estimator(const EstimatorParams& p) : p_(p) {
-  const double pos[] = {p.gyro_noise_density,  p.accel_noise_density,
-                        p.gyro_bias_walk,      p.accel_bias_walk,
-                        p.mocap_position_std,  p.mocap_attitude_std_deg,
-                        p.init_velocity_std,   p.init_gyro_bias_std,
-                        p.init_accel_bias_std, p.cable_length,
-                        p.swing_angle_std_deg, p.swing_accel_noise_density,
-                        p.init_swing_rate_std, p.swing_rate_std,
-                        p.pose_gate_chi2,      p.swing_gate_chi2,
-                        p.history_s,           p.pose_timeout_s,
-                        p.imu_timeout_s,       p.swing_timeout_s,
-                        p.max_imu_gap_s,       p.max_gyro,
-                        p.max_accel,           p.max_position,
-                        p.max_swing_deg,       p.max_swing_rate};
+  const double pos[] = {p.gyro_noise_density,
+                        p.accel_noise_density,
+                        p.gyro_bias_walk,
+                        p.accel_bias_walk,
+                        p.mocap_position_std,
+                        p.mocap_attitude_std_deg,
+                        p.init_velocity_std,
+                        p.init_gyro_bias_std,
+                        p.init_accel_bias_std,
+                        p.cable_length,
+                        p.swing_angle_std_deg,
+                        p.swing_accel_noise_density,
+                        p.init_swing_rate_std,
+                        p.swing_rate_std,
+                        p.pose_gate_chi2,
+                        p.swing_gate_chi2,
+                        p.history_s,
+                        p.pose_timeout_s,
+                        p.max_position_std,
+                        p.imu_timeout_s,
+                        p.swing_timeout_s,
+                        p.max_imu_gap_s,
+                        p.max_gyro,
+                        p.max_accel,
+                        p.max_position,
+                        p.max_swing_deg,
+                        p.max_swing_rate};
   for (double x : pos) check(std::isfinite(x) && x > 0.0, "every noise, gate, time and limit must be finite and > 0");
   check(p.reset_after_rejections >= 1, "reset_after_rejections must be >= 1");
   check(p.max_swing_deg < 90.0, "max_swing_deg must be < 90");
@@ -345,10 +369,37 @@ void Estimator::init_nav_at(Node& n, const PoseMeasurement& m, bool keep_rates) 
   }
 }
 
+void Estimator::reset_pose_at(Node& n, const PoseMeasurement& m) const {
+  // Position and attitude taken from m (their correlations with the rest dropped), velocity
+  // and biases kept with their covariance.
+  n.nav.p = m.p_WB;
+  n.nav.q = m.q_WB.normalized();
+  const double sp = p_.mocap_position_std, sth = p_.mocap_attitude_std_deg * math::kDegToRad;
+  for (const int b : {kP, kTh}) {
+    n.nav.P.middleRows<3>(b).setZero();
+    n.nav.P.middleCols<3>(b).setZero();
+  }
+  for (int i = 0; i < 3; ++i) {
+    n.nav.P(kP + i, kP + i) = sp * sp;
+    n.nav.P(kTh + i, kTh + i) = sth * sth;
+  }
+}
+
+bool Estimator::pose_lost(const Node& n, std::int64_t t_ns) const {
+  if (!last_pose_fused_t_) return true;
+  if (static_cast<double>(t_ns - *last_pose_fused_t_) * 1e-9 > p_.pose_timeout_s) return true;
+  const double var = n.nav.P.diagonal().segment<3>(kP).maxCoeff();
+  return var > p_.max_position_std * p_.max_position_std;
+}
+
 bool Estimator::update_pose(Node& n, const Applied<PoseMeasurement>& a, bool gate) {
   const PoseMeasurement& m = a.m;
   if (a.reinit) {
     init_nav_at(n, m, true);
+    return true;
+  }
+  if (a.reset) {
+    reset_pose_at(n, m);
     return true;
   }
   Nav& x = n.nav;
@@ -472,9 +523,19 @@ void Estimator::check_finite() {
 bool Estimator::fuse_pose(std::size_t i, const PoseMeasurement& m) {
   Node& n = history_[i];
   Applied<PoseMeasurement> a{m, false};
-  const auto update = [&](const Applied<PoseMeasurement>& x, bool gate) { return update_pose(n, x, gate); };
-  if (!gated_update(a, p_.reset_after_rejections, pose_rejections_, stats_.pose_gated, stats_.nav_resets, update)) {
-    return false;
+  if (pose_lost(n, m.t_ns)) {
+    // Not valid any more (dead-reckoned too long, or too uncertain): nothing trustworthy to
+    // gate against. A pose inside the gate is fused; one outside resets position and attitude.
+    if (!update_pose(n, a, true)) {
+      a.reset = true;
+      (void)update_pose(n, a, false);
+      ++stats_.pose_lost_resets;
+    }
+    pose_rejections_ = 0;
+  } else {
+    const auto update = [&](const Applied<PoseMeasurement>& x, bool gate) { return update_pose(n, x, gate); };
+    if (!gated_update(a, p_.reset_after_rejections, pose_rejections_, stats_.pose_gated, stats_.nav_resets, update))
+      return false;
   }
   n.pose = a;
   ++stats_.pose_accepted;
@@ -681,7 +742,10 @@ std::optional<Estimate> Estimator::estimate(std::int64_t t_now_ns) const {
     return t && static_cast<double>(t_now_ns - *t) * 1e-9 <= timeout;
   };
   const bool imu_ok = fresh(last_imu_t_, p_.imu_timeout_s);
-  e.pose_valid = imu_ok && fresh(last_pose_fused_t_, p_.pose_timeout_s);
+  // Dead-reckoning on the IMU stays valid while the position variance allows it, for at most
+  // pose_timeout_s after the newest fused pose.
+  const bool position_known = e.q_std.head<3>().maxCoeff() <= p_.max_position_std;
+  e.pose_valid = imu_ok && fresh(last_pose_fused_t_, p_.pose_timeout_s) && position_known;
   e.swing_valid = imu_ok && n.sw.init && fresh(last_swing_fused_t_, p_.swing_timeout_s);
   e.valid = e.pose_valid && (e.swing_valid || !p_.require_swing);
   if (!e.x.q.allFinite() || !e.x.qd.allFinite() || !e.q_std.allFinite() || !e.qd_std.allFinite()) return std::nullopt;

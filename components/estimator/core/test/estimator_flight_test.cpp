@@ -94,6 +94,7 @@ struct FlightResult {
   std::vector<double> t;                // s, control ticks
   std::vector<bool> pose_valid, valid;  // at each tick
   std::vector<double> pos_err;          // m, at each tick
+  std::vector<double> pos_std;          // m, largest 1-sigma of p_WB at each tick
 };
 
 struct FlightOptions {
@@ -141,6 +142,7 @@ FlightResult fly(const FlightOptions& o, const EstimatorParams& prm = {}) {
           out.pose_valid.push_back(e->pose_valid);
           out.valid.push_back(e->valid);
           out.pos_err.push_back((e->x.q.head<3>() - sim.truth().q.head<3>()).norm());
+          out.pos_std.push_back(e->q_std.head<3>().maxCoeff());
         }
       }
     }
@@ -241,6 +243,39 @@ TEST(EstimatorFlight, Mocap300msDropoutValidThenInvalidThenRecovers) {
   EXPECT_TRUE(recovered);
   EXPECT_LT(worst_valid, 0.01);  // m: dead reckoning on the IMU while still declared valid
   EXPECT_LT(r.est.pos, 0.004);
+}
+
+// Mocap lost for 3 s in flight (push and wind): the shipped settings dead-reckon on the
+// modelled IMU, valid with an honest covariance (the error within its 3-sigma) up to
+// pose_timeout_s (1 s) after the last pose, then not valid until mocap returns.
+TEST(EstimatorFlight, MocapLostFor3sValidWithAnHonestCovarianceForOneSecondThenNot) {
+  FlightOptions o;
+  o.duration = 7.0;
+  o.drop_from = 3.0;
+  o.drop_to = 6.0;
+  const EstimatorParams prm;
+  const auto r = fly(o, prm);
+  double worst_valid = 0.0;
+  int valid_ticks = 0, invalid_ticks = 0;
+  for (std::size_t i = 0; i < r.t.size(); ++i) {
+    const double t = r.t[i];
+    if (t > 3.0 && t < 3.95) {
+      EXPECT_TRUE(r.pose_valid[i]) << t;
+      EXPECT_LT(r.pos_err[i], 3.0 * r.pos_std[i] + 0.001) << t;
+      worst_valid = std::max(worst_valid, r.pos_err[i]);
+      ++valid_ticks;
+    }
+    if (t > 4.05 && t < 6.0) {
+      EXPECT_FALSE(r.pose_valid[i]) << t;
+      ++invalid_ticks;
+    }
+    if (t > 6.1) {
+      EXPECT_TRUE(r.pose_valid[i]) << t;
+    }
+  }
+  EXPECT_GT(valid_ticks, 200);
+  EXPECT_GT(invalid_ticks, 400);
+  EXPECT_LT(worst_valid, 0.005);  // m, after up to 1 s on the IMU alone
 }
 
 }  // namespace

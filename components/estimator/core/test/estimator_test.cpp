@@ -229,6 +229,104 @@ TEST(Estimator, PredictsThroughADropoutThenInvalidThenRecovers) {
   EXPECT_LT((e->x.q.head<3>() - h.p).norm(), 2e-3);
 }
 
+// The envelope's occlusions (config/envelope/eval.yaml): bursts of up to 30 frames (0.25 s)
+// that can follow each other back to back, seen 30 ms late. Two chained bursts are 0.5 s
+// without a pose: the filter dead-reckons on the IMU and stays valid while its position
+// variance is small, and the first pose after the gap is fused, not gated.
+TEST(Estimator, TwoChainedMocapBurstsAreDeadReckonedValid) {
+  Hover h;
+  h.run(0, 3000, 30);
+  // No pose sampled in [3000, 3500) ms; poses arrive 30 ms after their sample time.
+  for (int t = 3000; t < 3560; t += 10) {
+    h.run(t, t + 10, 30, 3000, 3500);
+    const auto e = h.est.estimate((t + 10) * kMs);
+    ASSERT_TRUE(e);
+    EXPECT_TRUE(e->pose_valid) << t;  // 0.3 s (the former timeout) is passed at ~3290 ms
+    EXPECT_TRUE(e->valid) << t;
+    EXPECT_LT(e->q_std.head<3>().maxCoeff(), h.est.params().max_position_std) << t;
+    EXPECT_LT((e->x.q.head<3>() - h.p).norm(), 0.005) << t;
+  }
+  h.run(3560, 3700, 30, 3000, 3500);
+  EXPECT_EQ(h.est.stats().pose_gated, 0u);
+  EXPECT_EQ(h.est.stats().pose_lost_resets, 0u);
+  EXPECT_LT(h.est.estimate(3700 * kMs)->q_std[0], 1e-3);
+}
+
+// A real loss of mocap: valid ends pose_timeout_s (1.0 s) after the newest fused pose's
+// sample time, whatever the covariance; the safety monitor fails safe on valid = false.
+TEST(Estimator, ARealLossOfMocapEndsValidAtThePoseTimeout) {
+  Hover h;
+  h.run(0, 2000);
+  // The last pose delivered is sampled at 1992 ms (8 ms late at 2000 ms).
+  h.run(2000, 2980, 8, 1993, 100000);
+  auto e = h.est.estimate(2980 * kMs);
+  ASSERT_TRUE(e);
+  EXPECT_TRUE(e->pose_valid);  // 0.988 s: the covariance is small, the time not out yet
+  EXPECT_LT(e->q_std.head<3>().maxCoeff(), h.est.params().max_position_std);
+  h.run(2980, 3000, 8, 1993, 100000);
+  e = h.est.estimate(3000 * kMs);
+  ASSERT_TRUE(e);
+  EXPECT_FALSE(e->pose_valid);  // 1.008 s > pose_timeout_s
+  EXPECT_FALSE(e->valid);
+  EXPECT_TRUE(e->x.q.allFinite());
+  h.run(3000, 5000, 8, 1993, 100000);
+  EXPECT_FALSE(h.est.estimate(5000 * kMs)->valid);  // and stays not valid
+}
+
+// The variance decides before the timeout when the filter knows it is uncertain: here an
+// accelerometer modelled ~170 times noisier than the shipped one, so the position 1-sigma
+// passes 2 cm about 0.2 s into the gap.
+TEST(Estimator, APositionVarianceAboveTheLimitIsNotValidBeforeTheTimeout) {
+  EstimatorParams prm;
+  prm.accel_noise_density = 0.5;
+  Hover h(prm);
+  h.run(0, 2000);
+  ASSERT_TRUE(h.est.estimate(2000 * kMs)->valid);
+  h.run(2000, 2100, 8, 1993, 100000);
+  ASSERT_TRUE(h.est.estimate(2100 * kMs)->pose_valid);
+  h.run(2100, 2220, 8, 1993, 100000);
+  const auto e = h.est.estimate(2220 * kMs);
+  ASSERT_TRUE(e);
+  EXPECT_GT(e->q_std.head<3>().maxCoeff(), prm.max_position_std);
+  EXPECT_FALSE(e->pose_valid);  // 0.23 s: well within the timeout (and the former 0.3 s), but too uncertain
+  EXPECT_FALSE(e->valid);
+}
+
+// After the position was declared lost, the first pose is the truth: it resets position and
+// attitude (velocity and biases kept) instead of being gated; the vehicle moved 0.4 m while
+// the IMU (at rest) could not see it.
+TEST(Estimator, TheFirstPoseAfterTheLossResetsInsteadOfBeingGated) {
+  Hover h;
+  h.run(0, 2000);
+  h.run(2000, 3400, 8, 1993, 3400);
+  ASSERT_FALSE(h.est.estimate(3400 * kMs)->valid);
+  const Vector3d bias_before = h.est.accel_bias();
+  h.p += Vector3d(0.4, 0.0, 0.0);
+  h.run(3400, 3420, 8, 1993, 3400);  // poses sampled from 3400 ms on arrive from 3408 ms on
+  EXPECT_EQ(h.est.stats().pose_lost_resets, 1u);
+  EXPECT_EQ(h.est.stats().pose_gated, 0u);
+  const auto e = h.est.estimate(3420 * kMs);
+  ASSERT_TRUE(e);
+  EXPECT_TRUE(e->pose_valid);
+  EXPECT_LT((e->x.q.head<3>() - h.p).norm(), 0.005);
+  EXPECT_LT((h.est.accel_bias() - bias_before).norm(), 0.01);
+}
+
+// While the dead-reckoned position is still valid the gate stays in force: a rogue pose at
+// the end of a 0.5 s gap is rejected, not taken as a reset.
+TEST(Estimator, ARoguePoseAfterAShortGapIsStillGated) {
+  Hover h;
+  h.run(0, 2000);
+  h.run(2000, 2500, 8, 1993, 100000);
+  ASSERT_TRUE(h.est.estimate(2500 * kMs)->pose_valid);
+  EXPECT_EQ(h.est.add_pose(pose_at(2496 * kMs, h.p + Vector3d(0.3, 0.0, 0.0))), InputResult::kGated);
+  EXPECT_EQ(h.est.stats().pose_gated, 1u);
+  EXPECT_EQ(h.est.stats().pose_lost_resets, 0u);
+  EXPECT_LT((h.est.estimate(2500 * kMs)->x.q.head<3>() - h.p).norm(), 0.005);
+  // Absurd is refused before any of this.
+  EXPECT_EQ(h.est.add_pose(pose_at(2497 * kMs, Vector3d(1e6, 0.0, 1.0))), InputResult::kAbsurd);
+}
+
 TEST(Estimator, ImuSilenceInvalidatesAndALongGapReinitialises) {
   Hover h;
   h.run(0, 500);

@@ -122,15 +122,16 @@ TEST_F(EstimatorNodeTest, NonFiniteAndFlaggedInputsAreCountedAndNeverPublished) 
 
 TEST_F(EstimatorNodeTest, WithoutMocapThePoseTurnsInvalidAfterTheTimeoutAndRecovers) {
   run(0, 1000);
-  run(1000, 1150, false);
-  EXPECT_TRUE(bus_.last_published(topics::kVehicleState)->pose_valid());  // 0.15 s: predicting
-  run(1150, 1300, false);
+  run(1000, 1500, false);
+  EXPECT_TRUE(bus_.last_published(topics::kVehicleState)->pose_valid());  // 0.5 s: dead-reckoning
+  EXPECT_EQ(node_.health(), runtime::Health::kOk);
+  run(1500, 2100, false);
   const auto s = *bus_.last_published(topics::kVehicleState);
-  EXPECT_FALSE(s.pose_valid());  // > pose_timeout_s 0.2
+  EXPECT_FALSE(s.pose_valid());  // > pose_timeout_s 1.0 since the pose sampled at 992 ms
   EXPECT_FALSE(s.valid());
   EXPECT_TRUE(finite(s));
   EXPECT_EQ(node_.health(), runtime::Health::kDegraded);
-  run(1300, 1400);
+  run(2100, 2200);
   EXPECT_TRUE(bus_.last_published(topics::kVehicleState)->valid());
 }
 

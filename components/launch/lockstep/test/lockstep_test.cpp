@@ -112,6 +112,54 @@ TEST(Lockstep, TheControllerFallingSilentIsAFailsafeOfTheMonitorAndTheMixer) {
   EXPECT_NE(g.mixer()->state(), mixer::ArmingState::kFailsafe);
 }
 
+TEST(Lockstep, ARealLossOfMocapTrackingFailsSafeOneSecondAfterTheLastPose) {
+  // The body leaves the cameras for good: the bridge keeps streaming frames with
+  // tracking_valid = false (what Motive sends for an occluded rigid body), so the stream is not
+  // stale and the loss is the estimator's to declare. It dead-reckons on the IMU for
+  // pose_timeout_s (1.0 s, config/estimator.yaml) after the newest tracked pose's sample time,
+  // then vehicle/state is not valid and the monitor's estimator rule fails safe within its
+  // next evaluation (100 Hz) and vehicle/state's next sample.
+  const GraphSetup s = hover_setup();
+  LockstepGraph g(s, op_for(s));
+  ASSERT_TRUE(arm(g));
+  const double timeout = s.estimator->filter.pose_timeout_s;
+  ASSERT_GE(timeout, 0.5);  // the envelope's chained occlusion bursts (0.5 s) are flown through
+  std::optional<std::int64_t> last_tracked;
+  auto seen = g.bus().subscriber(bus::topics::kMocapPose);
+  seen.on_sample([&](const msg::MocapPose& m) {
+    if (m.tracking_valid()) last_tracked = static_cast<std::int64_t>(m.timestamp_sample());
+  });
+  while (g.now() < *g.armed_at() + ns(3.0)) {
+    g.step();
+    seen.poll();
+  }
+  ASSERT_EQ(g.safety_state(), msg::SAFETY_NOMINAL);
+  ASSERT_TRUE(last_tracked);
+  g.stop_component("mocap_bridge");
+  auto untracked = g.bus().publisher(bus::topics::kMocapPose);
+  const std::int64_t t_loss = g.now(), frame = ns(1.0 / 120.0);
+  std::int64_t next_frame = t_loss;
+  std::optional<std::int64_t> monitor_failsafe;
+  while (g.now() < t_loss + ns(timeout + 0.5) && !monitor_failsafe) {
+    if (g.now() >= next_frame) {
+      msg::MocapPose m;
+      m.timestamp_sample(static_cast<std::uint64_t>(g.now()));
+      m.timestamp(static_cast<std::uint64_t>(g.now()));
+      m.q_WB({1.0, 0.0, 0.0, 0.0});
+      m.tracking_valid(false);
+      untracked.publish(m);
+      next_frame += frame;
+    }
+    g.step();
+    if (g.safety_state() && *g.safety_state() >= msg::SAFETY_FAILSAFE) monitor_failsafe = g.now();
+  }
+  ASSERT_TRUE(monitor_failsafe) << "no failsafe within " << timeout + 0.5 << " s of the loss";
+  EXPECT_GE(*monitor_failsafe - *last_tracked, ns(timeout));         // dead-reckoned until the timeout
+  EXPECT_LE(*monitor_failsafe - *last_tracked, ns(timeout + 0.05));  // and not longer
+  g.run_until(g.now() + ns(0.2));
+  EXPECT_NE(g.failsafe_reason().find("estimator: vehicle/state"), std::string::npos) << g.failsafe_reason();
+}
+
 TEST(Lockstep, AGraphLatencyDelaysTheTopic) {
   GraphSetup s = hover_setup();
   s.graph.latencies.push_back({"vehicle/state", 0.03});

@@ -20,6 +20,7 @@
 #include "antiswing/recording/mcap.hpp"
 #include "antiswing/simulator/simulation.hpp"
 #include "antiswing/tools/cost.hpp"
+#include "antiswing/tools/envelope.hpp"
 #include "antiswing/tools/graph_flight.hpp"
 #include "antiswing/tools/metrics.hpp"
 #include "antiswing/tools/report.hpp"
@@ -90,6 +91,46 @@ TEST(GraphFlight, AdaptiveGainsBoundedOver60s) {
     ASSERT_TRUE(std::isfinite(row.kappa0));
     ASSERT_LT(row.kappa0, 1000.0);
   }
+}
+
+TEST(GraphFlight, EvalEnvelopeCase42ChainedMocapBurstsAreFlownThroughValid) {
+  // The reproduction of one draw of config/envelope/eval.yaml: case 42 (seed 42), a 60 s hover
+  // without payload in 4.5 m/s wind whose mocap loses the body for 0.47 s at 56.4 s (two
+  // dropout bursts back to back). With the former fixed 0.3 s pose timeout the estimator
+  // declared vehicle/state not valid there, the monitor failed safe and the mixer landed.
+  // Now the estimator dead-reckons through it (docs/estimator.md, "Validity").
+  const auto env = config::load_file<EnvelopeConfig>(kRoot / "config/envelope/eval.yaml");
+  const EnvelopeCase c = draw_case(env, vehicle(), 42);
+  ASSERT_EQ(c.seed, 42u);
+  ASSERT_EQ(c.kind, "hover_empty");
+  GraphFlight f(c.vehicle, c.scenario, "lqr", controller("lqr.yaml"), c.seed, c.rate_hz, in_repo());
+  auto state = f.graph().bus().subscriber(bus::topics::kVehicleState);
+  auto pose = f.graph().bus().subscriber(bus::topics::kMocapPose);
+  bool was_valid = false;
+  int invalid_after_valid = 0;
+  std::optional<std::uint64_t> last_tracked;
+  std::uint64_t longest_gap_ns = 0;
+  state.on_sample([&](const msg::VehicleState& s) {
+    if (s.valid()) was_valid = true;
+    if (was_valid && !s.valid()) ++invalid_after_valid;
+  });
+  pose.on_sample([&](const msg::MocapPose& p) {
+    if (!p.tracking_valid()) return;
+    if (last_tracked) longest_gap_ns = std::max(longest_gap_ns, p.timestamp_sample() - *last_tracked);
+    last_tracked = p.timestamp_sample();
+  });
+  while (!f.done()) {
+    f.step();
+    state.poll();
+    pose.poll();
+    ASSERT_EQ(divergence_reason(f.truth()), "") << "t = " << f.time() << ": " << f.failsafe_reason();
+  }
+  EXPECT_GT(f.time(), 59.9);
+  EXPECT_GT(longest_gap_ns, 450'000'000u);  // the draw still holds the chained bursts
+  EXPECT_TRUE(was_valid);
+  EXPECT_EQ(invalid_after_valid, 0);
+  EXPECT_EQ(f.failsafe_reason(), "");
+  EXPECT_EQ(f.graph().estimator()->core().stats().pose_lost_resets, 0u);
 }
 
 TEST(GraphFlight, ThesisVerbatimIsNeverArmed) {

@@ -218,10 +218,8 @@ TEST(Envelope, OneCaseFliesAndDivergenceIsPenalised) {
   env.classes.clasp = env.classes.unclasp = env.classes.gust = 0.0;  // pushes only
   env.classes.settle_window = 4.0;
   const sim::VehicleParams nominal;
-  // Without mocap dropouts: on the composed graph a dropout burst longer than the estimator's
-  // pose timeout invalidates vehicle/state, the monitor fails safe and the mixer's latched
-  // descent lands the vehicle, which the envelope counts as diverged (docs/results.md,
-  // section 0). This test is about run_case and the cost.
+  // Without mocap dropouts: this test is about run_case and the cost (the dropouts are the
+  // estimator's, GraphFlight.EvalEnvelopeCase42ChainedMocapBurstsAreFlownThroughValid).
   env.ranges.mocap_dropout = {0.0, 0.0};
   env.ranges.mocap_burst_probability = {0.0, 0.0};
   const EnvelopeCase c = draw_case(env, nominal, 3);

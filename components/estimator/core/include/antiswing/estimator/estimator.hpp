@@ -70,8 +70,13 @@ struct EstimatorParams {
   double swing_gate_chi2 = 25.0;    ///< 2 DoF (4 with rates); 13.8 is p = 0.999 for 2
   int reset_after_rejections = 10;  ///< consecutive gated measurements of one kind: re-initialise from it
   // Timing.
-  double history_s = 0.3;        ///< s, how far back a late measurement is still fused
-  double pose_timeout_s = 0.3;   ///< s, no pose for this long: pose not valid (predicts on the IMU until then)
+  double history_s = 0.3;  ///< s, how far back a late measurement is still fused
+  /// s, longest dead-reckoning on the IMU alone: no fused pose for this long, pose not valid
+  /// whatever the covariance says (the bound on the time a real loss of mocap stays valid).
+  double pose_timeout_s = 1.0;
+  /// m, pose not valid while the filter's position 1-sigma (largest axis) exceeds this: the
+  /// validity of a dead-reckoned position follows from its variance (docs/estimator.md).
+  double max_position_std = 0.02;
   double imu_timeout_s = 0.05;   ///< s, no IMU sample for this long: pose not valid
   double swing_timeout_s = 0.1;  ///< s, no swing measurement for this long: swing not valid
   double max_imu_gap_s = 0.1;    ///< s, a longer gap between IMU samples: navigation re-initialised
@@ -125,6 +130,9 @@ struct EstimatorStats {
   std::uint64_t pose_gated = 0, swing_gated = 0;
   std::uint64_t not_ready = 0;   ///< swing before the first pose, IMU before the first pose
   std::uint64_t nav_resets = 0;  ///< navigation re-initialised (gap, divergence, rejections)
+  /// Poses that failed the gate while the position was lost (not valid by pose_timeout_s or
+  /// max_position_std): position and attitude reset to them instead of rejecting them.
+  std::uint64_t pose_lost_resets = 0;
   std::uint64_t swing_resets = 0;
   std::uint64_t pose_dropouts = 0;       ///< untracked frames reported with note_pose_dropout()
   std::uint64_t repropagated_nodes = 0;  ///< nodes re-propagated for late measurements
@@ -138,9 +146,11 @@ struct Estimate {
   State8 x;                            ///< q and q' (thesis eq. 2.1a)
   Vector8d q_std = Vector8d::Zero();   ///< 1-sigma of q from the filter covariance [m m m rad ...]
   Vector8d qd_std = Vector8d::Zero();  ///< 1-sigma of q' [m/s ... rad/s]
-  bool pose_valid = false;             ///< q[0..5], q'[0..5] backed by fresh pose and IMU data
-  bool swing_valid = false;            ///< q[6..7], q'[6..7] backed by fresh swing data
-  bool valid = false;                  ///< pose_valid and (swing_valid or !require_swing)
+  /// q[0..5], q'[0..5] trustworthy: IMU fresh, a fused pose within pose_timeout_s and the
+  /// position 1-sigma within max_position_std.
+  bool pose_valid = false;
+  bool swing_valid = false;  ///< q[6..7], q'[6..7] backed by fresh swing data
+  bool valid = false;        ///< pose_valid and (swing_valid or !require_swing)
 };
 
 class Estimator {
@@ -189,6 +199,7 @@ class Estimator {
   struct Applied {
     M m;
     bool reinit = false;  // re-initialise the filter from m instead of correcting it
+    bool reset = false;   // pose only: the filter was lost, position and attitude reset to m
   };
   struct PendingSwing {
     SwingMeasurement m;
@@ -210,6 +221,10 @@ class Estimator {
 
   void predict(const Node& from, Node& to) const;
   void init_nav_at(Node& n, const PoseMeasurement& m, bool keep_rates) const;
+  void reset_pose_at(Node& n, const PoseMeasurement& m) const;
+  /// The position at node n is lost (a pose at t_ns would find it not valid): no fused pose
+  /// within pose_timeout_s before t_ns, or its position 1-sigma above max_position_std.
+  [[nodiscard]] bool pose_lost(const Node& n, std::int64_t t_ns) const;
   bool update_pose(Node& n, const Applied<PoseMeasurement>& a, bool gate);
   bool update_swing(Node& n, const Applied<SwingMeasurement>& a, bool gate);
   bool fuse_pose(std::size_t i, const PoseMeasurement& m);
