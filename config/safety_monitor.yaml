@@ -45,7 +45,7 @@ stale_data:                  # per topic timeout, s; 0 = not watched
   severity: failsafe
   trigger_time_s: 0.0
   clear_time_s: 0.5
-  mocap_pose_s: 0.3           # above the longest mocap dropout the estimator dead-reckons through (its pose_timeout_s)
+  mocap_pose_s: 0.3           # the stream itself (untracked frames refresh it too): an occlusion is the estimator's (pose_timeout_s)
   imu_s: 0.0
   swing_s: 0.1
   vehicle_state_s: 0.1

@@ -79,7 +79,7 @@ struct SwingRateRule {
 /// sample since. 0 = the topic is not watched for staleness.
 struct StaleDataRule {
   RuleCommon common{.severity = "failsafe", .clear_time_s = 0.5};
-  double mocap_pose_s = 0.3;        ///< s (above the longest mocap dropout the estimator dead-reckons through)
+  double mocap_pose_s = 0.3;        ///< s, the stream (untracked frames refresh it too); occlusions are the estimator's
   double imu_s = 0.0;               ///< s
   double swing_s = 0.1;             ///< s
   double vehicle_state_s = 0.1;     ///< s
