@@ -23,8 +23,8 @@ filter:
   measurement_std: 0.0022        # rad
   initial_rate_std: 1.0          # rad/s
   max_gap_s: 0.1                 # s
-attitude_source: mocap_pose      # R_WB for the body-to-world step
-attitude_timeout_s: 0.3          # s, above the longest mocap dropout the estimator dead-reckons through
+attitude_source: vehicle_state   # R_WB for the body-to-world step, from the estimator (pose_valid): it dead-reckons the attitude through mocap occlusions of up to 1 s (docs/estimator.md, "Validity"), a held mocap attitude would go stale in one
+attitude_timeout_s: 0.3          # s, no vehicle/state with pose_valid for this long: payload/swing valid = false
 stale_timeout_s: 0.05            # s
 reconnect_min_s: 0.1             # s
 reconnect_max_s: 2.0             # s
