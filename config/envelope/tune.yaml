@@ -22,7 +22,7 @@ ranges:
   extra_periods: [1, 2]
   mocap_dropout: [0.0, 0.05]
   mocap_burst_probability: [0.0, 0.01]
-  mocap_burst_frames: 30           # up to 0.25 s without mocap
+  mocap_burst_frames: 30           # a burst of up to 30 frames (0.25 s at 120 Hz); bursts can chain (seed 42: 0.47 s)
   wind_speed: [0.0, 5.0]           # m/s
   turbulence: [0.0, 0.5]           # m/s
   push_impulse: [0.05, 0.5]        # N s (thesis: 0.25 N s)

@@ -227,7 +227,7 @@ class LaunchFlight : public antiswing::testing::ProcessFixture {
 // anti_swing (config/controller_node.yaml), judged from the recording alone, and compared with
 // the same scenario and seed flown by the composed graph (`antiswing eval`, lockstep).
 // The push's swing must be damped below 2 deg (magnitude) within 6 s of the push's end and stay
-// there: the composed graph damps it in 3.4 +- 0.3 s (docs/results.md, section 0, Table 3.1
+// there: the composed graph damps it in 3.3 +- 0.2 s (docs/results.md, section 0, Table 3.1
 // reproduction, seeds 0-9 of the 20 s flight); the launched loop adds the DDS hops and loop periods.
 
 /// `x` within `factor` of `ref` either way, or within `floor` of it (small RMS values).
