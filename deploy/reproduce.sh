@@ -72,7 +72,7 @@ mkdir -p "$out"
 "$tool" --log-level warn eval "${envelope_args[@]}" "${section0_controllers[@]}" --out "$out/envelope" > /dev/null
 "$tool" --log-level warn eval --scenario config/scenarios/hover_push_wind.yaml "${section0_controllers[@]}" \
   "${table31_args[@]}" --out "$out/table31" --no-plots > /dev/null
-# Section 0, "Attitude bandwidth against delay": the shipped anti_swing (inner attitude loop,
+# Section 0, "The structures compared" (block bandwidth): the shipped anti_swing (inner attitude loop,
 # Gamma_u of either sign) against the structures before it (config/controller/checks): the inner
 # loop with Gamma_u > 0, the previous round's thesis_rows setting, and two variants of it with a
 # faster attitude row and swing feedback of the damping sign.

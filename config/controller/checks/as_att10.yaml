@@ -1,4 +1,4 @@
-# CHECK VARIANT (docs/results.md, section 0, "Attitude bandwidth against delay"): the tuned
+# CHECK VARIANT (docs/results.md, section 0, "The structures compared"): the tuned
 # anti_swing of the previous round (checks/as_rows_r4.yaml: attitude_loop thesis_rows) with
 #  - the x and y rows set for F_x = -2 x - 8 x' + s_u-signed swing terms of 4 N/rad
 #    (Lambda 5.07, Upsilon_a 1, Gamma_a 0.263, Gamma_u 0.00918 with swing_scale 57.3; by

@@ -4,7 +4,7 @@
 #    terms, the robust term and the adaptation, are the outer loop; the cascade's roll/pitch
 #    set-points are tracked by the inner attitude PD (attitude_pd.hpp, the baselines' inner
 #    loop). The attitude rows of (2.6)-(2.8) with b_hat = 0.02 > J cannot be both faster than
-#    the swing and robust to the envelope's delays (docs/results.md section 0, "bandwidth");
+#    the swing and robust to the envelope's delays (docs/results.md section 0, block `bandwidth`);
 #    the last search of those rows ended with a slow pole at -0.76 1/s, which cannot damp.
 #  - b_hat_reading nominal_inertia: tau = diag(b_hat) Upsilon_a^-1 (...), b_hat = nominal
 #    mass/inertia of 3.0.2;
