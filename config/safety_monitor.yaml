@@ -6,7 +6,7 @@ rate_hz: 100                 # Hz, rule evaluation
 publish_period_s: 0.02       # s, safety/status at least this often (and on every transition)
 status_period_s: 1.0         # s, component/status heartbeat
 min_dwell_s: 1.0             # s, a state is kept this long before a less severe one
-startup_grace_s: 2.0         # s, never-seen topics / heartbeats are missing only after this
+startup_grace_s: 8.0         # s, never-seen topics / heartbeats are missing only after this: it covers the launcher's start sequence under load (the last component can start 3 s after the monitor, and cross-vendor discovery can take 2-3 s more)
 latch_kill: true             # KILL kept until the monitor restarts
 
 geofence:                    # p_WB (vehicle/state, mocap/pose) outside the box in W

@@ -159,6 +159,10 @@ FlightReport flight_report(const rec::McapContents& file, const FlightReportOpti
   double sum_p[3] = {}, sum_a[3] = {}, sum_s[2] = {};
   double last_over = -1.0;  // last flight time after the push with swing >= limit
   bool over_ever = false;
+  // The swing's equilibrium in the wind: its mean over the 1 s before the push. "Damped" is
+  // measured as the deviation from it, as `antiswing eval` does (tools/src/metrics.cpp).
+  double ref_sum[2] = {}, ref[2] = {};
+  int n_ref = 0;
   for (const auto& row : rows) {
     if (row.t_ns < t0 || row.t_ns > t1) continue;
     const double t = (row.t_ns - t0) * 1e-9;
@@ -180,9 +184,16 @@ FlightReport flight_report(const rec::McapContents& file, const FlightReportOpti
       out.hover_max_error_m = std::isnan(out.hover_max_error_m) ? en : std::max(out.hover_max_error_m, en);
     }
     const double swing = std::hypot(ax, ay);
+    if (opt.push_t_s >= 0.0 && t < opt.push_t_s && t >= opt.push_t_s - 1.0) {
+      ref_sum[0] += ax;
+      ref_sum[1] += ay;
+      ++n_ref;
+      ref[0] = ref_sum[0] / n_ref;
+      ref[1] = ref_sum[1] / n_ref;
+    }
     if (opt.push_t_s >= 0.0 && t >= opt.push_t_s) {
       out.peak_swing_deg = std::max(out.peak_swing_deg, swing);
-      if (t >= push_end && swing >= opt.swing_limit_deg) {
+      if (t >= push_end && std::hypot(ax - ref[0], ay - ref[1]) >= opt.swing_limit_deg) {
         last_over = t;
         over_ever = true;
       }

@@ -216,6 +216,27 @@ TEST(FlightReport, APwmMixerStoppedWhileArmedEndsTheFlightAtItsStoppingHeartbeat
   expect_flight_ends_at_5s(r);
 }
 
+TEST(FlightReport, DampingIsMeasuredFromTheSwingsEquilibriumInTheWind) {
+  // The payload hangs 3 deg off the vertical in the wind before and after the push; the push's
+  // swing of 10 deg about that decays as in synthetic_flight(). The raw magnitude never drops
+  // below 2 deg, the deviation from the pre-push mean does at ln 5 s (as antiswing eval).
+  Recording r;
+  r.mixer(at(-1.0), 0);
+  r.safety(at(-1.0), 0, "");
+  for (int k = -100; k <= 1000; ++k) {
+    const double t = k * 0.01;
+    double q[8] = {0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 3.0 * kDeg};
+    if (t >= 2.2) q[6] = 10.0 * kDeg * std::exp(-(t - 2.2));
+    if (k == 0) r.mixer(at(0.0), 1);
+    r.truth(at(t), q);
+  }
+  r.mixer(at(10.0), 0);
+  const auto rep = flight_report(r.contents, push_at_2s());
+  ASSERT_TRUE(rep.armed);
+  EXPECT_NEAR(rep.swing_damped_s, std::log(5.0), 0.011);
+  EXPECT_NEAR(rep.peak_swing_deg, std::hypot(10.0, 3.0), 0.11);  // the peak stays the raw magnitude
+}
+
 TEST(FlightReport, ASwingThatIsStillLargeAtTheEndIsNotDamped) {
   FlightReportOptions o = push_at_2s();
   o.swing_limit_deg = 0.001;  // 10 exp(-7.8) = 0.004 deg at the end: still above

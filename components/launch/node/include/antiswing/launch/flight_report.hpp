@@ -24,7 +24,7 @@ struct FlightReportOptions {
   double psi_ref = 0.0;                 ///< rad
   double push_t_s = -1.0;               ///< scenario time of the push, s; < 0: no push
   double push_duration_s = 0.0;         ///< s
-  double swing_limit_deg = 2.0;         ///< "damped": the swing magnitude stays below this, deg
+  double swing_limit_deg = 2.0;         ///< "damped": the swing's deviation from equilibrium stays below this, deg
   double hover_tolerance_m = 0.1;       ///< "hover reached": |e_p| below this, m
 };
 
@@ -47,8 +47,10 @@ struct FlightReport {
   /// first flight time with |e_p| < hover_tolerance_m, s (NaN: never).
   double hover_reached_s = std::numeric_limits<double>::quiet_NaN();
   double peak_swing_deg = 0.0;  ///< max sqrt(alpha_x^2 + alpha_y^2) after the push, deg
-  /// time from the end of the push until the swing magnitude stays below swing_limit_deg to
-  /// the end of the flight, s (NaN: not damped by the end; 0 if it never exceeded it).
+  /// time from the end of the push until the swing's deviation from its equilibrium (the mean
+  /// swing over the 1 s before the push: in a wind the payload hangs off the vertical) stays
+  /// below swing_limit_deg to the end of the flight, s (NaN: not damped by the end; 0 if it
+  /// never exceeded it). The same definition as `antiswing eval`'s settling time.
   double swing_damped_s = std::numeric_limits<double>::quiet_NaN();
   int mixer_final_state = -1;       ///< last MIXER_* recorded, -1: none
   int worst_safety_state = -1;      ///< worst SAFETY_* during the flight, -1: none
