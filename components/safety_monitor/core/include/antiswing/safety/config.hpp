@@ -126,9 +126,10 @@ struct SaturationRule {
 
 /// Everything the rules engine needs.
 struct SafetyConfig {
-  double min_dwell_s = 1.0;      ///< a state is kept at least this long before a less severe one, s
-  double startup_grace_s = 2.0;  ///< topics and heartbeats never seen count as missing only after this, s
-  bool latch_kill = true;        ///< KILL is kept until the monitor restarts
+  double min_dwell_s = 1.0;  ///< a state is kept at least this long before a less severe one, s
+  double startup_grace_s =
+      8.0;                 ///< topics and heartbeats never seen count as missing only after this, s (docs/safety.md)
+  bool latch_kill = true;  ///< KILL is kept until the monitor restarts
   GeofenceRule geofence{};
   TiltRule tilt{};
   PositionErrorRule position_error{};
