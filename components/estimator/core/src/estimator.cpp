@@ -743,9 +743,8 @@ std::optional<Estimate> Estimator::estimate(std::int64_t t_now_ns) const {
   };
   const bool imu_ok = fresh(last_imu_t_, p_.imu_timeout_s);
   // Dead-reckoning on the IMU stays valid while the position variance allows it, for at most
-  // pose_timeout_s after the newest fused pose.
-  const bool position_known = e.q_std.head<3>().maxCoeff() <= p_.max_position_std;
-  e.pose_valid = imu_ok && fresh(last_pose_fused_t_, p_.pose_timeout_s) && position_known;
+  // pose_timeout_s after the newest fused pose: the rule fuse_pose() also applies (pose_lost).
+  e.pose_valid = imu_ok && !pose_lost(n, t_now_ns);
   e.swing_valid = imu_ok && n.sw.init && fresh(last_swing_fused_t_, p_.swing_timeout_s);
   e.valid = e.pose_valid && (e.swing_valid || !p_.require_swing);
   if (!e.x.q.allFinite() || !e.x.qd.allFinite() || !e.q_std.allFinite() || !e.qd_std.allFinite()) return std::nullopt;

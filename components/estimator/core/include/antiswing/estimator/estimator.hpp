@@ -222,8 +222,9 @@ class Estimator {
   void predict(const Node& from, Node& to) const;
   void init_nav_at(Node& n, const PoseMeasurement& m, bool keep_rates) const;
   void reset_pose_at(Node& n, const PoseMeasurement& m) const;
-  /// The position at node n is lost (a pose at t_ns would find it not valid): no fused pose
-  /// within pose_timeout_s before t_ns, or its position 1-sigma above max_position_std.
+  /// The position at node n is lost at t_ns: no fused pose within pose_timeout_s before t_ns,
+  /// or its position 1-sigma above max_position_std. The one rule behind pose_valid and behind
+  /// the reset of fuse_pose().
   [[nodiscard]] bool pose_lost(const Node& n, std::int64_t t_ns) const;
   bool update_pose(Node& n, const Applied<PoseMeasurement>& a, bool gate);
   bool update_swing(Node& n, const Applied<SwingMeasurement>& a, bool gate);
