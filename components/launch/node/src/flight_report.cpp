@@ -161,7 +161,7 @@ FlightReport flight_report(const rec::McapContents& file, const FlightReportOpti
   bool over_ever = false;
   // The swing's equilibrium in the wind: its mean over the 1 s before the push. "Damped" is
   // measured as the deviation from it, as `antiswing eval` does (tools/src/metrics.cpp).
-  double ref_sum[2] = {}, ref[2] = {};
+  double ref_sum[2] = {};
   int n_ref = 0;
   for (const auto& row : rows) {
     if (row.t_ns < t0 || row.t_ns > t1) continue;
@@ -188,12 +188,11 @@ FlightReport flight_report(const rec::McapContents& file, const FlightReportOpti
       ref_sum[0] += ax;
       ref_sum[1] += ay;
       ++n_ref;
-      ref[0] = ref_sum[0] / n_ref;
-      ref[1] = ref_sum[1] / n_ref;
     }
     if (opt.push_t_s >= 0.0 && t >= opt.push_t_s) {
       out.peak_swing_deg = std::max(out.peak_swing_deg, swing);
-      if (t >= push_end && std::hypot(ax - ref[0], ay - ref[1]) >= opt.swing_limit_deg) {
+      const double nr = std::max(n_ref, 1);  // samples of the pre-push mean (0: no reference, 0 deg)
+      if (t >= push_end && std::hypot(ax - ref_sum[0] / nr, ay - ref_sum[1] / nr) >= opt.swing_limit_deg) {
         last_over = t;
         over_ever = true;
       }
