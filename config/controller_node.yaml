@@ -12,6 +12,7 @@ failsafe_landing_height: 0.1                    # m, FAILSAFE ramp ends here
 hover_p_WB: [0.0, 0.0, 1.0]                     # m, set-point until one arrives on `setpoint`
 hover_psi: 0.0                                  # rad
 use_allocation_status: true                     # anti-windup from actuators/allocation (per axis)
+rest_until_armed: true                          # the core is reset unless actuators/status is ARMED: no windup on the ground
 plausibility:                                   # vehicle/state gate before the law: |value| <= limit
   position_m: 100.0                             # m, |x| |y| |z|
   tilt_rad: 1.5                                 # rad, |phi| |theta| (86 deg)

@@ -95,6 +95,10 @@ void visit_config(config::Visitor& v, ControllerNodeConfig& c) {
         {.unit = "rad", .min = -3.1416, .max = 3.1416, .description = "yaw set-point until one arrives on setpoint"});
   field(v, "use_allocation_status", c.use_allocation_status,
         "anti-windup: pass the per-axis limits of actuators/allocation to the controller");
+  field(v, "rest_until_armed", c.rest_until_armed,
+        "reset the core before every update unless actuators/status reports ARMED, so that nothing is "
+        "integrated or adapted on the ground or in the mixer's own failsafe descent; false: always integrate (a "
+        "bench without a mixer)");
   field(v, "plausibility", c.plausibility, "the gate on vehicle/state before the law (|value| <= limit)");
   field(v, "max_thrust_n", c.max_thrust_n,
         {.unit = "N", .min = 1.0, .max = 1000.0, .description = "a computed abs(u1) above this is not published"});
@@ -174,6 +178,7 @@ ControllerNode::ControllerNode(bus::Bus& bus, const ControllerNodeConfig& cfg,
       setpoint_sub_(bus.subscriber(bus::topics::kSetpoint)),
       safety_sub_(bus.subscriber(bus::topics::kSafetyStatus)),
       allocation_sub_(bus.subscriber(bus::topics::kAllocation)),
+      mixer_sub_(bus.subscriber(bus::topics::kMixerStatus)),
       wrench_pub_(bus.publisher(bus::topics::kControlWrench)),
       status_pub_(bus.publisher(bus::topics::kControlStatus)),
       heartbeat_(bus, "controller", cfg.rate_hz, cfg.status_period_s) {
@@ -213,6 +218,7 @@ void ControllerNode::poll_inputs(std::int64_t t_ns) {
     sat_.thrust = l[3] != msg::ALLOC_FREE;
     sat_t_ns_ = t_ns;
   }
+  if (mixer_sub_.poll() > 0) mixer_armed_ = mixer_sub_.latest().state() == msg::MIXER_ARMED;
   // An allocation report older than the state timeout no longer describes the rotors.
   if (sat_.any() && t_ns - sat_t_ns_ > to_ns(cfg_.state_timeout_s)) sat_ = {};
 }
@@ -261,6 +267,10 @@ void ControllerNode::handle_state(std::int64_t t_ns, const msg::VehicleState& s)
 
   core_sp_ = d.setpoint;
   last_dt_ = d.dt;
+  if (cfg_.rest_until_armed && !mixer_armed_) {
+    controller_->reset();  // the rotors do not act on this error: nothing to integrate or adapt
+    ++stats_.rested_updates;
+  }
   const auto w = controller_->update(x, core_sp_, d.dt, sat_);
   if (!w) {
     ++stats_.core_rejections;

@@ -77,6 +77,12 @@ msg::SafetyStatus safety(std::uint8_t st) {
   return s;
 }
 
+msg::MixerStatus mixer(std::uint8_t st) {
+  msg::MixerStatus m;
+  m.state(st);
+  return m;
+}
+
 msg::Setpoint setpoint(double x, double y, double z, double psi) {
   msg::Setpoint s;
   s.p_WB({x, y, z});
@@ -91,9 +97,11 @@ control::ControllerConfig anti_swing_gains() {
 
 class SpyNode : public ::testing::Test {
  protected:
+  /// A node whose mixer reports ARMED (the core is not held at rest: rest_until_armed).
   void make(const ControllerNodeConfig& c = {}) {
     cfg = c;
     node = std::make_unique<ControllerNode>(bus, cfg, std::make_unique<SpyController>(&calls, &resets));
+    bus.inject(topics::kMixerStatus, mixer(msg::MIXER_ARMED));
   }
   /// Injects a state with timestamp_sample ts and steps the node at node time t.
   void feed(std::int64_t t, std::uint64_t ts, const Vector3d& p = Vector3d(0, 0, 1)) {
@@ -223,6 +231,38 @@ TEST(ControllerNodeReal, KillPublishesZeroWrenchEveryTickAndResetsTheCore) {
   EXPECT_EQ(node.mode(), Mode::kKill);
   EXPECT_EQ(node.controller().status().kappa_hat[0], anti_swing_gains().anti_swing.kappa_hat0[0])
       << "reset on entering KILL";
+}
+
+// The adaptive law integrates ||r|| (2.20a): on the ground, 0.2 m below and beside the
+// set-point, a core that ran while disarmed would arm with kappa_hat wound up. It rests (is
+// reset before every update) until the mixer reports ARMED, and again in the mixer's failsafe.
+TEST(ControllerNodeReal, TheCoreRestsUntilTheMixerIsArmedAndInItsFailsafe) {
+  const auto run = [](bool rest) {
+    bus::FakeBus bus;
+    ControllerNodeConfig c;
+    c.rest_until_armed = rest;
+    auto node = std::make_unique<ControllerNode>(bus, c, anti_swing_gains());
+    bus.inject(topics::kMixerStatus, mixer(msg::MIXER_DISARMED));
+    std::vector<double> kappa;  // kappa_hat_0 after each state
+    for (int k = 0; k < 500; ++k) {
+      if (k == 250) bus.inject(topics::kMixerStatus, mixer(msg::MIXER_ARMED));
+      if (k == 400) bus.inject(topics::kMixerStatus, mixer(msg::MIXER_FAILSAFE));
+      bus.inject(topics::kVehicleState, state(static_cast<std::uint64_t>(k + 1) * 4 * kMs, Vector3d(0.2, 0, 0.8)));
+      node->step(static_cast<std::int64_t>(k + 1) * 4 * kMs);
+      kappa.push_back(node->controller().status().kappa_hat[0]);
+    }
+    return std::make_pair(kappa, node->stats().rested_updates);
+  };
+  const auto [rested, n_rested] = run(true);
+  const auto [always, n_always] = run(false);
+  EXPECT_EQ(n_rested, 250u + 100u);
+  EXPECT_EQ(n_always, 0u);
+  // At rest every update starts from the initial gains: the same one-step value throughout.
+  for (int k = 1; k < 250; ++k) ASSERT_EQ(rested[k], rested[0]) << k;
+  for (int k = 400; k < 500; ++k) ASSERT_EQ(rested[k], rested[0]) << "mixer FAILSAFE: at rest again, " << k;
+  // Armed, it integrates from there; without the rest it had integrated on the ground.
+  EXPECT_GT(rested[399], rested[0] * 1.5);
+  EXPECT_GT(always[249], rested[249] * 1.5) << "without the rest, 1 s on the ground winds kappa_hat up";
 }
 
 // ---- with the recording core -------------------------------------------------------------
@@ -584,6 +624,7 @@ TEST(ControllerOutputs, AbsurdWrenchOrNonFiniteStatusIsNeverPublishedAndResetsTh
   auto core = std::make_unique<WildController>();
   WildController* wild = core.get();
   ControllerNode node(bus, ControllerNodeConfig{}, std::move(core));
+  bus.inject(topics::kMixerStatus, mixer(msg::MIXER_ARMED));
   bus.inject(topics::kVehicleState, state(4 * kMs));
   node.step(4 * kMs);
   ASSERT_EQ(bus.published(topics::kControlWrench).size(), 1u);

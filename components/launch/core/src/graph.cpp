@@ -100,7 +100,7 @@ const std::vector<KindInfo>& component_kinds() {
        .vendor = "fastdds",
        .publishes = {"control/wrench", "control/status", "component/status"},
        .subscribes = {"vehicle/state", "safety/status"},
-       .optional = {"setpoint", "actuators/allocation"}},
+       .optional = {"setpoint", "actuators/allocation", "actuators/status"}},
       {.kind = "mixer",
        .vendor = "fastdds",
        .publishes = {"actuators/motors", "actuators/allocation", "actuators/status", "component/status"},

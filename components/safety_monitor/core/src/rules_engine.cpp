@@ -274,15 +274,20 @@ RulesEngine::Eval RulesEngine::eval_swing(bool rate) const {
   return e;
 }
 
+std::array<std::pair<WatchedTopic, double>, 7> RulesEngine::stale_watch() const {
+  const auto& r = cfg_.stale_data;
+  return {{{WatchedTopic::kMocapPose, r.mocap_pose_s},
+           {WatchedTopic::kImu, r.imu_s},
+           {WatchedTopic::kSwing, r.swing_s},
+           {WatchedTopic::kVehicleState, r.vehicle_state_s},
+           {WatchedTopic::kControlWrench, r.control_wrench_s},
+           {WatchedTopic::kMotors, r.motors_s},
+           {WatchedTopic::kAllocation, r.allocation_s}}};
+}
+
 RulesEngine::Eval RulesEngine::eval_stale(std::int64_t t_ns) const {
   const auto& r = cfg_.stale_data;
-  const std::array<std::pair<WatchedTopic, double>, 7> watched{{{WatchedTopic::kMocapPose, r.mocap_pose_s},
-                                                                {WatchedTopic::kImu, r.imu_s},
-                                                                {WatchedTopic::kSwing, r.swing_s},
-                                                                {WatchedTopic::kVehicleState, r.vehicle_state_s},
-                                                                {WatchedTopic::kControlWrench, r.control_wrench_s},
-                                                                {WatchedTopic::kMotors, r.motors_s},
-                                                                {WatchedTopic::kAllocation, r.allocation_s}}};
+  const auto watched = stale_watch();
   Eval e;
   double worst_ratio = 0.0;
   int stale = 0;
@@ -351,15 +356,7 @@ RulesEngine::Eval RulesEngine::eval_liveness(std::int64_t t_ns) const {
     if (failing++ == 0) first = c.name + " " + why;
   }
   if (r.use_dds_liveliness) {
-    const auto& s = cfg_.stale_data;
-    const std::array<std::pair<WatchedTopic, double>, 7> streams{{{WatchedTopic::kMocapPose, s.mocap_pose_s},
-                                                                  {WatchedTopic::kImu, s.imu_s},
-                                                                  {WatchedTopic::kSwing, s.swing_s},
-                                                                  {WatchedTopic::kVehicleState, s.vehicle_state_s},
-                                                                  {WatchedTopic::kControlWrench, s.control_wrench_s},
-                                                                  {WatchedTopic::kMotors, s.motors_s},
-                                                                  {WatchedTopic::kAllocation, s.allocation_s}}};
-    for (const auto& [topic, timeout] : streams) {
+    for (const auto& [topic, timeout] : stale_watch()) {
       const auto& tr = topics_[static_cast<std::size_t>(topic)];
       if (timeout <= 0.0 || !tr.ever_alive || tr.alive_writers > 0) continue;
       if (failing++ == 0) first = fmt::format("{} writer lost (DDS liveliness)", topic_name(topic));
@@ -417,6 +414,37 @@ RulesEngine::Eval RulesEngine::eval_saturation(std::int64_t t_ns) const {
   return e;
 }
 
+std::string RulesEngine::waiting_for(std::int64_t t_ns) {
+  waiting_rules_ = 0;
+  std::string names;
+  int n = 0;
+  const auto add = [&](SafetyRule rule, const std::string& what) {
+    waiting_rules_ |= rule_bit(rule);
+    if (n++ < 3) names += (names.empty() ? "" : ", ") + what;
+  };
+  const std::int64_t since_start = t_ns - *start_ns_;
+  const auto evaluated = [this](SafetyRule rule) {
+    const RuleCommon& c = *rules_[static_cast<std::size_t>(rule)].common;
+    return c.enabled && !(c.armed_only && !armed());
+  };
+  if (evaluated(SafetyRule::kLiveness)) {
+    for (std::size_t i = 0; i < heartbeats_.size(); ++i) {
+      const auto& c = cfg_.liveness.components[i];
+      if (!heartbeats_[i].last_rx_ns && since_start <= to_ns(cfg_.startup_grace_s) + to_ns(c.timeout_s)) {
+        add(SafetyRule::kLiveness, c.name + " heartbeat");
+      }
+    }
+  }
+  if (evaluated(SafetyRule::kStaleData)) {
+    for (const auto& [topic, timeout] : stale_watch()) {
+      if (timeout <= 0.0 || topics_[static_cast<std::size_t>(topic)].last_rx_ns) continue;
+      if (since_start <= to_ns(cfg_.startup_grace_s) + to_ns(timeout)) add(SafetyRule::kStaleData, topic_name(topic));
+    }
+  }
+  if (n == 0) return {};
+  return fmt::format("starting: waiting for {}{}", names, n > 3 ? fmt::format(" (+{})", n - 3) : "");
+}
+
 RulesEngine::Eval RulesEngine::eval(SafetyRule r, std::int64_t t_ns) const {
   switch (r) {
     case SafetyRule::kGeofence: return eval_geofence();
@@ -472,6 +500,8 @@ Decision RulesEngine::update(std::int64_t t_ns) {
   }
   if (cfg_.saturation.common.armed_only && !armed()) saturated_since_ns_.reset();  // counts from arming
   pending_non_finite_ = 0;  // each bad sample activates non_finite in the update that follows it
+  const std::string waiting = waiting_for(t_ns);
+  if (!waiting.empty()) target = std::max(target, SafetyState::kWarning);
 
   Decision d;
   d.transitioned = false;
@@ -506,6 +536,19 @@ Decision RulesEngine::update(std::int64_t t_ns) {
       }
     }
     list += (list.empty() ? "" : "; ") + r.status.detail;
+  }
+  if (!waiting.empty()) {
+    // Not NOMINAL before every required stream and heartbeat was seen once: nothing may arm on
+    // a monitor that has not discovered the graph yet (docs/safety.md, "Start-up").
+    if (state_ == SafetyState::kWarning) {
+      d.cause |= waiting_rules_;
+      const bool heartbeats = (waiting_rules_ & rule_bit(SafetyRule::kLiveness)) != 0;
+      if (d.worst_rule == kNoRule) {
+        d.worst_rule = static_cast<std::uint8_t>(heartbeats ? SafetyRule::kLiveness : SafetyRule::kStaleData);
+      }
+    }
+    d.violated |= waiting_rules_;
+    causes += (causes.empty() ? "" : "; ") + waiting;
   }
   if (state_ == SafetyState::kNominal) {
     d.reason = others;

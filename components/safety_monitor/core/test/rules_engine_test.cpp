@@ -327,8 +327,12 @@ TEST(RulesEngine, NeverSeenTopicIsStaleAfterTheStartupGrace) {
   cfg.startup_grace_s = 1.0;
   cfg.stale_data.control_wrench_s = 0.1;
   Harness h(cfg);
+  // Inside the grace (1 s + its 0.1 s timeout) the topic is not missing yet, but the monitor is
+  // not NOMINAL either: nothing may arm before it has seen every watched stream once.
   h.run(1000);
-  EXPECT_EQ(h.last.state, SafetyState::kNominal);
+  EXPECT_EQ(h.last.state, SafetyState::kWarning);
+  EXPECT_NE(h.last.reason.find("starting: waiting for control/wrench"), std::string::npos) << h.last.reason;
+  EXPECT_EQ(h.last.worst_rule, static_cast<std::uint8_t>(SafetyRule::kStaleData));
   const auto d = h.run(200);
   EXPECT_EQ(d.state, SafetyState::kFailsafe);
   EXPECT_NE(d.reason.find("control/wrench never received"), std::string::npos) << d.reason;
@@ -391,9 +395,40 @@ TEST(RulesEngine, LivenessNeverSeenComponentAfterGrace) {
   cfg.liveness.components = {{"estimator", 1.0}};
   Harness h(cfg);
   h.run(1900);
-  EXPECT_EQ(h.last.state, SafetyState::kNominal);
+  EXPECT_EQ(h.last.state, SafetyState::kWarning) << "waiting inside the grace";
   h.run(200);
   EXPECT_EQ(h.last.state, SafetyState::kFailsafe);
+  EXPECT_NE(h.last.reason.find("estimator no heartbeat"), std::string::npos) << h.last.reason;
+}
+
+// The start-up WARNING ends once every required heartbeat and stream has been seen (here long
+// after min_dwell_s, so at once).
+TEST(RulesEngine, StartupWaitsUntilEveryHeartbeatAndStreamWasSeenOnce) {
+  auto cfg = quiet_config();
+  cfg.startup_grace_s = 8.0;
+  cfg.stale_data.control_wrench_s = 0.1;
+  cfg.liveness.components = {{"controller", 3.0}, {"estimator", 3.0}};
+  Harness h(cfg);
+  const auto wrench = [&h](std::int64_t now) {
+    h.engine.on_generic(now, WatchedTopic::kControlWrench,
+                        {.timestamp_sample = static_cast<std::uint64_t>(now), .values = {9.0, 0, 0, 0}});
+  };
+  auto d = h.run(100);
+  EXPECT_EQ(d.state, SafetyState::kWarning);
+  EXPECT_NE(d.reason.find("controller heartbeat, estimator heartbeat, control/wrench"), std::string::npos) << d.reason;
+  EXPECT_EQ(d.worst_rule, static_cast<std::uint8_t>(SafetyRule::kLiveness));
+  EXPECT_EQ(d.cause, rule_bit(SafetyRule::kLiveness) | rule_bit(SafetyRule::kStaleData));
+  // The stream and one heartbeat arrive: still waiting for the estimator.
+  h.engine.on_heartbeat(h.t, beat(h.t, "controller"));
+  d = h.run(2000, wrench);
+  EXPECT_EQ(d.state, SafetyState::kWarning);
+  EXPECT_NE(d.reason.find("starting: waiting for estimator heartbeat"), std::string::npos) << d.reason;
+  EXPECT_EQ(d.reason.find("controller heartbeat"), std::string::npos) << d.reason;
+  h.engine.on_heartbeat(h.t, beat(h.t, "estimator"));
+  h.engine.on_heartbeat(h.t, beat(h.t, "controller"));
+  d = h.run(10, wrench);
+  EXPECT_EQ(d.state, SafetyState::kNominal) << d.reason;
+  EXPECT_TRUE(d.reason.empty()) << d.reason;
 }
 
 TEST(RulesEngine, LivenessDdsWriterLost) {

@@ -109,14 +109,17 @@ TEST_F(SafetyMonitorProcess, CycloneMonitorDecidesOnFastDdsTopicsAndAFastDdsRead
   };
   const auto in_state = [](std::uint8_t s) { return [s](const msg::SafetyStatus& m) { return m.state() == s; }; };
 
-  // Fresh topics and heartbeats: NOMINAL past the startup grace (3.5 s) plus the heartbeat
-  // timeout (1 s), so the Fast DDS heartbeats did arrive (a reliable transient-local Fast DDS
-  // writer's first data can reach Cyclone only after its first HEARTBEAT: up to the 3 s
-  // heartbeat period). safety/status is published every 20 ms meanwhile.
-  pump([](const msg::SafetyStatus&) { return false; }, 5s);
-  ASSERT_TRUE(safety_sub.has_sample()) << monitor.stderr_text();
+  // Fresh topics and heartbeats. Until the monitor has seen every required heartbeat and
+  // stream once it is WARNING ("starting: waiting for ..."): a reliable transient-local Fast DDS
+  // writer's first data can reach Cyclone only after its first HEARTBEAT (up to the 3 s
+  // heartbeat period). Then NOMINAL, and safety/status every 20 ms meanwhile.
+  ASSERT_TRUE(pump(in_state(msg::SAFETY_NOMINAL), 15s))
+      << antiswing::bus::get_text(safety_sub.latest().reason()) << "\n"
+      << monitor.stderr_text();
+  statuses = 0;
+  pump([](const msg::SafetyStatus&) { return false; }, 2s);
   ASSERT_EQ(safety_sub.latest().state(), msg::SAFETY_NOMINAL) << antiswing::bus::get_text(safety_sub.latest().reason());
-  EXPECT_GE(statuses, 150u) << "safety/status about every 20 ms";
+  EXPECT_GE(statuses, 60u) << "safety/status about every 20 ms";
 
   // Human-safety rule: the payload swings 40 deg (> 30): FAILSAFE, caused by swing_angle.
   swing_deg = 40.0;

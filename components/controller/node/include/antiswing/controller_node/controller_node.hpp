@@ -57,11 +57,15 @@ struct ControllerNodeConfig {
   std::array<double, 3> hover_p_WB{0.0, 0.0, 1.0};  ///< set-point until one arrives, m (W)
   double hover_psi = 0.0;                           ///< yaw set-point until one arrives, rad
   bool use_allocation_status = true;                ///< anti-windup from actuators/allocation (per axis)
-  control::StateLimits plausibility;                ///< the gate on vehicle/state
-  double max_thrust_n = 200.0;                      ///< |u1| of the law's output above this: not published, N
-  double max_torque_nm = 20.0;                      ///< |tau_i| of the law's output above this: not published, N m
-  double status_period_s = 1.0;                     ///< component/status period, s
-  double log_period_s = 1.0;                        ///< at most one rejection warning per period, s
+  /// The core is reset before every update unless actuators/status says ARMED: its integrators
+  /// and adaptive gains start from their initial values at arming instead of having integrated
+  /// the errors of a vehicle on the ground (or of the mixer's own failsafe descent).
+  bool rest_until_armed = true;
+  control::StateLimits plausibility;  ///< the gate on vehicle/state
+  double max_thrust_n = 200.0;        ///< |u1| of the law's output above this: not published, N
+  double max_torque_nm = 20.0;        ///< |tau_i| of the law's output above this: not published, N m
+  double status_period_s = 1.0;       ///< component/status period, s
+  double log_period_s = 1.0;          ///< at most one rejection warning per period, s
 };
 void visit_config(config::Visitor& v, ControllerNodeConfig& c);
 
@@ -111,6 +115,7 @@ struct ControllerNodeStats {
   std::uint64_t stale_episodes = 0;      ///< times the state went stale
   std::uint64_t wrenches = 0;            ///< control/wrench samples published
   std::uint64_t dt_clamped = 0;          ///< dt limited to max_dt_s
+  std::uint64_t rested_updates = 0;      ///< updates from a reset core (rest_until_armed, mixer not ARMED)
   /// What rejected_inputs of control/status and component/status reports.
   [[nodiscard]] std::uint64_t rejected_inputs() const {
     return rejected_states + rejected_setpoints + core_rejections + stale_episodes + rejected_outputs;
@@ -154,6 +159,7 @@ class ControllerNode {
   bus::Subscriber<msg::Setpoint> setpoint_sub_;
   bus::Subscriber<msg::SafetyStatus> safety_sub_;
   bus::Subscriber<msg::AllocationStatus> allocation_sub_;
+  bus::Subscriber<msg::MixerStatus> mixer_sub_;
   bus::Publisher<msg::ControlWrench> wrench_pub_;
   bus::Publisher<msg::ControllerStatus> status_pub_;
   runtime::Heartbeat heartbeat_;
@@ -161,6 +167,7 @@ class ControllerNode {
   Setpoint setpoint_;  // tracked set-point (hover default, then the topic)
   Setpoint core_sp_;   // what the core got last
   control::SaturationFeedback sat_;
+  bool mixer_armed_ = false;   // the last actuators/status said ARMED
   std::int64_t sat_t_ns_ = 0;  // ns, when the allocation status arrived
   std::optional<std::int64_t> last_reject_t_ns_;
   std::optional<std::int64_t> last_log_t_ns_;

@@ -23,10 +23,14 @@
 /// released when the value stays at or below the clear threshold for clear_time_s. The state
 /// is the most severe severity among active rules; a more severe state is entered at once, a
 /// less severe one only after min_dwell_s in the current state (KILL is kept when latch_kill).
+/// Start-up: while a required heartbeat or watched stream has never been seen and its grace
+/// (startup_grace_s + its timeout) has not run out, the state is at least WARNING ("starting:
+/// waiting for ..."), so that nothing arms before the monitor has discovered the graph.
 #include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "antiswing/safety/config.hpp"
@@ -227,6 +231,11 @@ class RulesEngine {
   Eval eval_tilt() const;
   Eval eval_position_error() const;
   Eval eval_swing(bool rate) const;
+  /// The stale_data rule's topics with their timeouts (s; 0: not watched).
+  [[nodiscard]] std::array<std::pair<WatchedTopic, double>, 7> stale_watch() const;
+  /// "starting: waiting for ..." while a required heartbeat or watched topic has never been
+  /// seen within its startup grace (empty once all were seen); sets waiting_rules_.
+  std::string waiting_for(std::int64_t t_ns);
   Eval eval_stale(std::int64_t t_ns) const;
   Eval eval_liveness(std::int64_t t_ns) const;
   Eval eval_estimator() const;
@@ -253,6 +262,7 @@ class RulesEngine {
   std::uint64_t non_finite_total_ = 0;
   std::uint32_t pending_non_finite_ = 0;  // topics with a NaN/inf sample since the last update (bit per WatchedTopic)
   std::string held_reason_;               // reason of the last decision that had a cause
+  std::uint32_t waiting_rules_ = 0;       // rules with a never-seen item inside its startup grace
 };
 
 }  // namespace antiswing::safety
