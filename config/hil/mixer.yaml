@@ -1,6 +1,8 @@
 # antiswing-mixer in hardware-in-the-loop emulation (deploy/graphs/hil.yaml): config/hw/mixer.yaml
-# with the PWM root a plain directory (relative to the working directory, the repository root)
-# that antiswing-simulator reads back (config/hil/simulator.yaml, rotor_pwm; docs/mixer.md).
+# with the PWM root a plain directory that antiswing-simulator reads back (config/hil/simulator.yaml,
+# rotor_pwm; docs/mixer.md). It is on a memory filesystem (/dev/shm, tmpfs), as sysfs is: on a
+# disk filesystem every write goes through its journal and stalled the 250 Hz loop for up to
+# 0.66 s (docs/tools.md, "The hil flight").
 vehicle_file: config/vehicle/q450.yaml # relative to this file's directory, then to the repository root
 rate_hz: 250                         # Hz, loop rate
 command_timeout_s: 0.1               # s, ARMED without a valid control/wrench this long: FAILSAFE
@@ -15,7 +17,7 @@ max_torque_nm: 10.0                  # N m, |tau_i| above this: rejected
 output: pwm                          # the ESCs; actuators/motors is not published
 pwm_period_us: 2500.0                # us, 400 Hz
 pwm:
-  root: runs/hil/pwm                 # sysfs-shaped directory, created (the simulator reads it)
+  root: /dev/shm/antiswing-hil/pwm   # sysfs-shaped directory on tmpfs, created (the simulator reads it)
   chip: 0                            # pwmchip0
   channels: [0, 1, 2, 3]             # pwmM of rotors 1..4 (thesis eq. 1.1 numbering)
   create_dirs: true                  # a plain directory stands in for sysfs: make pwmchipN/pwmM

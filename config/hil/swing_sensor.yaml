@@ -1,8 +1,8 @@
 # antiswing-swing-sensor in hardware-in-the-loop emulation (deploy/graphs/hil.yaml):
 # config/hw/swing_sensor.yaml reading the input_event stream antiswing-simulator writes into a
-# FIFO (config/hil/simulator.yaml, swing_fifo.path; relative to the working directory).
+# FIFO on a memory filesystem (config/hil/simulator.yaml, swing_fifo.path).
 source: evdev
-device_path: runs/hil/swing_pot        # the simulator's FIFO
+device_path: /dev/shm/antiswing-hil/swing_pot  # the simulator's FIFO (tmpfs)
 rate_hz: 250.0                   # Hz
 code_x: 0                        # ABS_X
 code_y: 1                        # ABS_Y
