@@ -1,7 +1,7 @@
 # antiswing::runtime_cli: the part of the runtime without DDS (common flags, exit code 2 on
 # bad input, spdlog setup, the shutdown flag): every node and the antiswing tool, also in
 # the cores preset.
-add_library(antiswing_runtime_cli STATIC src/node_args.cpp src/shutdown.cpp src/lock_memory.cpp)
+add_library(antiswing_runtime_cli STATIC src/node_args.cpp src/shutdown.cpp src/lock_memory.cpp src/filesystem.cpp)
 add_library(antiswing::runtime_cli ALIAS antiswing_runtime_cli)
 target_include_directories(antiswing_runtime_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(antiswing_runtime_cli PUBLIC antiswing::config CLI11::CLI11 spdlog::spdlog)

@@ -4,11 +4,13 @@
 
 #include <cmath>
 #include <csignal>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
 #include "antiswing/bus/fake_bus.hpp"
+#include "antiswing/runtime/filesystem.hpp"
 #include "antiswing/runtime/heartbeat.hpp"
 #include "antiswing/runtime/lock_memory.hpp"
 #include "antiswing/runtime/loop.hpp"
@@ -115,6 +117,47 @@ TEST(Heartbeat, PublishesAtItsPeriodWithTheLoopStatistics) {
   EXPECT_EQ(all[1].health(), msg::HEALTH_DEGRADED);
   EXPECT_EQ(all[1].timestamp(), 1000u * kMs);
   EXPECT_EQ(all[2].health(), msg::HEALTH_STOPPING);
+}
+
+TEST(Filesystem, NamesTheCommonKindsAndTellsMemoryFromDisk) {
+  EXPECT_EQ(filesystem_name(0x01021994), "tmpfs");
+  EXPECT_EQ(filesystem_name(0xEF53), "ext4");
+  EXPECT_EQ(filesystem_name(0x58465342), "xfs");
+  EXPECT_EQ(filesystem_name(0x12345), "0x12345");
+  EXPECT_TRUE(is_memory_filesystem(0x01021994));   // tmpfs
+  EXPECT_TRUE(is_memory_filesystem(0x858458f6));   // ramfs
+  EXPECT_TRUE(is_memory_filesystem(0x62656572));   // sysfs
+  EXPECT_FALSE(is_memory_filesystem(0xEF53));      // ext4
+  EXPECT_FALSE(is_memory_filesystem(0x794c7630));  // overlay (on a disk)
+}
+
+// A path that does not exist yet (the directory the mixer creates) is judged by its nearest
+// existing ancestor: /dev/shm is tmpfs, /sys sysfs.
+TEST(Filesystem, APathNotCreatedYetIsJudgedByItsNearestExistingAncestor) {
+  const auto shm = filesystem_of("/dev/shm/antiswing-test-not-there/pwm/pwmchip0");
+  ASSERT_TRUE(shm.has_value());
+  EXPECT_EQ(shm->checked, std::filesystem::path("/dev/shm"));
+  EXPECT_EQ(shm->name, "tmpfs");
+  EXPECT_TRUE(shm->memory);
+  EXPECT_FALSE(emulation_path_warning("pwm.root", "/dev/shm/antiswing-test-not-there/pwm").has_value());
+  const auto sys = filesystem_of("/sys/class");
+  ASSERT_TRUE(sys.has_value());
+  EXPECT_EQ(sys->name, "sysfs");
+}
+
+// The build tree is on whatever the machine has: when that is a disk filesystem, a directory
+// there standing in for sysfs is named in one warning line with its key and filesystem.
+TEST(Filesystem, AnEmulationPathOnADiskFilesystemIsWarnedAbout) {
+  const auto here = filesystem_of(std::filesystem::current_path());
+  ASSERT_TRUE(here.has_value());
+  const auto w = emulation_path_warning("pwm.root", std::filesystem::current_path() / "not-there" / "pwm");
+  if (here->memory) {
+    EXPECT_FALSE(w.has_value()) << *w;
+    return;
+  }
+  ASSERT_TRUE(w.has_value()) << here->name;
+  EXPECT_NE(w->find("pwm.root "), std::string::npos) << *w;
+  EXPECT_NE(w->find("is on a " + here->name + " filesystem"), std::string::npos) << *w;
 }
 
 }  // namespace

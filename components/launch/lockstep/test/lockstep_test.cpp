@@ -12,6 +12,7 @@
 
 #include "antiswing/bus/topics.hpp"
 #include "antiswing/config/yaml_loader.hpp"
+#include "antiswing/runtime/filesystem.hpp"
 
 namespace antiswing::lockstep {
 namespace {
@@ -44,6 +45,33 @@ TEST(Lockstep, LoadsEveryComponentOfTheSimGraphFromItsConfigFile) {
               s.safety_monitor);
   EXPECT_EQ(s.order.size(), 7u);
   EXPECT_EQ(s.controller->cfg.controller, "anti_swing");
+}
+
+// hil.yaml's emulated hardware: the mixer writes the PWM directory the simulator reads back, the
+// simulator writes the FIFO the swing sensor reads, and both are on a memory filesystem, as sysfs
+// and an evdev device node are. On ext4 (the repository's runs/, before) every PWM write went
+// through the journal: the mixer's 250 Hz loop stalled for up to 0.66 s and the vehicle fell.
+TEST(Lockstep, HilGraphsEmulatedHardwarePathsMatchAndAreOnAMemoryFilesystem) {
+  const GraphSetup s = load_graph_setup(kRoot, "deploy/graphs/hil.yaml");
+  ASSERT_TRUE(s.simulator && s.mixer && s.swing_sensor);
+  const auto& sim = s.simulator->cfg;
+  const auto& mixer = s.mixer->cfg;
+  const auto& swing = *s.swing_sensor;
+  EXPECT_EQ(mixer.output, "pwm");
+  EXPECT_TRUE(mixer.pwm.create_dirs);
+  ASSERT_TRUE(sim.rotor_pwm.enabled);
+  EXPECT_EQ(sim.rotor_pwm.pwm.root, mixer.pwm.root);
+  EXPECT_EQ(sim.rotor_pwm.pwm.chip, mixer.pwm.chip);
+  EXPECT_EQ(sim.rotor_pwm.pwm.channels, mixer.pwm.channels);
+  EXPECT_EQ(swing.source, "evdev");
+  EXPECT_EQ(swing.device_path, sim.swing_fifo.path);
+  for (const std::string& path : {mixer.pwm.root, sim.swing_fifo.path}) {
+    const fs::path p = fs::path(path).is_absolute() ? fs::path(path) : kRoot / path;  // the launcher's --root
+    const auto f = runtime::filesystem_of(p);
+    ASSERT_TRUE(f.has_value()) << p;
+    EXPECT_TRUE(f->memory) << p << " is on " << f->name;
+    EXPECT_FALSE(runtime::emulation_path_warning("path", p).has_value());
+  }
 }
 
 TEST(Lockstep, ArmsOnceNominalAndHovers) {

@@ -310,10 +310,15 @@ TEST_F(LaunchFlight, SimGraphFliesHoverPushWindWithAntiSwingLikeTheComposedGraph
   fly_and_compare("deploy/graphs/sim.yaml");
 }
 
-// hil.yaml is not flown here: launched against the emulated hardware it flew 12 s NOMINAL once
-// in three tries on the loaded machine, with a 72 deg peak swing against the 29 deg of the same
-// flight on sim.yaml and of its own composed graph, and failed safe after 1-2 s in the other
-// two (estimator invalid, swing sensor heartbeat late); see the closing note of issue 9.
+// hil.yaml: the vehicle graph's components on their hardware paths (NatNet client, the pot as
+// input_event records through a FIFO, rotor pulses through a sysfs-shaped PWM directory) against
+// the simulator's emulation of that hardware, judged as the sim graph is and compared with its own
+// composed graph (the lockstep runner wires the same paths through in-memory ports). It holds
+// since the FIFO and the PWM directory are on tmpfs (config/hil/*.yaml): on ext4 the mixer's PWM
+// writes stalled its loop for up to 0.66 s under load and the vehicle fell (docs/tools.md).
+TEST_F(LaunchFlight, HilGraphFliesHoverPushWindWithAntiSwingLikeTheComposedGraph) {
+  fly_and_compare("deploy/graphs/hil.yaml");
+}
 
 // ---------------------------------------------------------------------------------------------
 // Faults mid-flight: kill -9 one component of the flying graph.

@@ -12,6 +12,7 @@
 #include "antiswing/mixer_node/mixer_node.hpp"
 #include "antiswing/pwm/sysfs_pwm.hpp"
 #include "antiswing/runtime/clock.hpp"
+#include "antiswing/runtime/filesystem.hpp"
 #include "antiswing/runtime/loop.hpp"
 #include "antiswing/runtime/node_args.hpp"
 #include "antiswing/runtime/shutdown.hpp"
@@ -30,6 +31,9 @@ int main(int argc, char** argv) {
     const std::string& vehicle_file = setup.vehicle_file;
     std::unique_ptr<antiswing::pwm::SysfsPwmOutput> pwm;
     if (cfg.output != "dds") pwm = std::make_unique<antiswing::pwm::SysfsPwmOutput>(cfg.pwm);
+    if (cfg.output != "dds" && cfg.pwm.create_dirs) {  // a plain directory stands in for sysfs
+      if (const auto w = rt::emulation_path_warning("pwm.root", cfg.pwm.root)) spdlog::warn("{}", *w);
+    }
     antiswing::bus::FastDdsBus bus(args.domain, "mixer");
     rt::WallClock clock;
     rt::FixedRateLoop loop(clock, cfg.rate_hz);

@@ -10,6 +10,7 @@
 #include "antiswing/bus/fastdds_bus.hpp"
 #include "antiswing/config/yaml_loader.hpp"
 #include "antiswing/runtime/clock.hpp"
+#include "antiswing/runtime/filesystem.hpp"
 #include "antiswing/runtime/loop.hpp"
 #include "antiswing/runtime/node_args.hpp"
 #include "antiswing/runtime/shutdown.hpp"
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
     if (!cfg.swing_fifo.path.empty()) {
       swing_fifo = std::make_unique<sim::SwingFifoWriter>(cfg.swing_fifo.path);
       node.set_swing_sink(swing_fifo.get());
+      if (const auto w = rt::emulation_path_warning("swing_fifo.path", cfg.swing_fifo.path)) spdlog::warn("{}", *w);
     }
     std::unique_ptr<antiswing::pwm::SysfsPwmInput> pwm_in;
     std::unique_ptr<sim::PwmRotorInput> rotor_in;
@@ -52,6 +54,8 @@ int main(int argc, char** argv) {
       rotor_in = std::make_unique<sim::PwmRotorInput>(*pwm_in, params.esc, params.omega_max);
       node.set_rotor_input(rotor_in.get());
       spdlog::info("rotor commands from PWM directory {}/pwmchip{}", cfg.rotor_pwm.pwm.root, cfg.rotor_pwm.pwm.chip);
+      if (const auto w = rt::emulation_path_warning("rotor_pwm.pwm.root", cfg.rotor_pwm.pwm.root))
+        spdlog::warn("{}", *w);
     }
     rt::WallClock clock;
     rt::FixedRateLoop loop(clock, cfg.rate_hz);
