@@ -3,7 +3,9 @@
 # the pot as an input_event stream into a FIFO, rotor PWM into a sysfs-shaped directory that
 # the simulator reads back. The simulator publishes sensors/imu itself (it emulates no IIO
 # device), so the IMU reader of vehicle.yaml is not started here.
-# Configs: config/hil/*.yaml. Flown by hand twice: docs/tools.md, "The hil flight" (it does not hold reliably yet).
+# Configs: config/hil/*.yaml; the FIFO and the PWM directory are on tmpfs (/dev/shm/antiswing-hil).
+# Flown end to end by LaunchFlight.HilGraphFliesHoverPushWindWithAntiSwingLikeTheComposedGraph
+# (docs/tools.md, "The hil flight").
 # docs/graph.md explains every key; `antiswing launch deploy/graphs/sim.yaml --dry-run`
 # prints the plan.
 name: hil
