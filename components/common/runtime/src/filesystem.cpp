@@ -50,8 +50,8 @@ std::optional<FilesystemInfo> filesystem_of(const std::filesystem::path& path) {
 std::optional<std::string> emulation_path_warning(const std::string& key, const std::filesystem::path& path) {
   const auto fs = filesystem_of(path);
   if (!fs || fs->memory) return std::nullopt;
-  return key + " " + path.string() + " is on a " + fs->name +
-         " filesystem, not a memory one (tmpfs, e.g. /dev/shm): its writes go through the disk's journal and can "
+  return key + " " + path.string() + " is on " + fs->name +
+         ", not on a memory filesystem (tmpfs, e.g. /dev/shm): its writes go through the disk's journal and can "
          "stall a real-time loop for 100s of ms (docs/tools.md, \"The hil flight\")";
 }
 

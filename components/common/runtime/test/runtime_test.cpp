@@ -157,7 +157,7 @@ TEST(Filesystem, AnEmulationPathOnADiskFilesystemIsWarnedAbout) {
   }
   ASSERT_TRUE(w.has_value()) << here->name;
   EXPECT_NE(w->find("pwm.root "), std::string::npos) << *w;
-  EXPECT_NE(w->find("is on a " + here->name + " filesystem"), std::string::npos) << *w;
+  EXPECT_NE(w->find("is on " + here->name + ", not on a memory filesystem"), std::string::npos) << *w;
 }
 
 }  // namespace

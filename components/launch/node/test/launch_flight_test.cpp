@@ -245,6 +245,22 @@ double eval_rms(const std::string& json, const std::string& key) {
   return std::stod(m[1]);
 }
 
+/// The lines of a launcher's output that say why a flight failed: its own, and the components'
+/// warnings and errors (the test's directory, recording and logs included, is removed at its end).
+std::string warnings(const std::string& out) {
+  std::string kept, line;
+  for (std::size_t at = 0; at < out.size();) {
+    const std::size_t end = std::min(out.find('\n', at), out.size());
+    line = out.substr(at, end - at);
+    at = end + 1;
+    if (line.find("[recorder]") == 0) continue;
+    if (line.find("antiswing-launch: ") == 0 || line.find("[warning]") != std::string::npos ||
+        line.find("[error]") != std::string::npos)
+      kept += line + "\n";
+  }
+  return kept;
+}
+
 /// Launches `graph` (relative to the source root) with hover_push_wind (12 s), judges the flight
 /// from the recording alone and compares it with the same scenario and seed flown by the
 /// composed graph of the same graph file (`antiswing eval --graph`).
@@ -277,6 +293,7 @@ void LaunchFlight::fly_and_compare(const std::string& graph) {
   std::printf("[flight] swing damped below 2 deg: %s\n",
               std::isnan(r.swing_damped_s) ? "no" : std::to_string(r.swing_damped_s).c_str());
   EXPECT_LT(r.swing_damped_s, 6.0) << "NaN: not damped below 2 deg by the end of the flight";
+  if (HasFailure()) std::printf("[flight] the launcher's warnings and errors:\n%s", warnings(out).c_str());
 
   // The composed graph: the same scenario file and the simulator's seed (config/simulator.yaml
   // has seed 0: the scenario's `seed`), which is the eval's flight seed.
