@@ -245,6 +245,22 @@ double eval_rms(const std::string& json, const std::string& key) {
   return std::stod(m[1]);
 }
 
+/// The lines of a launcher's output that say why a flight failed: its own, and the components'
+/// warnings and errors (the test's directory, recording and logs included, is removed at its end).
+std::string warnings(const std::string& out) {
+  std::string kept, line;
+  for (std::size_t at = 0; at < out.size();) {
+    const std::size_t end = std::min(out.find('\n', at), out.size());
+    line = out.substr(at, end - at);
+    at = end + 1;
+    if (line.find("[recorder]") == 0) continue;
+    if (line.find("antiswing-launch: ") == 0 || line.find("[warning]") != std::string::npos ||
+        line.find("[error]") != std::string::npos)
+      kept += line + "\n";
+  }
+  return kept;
+}
+
 /// Launches `graph` (relative to the source root) with hover_push_wind (12 s), judges the flight
 /// from the recording alone and compares it with the same scenario and seed flown by the
 /// composed graph of the same graph file (`antiswing eval --graph`).
@@ -277,6 +293,7 @@ void LaunchFlight::fly_and_compare(const std::string& graph) {
   std::printf("[flight] swing damped below 2 deg: %s\n",
               std::isnan(r.swing_damped_s) ? "no" : std::to_string(r.swing_damped_s).c_str());
   EXPECT_LT(r.swing_damped_s, 6.0) << "NaN: not damped below 2 deg by the end of the flight";
+  if (HasFailure()) std::printf("[flight] the launcher's warnings and errors:\n%s", warnings(out).c_str());
 
   // The composed graph: the same scenario file and the simulator's seed (config/simulator.yaml
   // has seed 0: the scenario's `seed`), which is the eval's flight seed.
@@ -310,10 +327,15 @@ TEST_F(LaunchFlight, SimGraphFliesHoverPushWindWithAntiSwingLikeTheComposedGraph
   fly_and_compare("deploy/graphs/sim.yaml");
 }
 
-// hil.yaml is not flown here: launched against the emulated hardware it flew 12 s NOMINAL once
-// in three tries on the loaded machine, with a 72 deg peak swing against the 29 deg of the same
-// flight on sim.yaml and of its own composed graph, and failed safe after 1-2 s in the other
-// two (estimator invalid, swing sensor heartbeat late); see the closing note of issue 9.
+// hil.yaml: the vehicle graph's components on their hardware paths (NatNet client, the pot as
+// input_event records through a FIFO, rotor pulses through a sysfs-shaped PWM directory) against
+// the simulator's emulation of that hardware, judged as the sim graph is and compared with its own
+// composed graph (the lockstep runner wires the same paths through in-memory ports). It holds
+// since the FIFO and the PWM directory are on tmpfs (config/hil/*.yaml): on ext4 the mixer's PWM
+// writes stalled its loop for up to 0.66 s under load and the vehicle fell (docs/tools.md).
+TEST_F(LaunchFlight, HilGraphFliesHoverPushWindWithAntiSwingLikeTheComposedGraph) {
+  fly_and_compare("deploy/graphs/hil.yaml");
+}
 
 // ---------------------------------------------------------------------------------------------
 // Faults mid-flight: kill -9 one component of the flying graph.
