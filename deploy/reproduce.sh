@@ -6,7 +6,8 @@
 #   - section 4: the table of the check variants (config/controller/checks, seeds 0-4);
 #   - section 0: the envelope report (config/envelope/eval.yaml, first 60 cases, every
 #     shipped setting), the Table 3.1 reproduction (hover_push_wind, seeds 0-9) and the
-#     attitude-bandwidth comparison (the same 60 cases, anti_swing and four check variants);
+#     attitude-bandwidth comparison (the same 60 cases, anti_swing and four check variants); the
+#     delay corner (config/envelope/corners.yaml, 8 cases, every tuned setting);
 #   - docs/img/recording_*.png (docs/recording.md): `antiswing plot` on an eval flight's MCAP.
 # Only the text between the marker comments `<!-- generated:NAME -->` and
 # `<!-- /generated:NAME -->` is rewritten; the rest of docs/results.md is prose and tables
@@ -44,11 +45,13 @@ eval_args=(--seeds 20)
 checks_args=(--seeds 5)
 table31_args=(--seeds 10)
 envelope_args=(--envelope config/envelope/eval.yaml --cases 60)
+corners_args=(--envelope config/envelope/corners.yaml --cases 8)
 if ((short)); then
   eval_args=(--seeds 2 --duration 4)
   checks_args=(--seeds 1 --duration 3)
   table31_args=(--seeds 1 --duration 4)
   envelope_args=(--envelope config/envelope/eval_short.yaml --cases 2)
+  corners_args=(--envelope config/envelope/corners.yaml --cases 1)
 fi
 # Every shipped setting, in the order of the section 0 tables.
 section0_controllers=(--controller anti_swing --controller anti_swing_linear --controller anti_swing_no_gamma
@@ -79,6 +82,10 @@ mkdir -p "$out"
 "$tool" --log-level warn eval "${envelope_args[@]}" --controller anti_swing --controller checks/as_inner_lag \
   --controller checks/as_rows_r4 --controller checks/as_att6 --controller checks/as_att10 \
   --out "$out/bandwidth" > /dev/null
+# Section 0, "The delay corner" (block corners): every tuned setting at the slow, late, light end
+# of the evaluation envelope's ranges.
+"$tool" --log-level warn eval "${corners_args[@]}" --controller anti_swing --controller anti_swing_linear \
+  --controller adaptive_baseline --controller pid --controller lqr --out "$out/corners" > /dev/null
 
 docs_out=docs
 if ((short)); then
@@ -119,6 +126,7 @@ replace_block checks "$out/checks/table.md"
 replace_block envelope "$out/envelope/envelope.md"
 replace_block table31 "$out/table31/table.md"
 replace_block bandwidth "$out/bandwidth/envelope.md"
+replace_block corners "$out/corners/envelope.md"
 
 # Outside the markers nothing may change.
 strip() { awk '/^<!-- generated:/ { skip = 1; next } /^<!-- \/generated:/ { skip = 0; next } !skip' "$1"; }
@@ -136,7 +144,7 @@ for png in position_error.png attitude_error.png swing_angles.png; do
     ((short)) || exit 1
   fi
 done
-for block in eval checks envelope table31 bandwidth; do
+for block in eval checks envelope table31 bandwidth corners; do
   grep -qxF "<!-- generated:$block -->" "$docs_out/results.md" || { echo "reproduce: lost block $block" >&2; exit 1; }
 done
 grep -q '^| anti_swing |' "$docs_out/results.md" || { echo "reproduce: no anti_swing row in the eval table" >&2; exit 1; }

@@ -78,6 +78,12 @@ void visit_config(config::Visitor& v, EnvelopeConfig& c) {
   field(v, "first_seed", c.first_seed, {.description = "case k uses seed first_seed + k"});
   field(v, "cases", c.cases, {.unit = "-", .min = 1, .max = 1000000, .description = "number of cases"});
   field(v, "sim_rate_hz", c.sim_rate_hz, {.unit = "Hz", .min = 100.0, .max = 100000.0, .description = "plant rate"});
+  field(v, "corner_every", c.corner_every,
+        {.unit = "-",
+         .min = 0,
+         .max = 1000000,
+         .description = "every N-th case is a delay corner (lowest rate, largest latencies and extra periods, slowest "
+                        "rotors, lightest vehicle and inertia; disturbances drawn as usual); 0: none"});
   field(v, "ranges", c.ranges, "parameter and disturbance ranges");
   field(v, "classes", c.classes, "disturbance sequences");
 }
@@ -231,12 +237,27 @@ EnvelopeCase draw_case(const EnvelopeConfig& env, const sim::VehicleParams& nomi
   c.t_last_end = t_end;
   s.duration = c.kind == "hover_empty" ? k.hover_empty_duration : t_end + k.settle_window;
 
+  // A delay corner: set after every draw, so that the other cases' draws stay as they were.
+  if (env.corner_every > 0 && (index + 1) % env.corner_every == 0) {
+    c.corner = true;
+    if (!r.rates_hz.empty()) c.rate_hz = *std::min_element(r.rates_hz.begin(), r.rates_hz.end());
+    p.mass_vehicle = nominal.mass_vehicle * r.vehicle_mass_scale[0];
+    for (std::size_t i = 0; i < p.inertia.size(); ++i) p.inertia[i] = nominal.inertia[i] * r.inertia_scale[0];
+    p.rotor_time_constant = r.rotor_time_constant[1];
+    c.vehicle = p;
+    s.sensors.imu.latency = r.imu_latency[1];
+    s.sensors.swing.latency = r.swing_latency[1];
+    s.sensors.mocap.latency = r.mocap_latency[1];
+    s.command_latency = r.command_latency[1] + r.extra_periods[1] / c.rate_hz;
+  }
+
   c.summary = fmt::format(
-      "{} rate {:.0f} Hz, payload {}, L {:.2f} m, M_q {:.2f} kg, T_m {:.0f} ms, lat imu/swing/mocap/cmd "
+      "{}{} rate {:.0f} Hz, payload {}, L {:.2f} m, M_q {:.2f} kg, T_m {:.0f} ms, lat imu/swing/mocap/cmd "
       "{:.0f}/{:.0f}/{:.0f}/{:.1f} ms, wind {:.1f} m/s",
-      c.kind, c.rate_hz, s.payload_attached || c.kind == "clasp" ? fmt::format("{:.2f} kg", p.mass_payload) : "none",
-      p.cable_length, p.mass_vehicle, 1e3 * p.rotor_time_constant, 1e3 * s.sensors.imu.latency,
-      1e3 * s.sensors.swing.latency, 1e3 * s.sensors.mocap.latency, 1e3 * s.command_latency, w.norm());
+      c.corner ? "corner " : "", c.kind, c.rate_hz,
+      s.payload_attached || c.kind == "clasp" ? fmt::format("{:.2f} kg", p.mass_payload) : "none", p.cable_length,
+      p.mass_vehicle, 1e3 * p.rotor_time_constant, 1e3 * s.sensors.imu.latency, 1e3 * s.sensors.swing.latency,
+      1e3 * s.sensors.mocap.latency, 1e3 * s.command_latency, w.norm());
   return c;
 }
 

@@ -161,6 +161,43 @@ TEST(Envelope, DrawsStayInTheRangesAndTuningAndEvalShareNoSeed) {
   EXPECT_NE(draw_case(ev, nominal, 17).summary, draw_case(tu, nominal, 17).summary);
 }
 
+// corner_every 5: cases 4, 9, ... are delay corners (the slow, late, light end of every range),
+// with the class and disturbances of the plain draw; every other case is the plain draw.
+TEST(Envelope, EveryNthCaseIsADelayCornerAndTheOtherDrawsStayAsTheyWere) {
+  const auto tu = config::load_file<EnvelopeConfig>(repo_file("config/envelope/tune.yaml"));
+  EnvelopeConfig plain = tu;
+  plain.corner_every = 0;
+  EnvelopeConfig cornered = tu;
+  cornered.corner_every = 5;
+  const sim::VehicleParams nominal;
+  for (int k = 0; k < 20; ++k) {
+    const EnvelopeCase a = draw_case(plain, nominal, k);
+    const EnvelopeCase b = draw_case(cornered, nominal, k);
+    EXPECT_FALSE(a.corner);
+    EXPECT_EQ(a.kind, b.kind);
+    ASSERT_EQ(a.scenario.events.size(), b.scenario.events.size());
+    for (std::size_t i = 0; i < a.scenario.events.size(); ++i)
+      EXPECT_EQ(a.scenario.events[i].t, b.scenario.events[i].t);
+    EXPECT_EQ(a.vehicle.mass_payload, b.vehicle.mass_payload);
+    EXPECT_EQ(a.vehicle.cable_length, b.vehicle.cable_length);
+    if (k % 5 != 4) {
+      EXPECT_FALSE(b.corner) << k;
+      EXPECT_EQ(a.summary, b.summary) << k;
+      continue;
+    }
+    EXPECT_TRUE(b.corner) << k;
+    EXPECT_EQ(b.rate_hz, 120.0);
+    EXPECT_DOUBLE_EQ(b.vehicle.mass_vehicle, nominal.mass_vehicle * 0.8);
+    EXPECT_DOUBLE_EQ(b.vehicle.inertia[0], nominal.inertia[0] * 0.8);
+    EXPECT_DOUBLE_EQ(b.vehicle.rotor_time_constant, 0.05);
+    EXPECT_DOUBLE_EQ(b.scenario.sensors.imu.latency, 0.015);
+    EXPECT_DOUBLE_EQ(b.scenario.sensors.swing.latency, 0.015);
+    EXPECT_DOUBLE_EQ(b.scenario.sensors.mocap.latency, 0.03);
+    EXPECT_DOUBLE_EQ(b.scenario.command_latency, 0.01 + 2.0 / 120.0);
+    EXPECT_EQ(b.summary.rfind("corner ", 0), 0u) << b.summary;
+  }
+}
+
 TEST(Envelope, SettlingIsMeasuredFromAGustAndAClaspToo) {
   // The settling metric covers any last disturbance, not only pushes.
   sim::Scenario s;

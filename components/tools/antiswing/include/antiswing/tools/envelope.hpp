@@ -76,6 +76,12 @@ struct EnvelopeConfig {
   std::uint64_t first_seed = 0;
   int cases = 100;
   double sim_rate_hz = 1000.0;
+  /// Every corner_every-th case (index + 1 divisible by it) is a delay corner: its class and
+  /// disturbances are drawn as usual, then the loop's slowest, latest, lightest end of the
+  /// ranges is set (the lowest rate, every latency and extra_periods at their maximum, the
+  /// slowest rotors, the lightest vehicle and inertia). 0: none. A vertex check for a search:
+  /// no random draw of a few cases reaches that corner.
+  int corner_every = 0;
   EnvelopeRanges ranges;
   EnvelopeClasses classes;
 };
@@ -91,6 +97,7 @@ struct EnvelopeCase {
   double rate_hz = 250.0;
   double t_last_end = 0.0;  ///< end of the last disturbance, s
   bool payload_at_end = true;
+  bool corner = false;  ///< a delay corner (EnvelopeConfig::corner_every)
   std::string summary;  ///< one line: the draws that matter
 };
 
