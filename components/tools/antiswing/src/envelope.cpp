@@ -262,11 +262,13 @@ EnvelopeCase draw_case(const EnvelopeConfig& env, const sim::VehicleParams& nomi
 }
 
 CaseMetrics run_case(const EnvelopeCase& c, const std::string& name, const control::ControllerConfig& cfg,
-                     const RunOptions& run) {
+                     const RunOptions& run, std::vector<TraceRow>* trace) {
   CaseMetrics m;
   RunOptions ro;
   ro.root = run.root;
   ro.graph = run.graph;
+  ro.mcap = run.mcap;
+  double next_trace = 0.0;
   GraphFlight loop(c.vehicle, c.scenario, name, cfg, c.seed, c.rate_hz, ro);
   const Setpoint sp = loop.setpoint();
   double t_last_start = 0.0;
@@ -314,6 +316,10 @@ CaseMetrics run_case(const EnvelopeCase& c, const std::string& name, const contr
     if (t >= c.t_last_end) swing.emplace_back(t, e.swing);
     const auto st = loop.controller_status();
     for (double k : st.kappa_hat) m.max_kappa = std::max(m.max_kappa, k);
+    if (trace != nullptr && t >= next_trace - 1e-9) {
+      next_trace += 1.0 / run.trace_rate_hz;
+      trace->push_back(trace_row(loop, t, e));
+    }
   }
   const double N = std::max<double>(1.0, static_cast<double>(n));
   for (std::size_t i = 0; i < 3; ++i) {

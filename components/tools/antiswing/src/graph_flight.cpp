@@ -211,6 +211,20 @@ std::uint64_t GraphFlight::rejected_states() const {
   return c != nullptr ? c->stats().rejected_states : 0;
 }
 
+TraceRow trace_row(const GraphFlight& loop, double t, const Errors& e) {
+  TraceRow r;
+  r.t = t;
+  r.e_p = e.e_p;
+  r.att_deg = e.att * math::kRadToDeg;
+  r.swing_deg = e.swing * math::kRadToDeg;
+  r.u1 = loop.u1();
+  const auto st = loop.controller_status();
+  r.gamma = st.gamma;
+  r.kappa0 = st.kappa_hat[0];
+  r.rho = st.rho;
+  return r;
+}
+
 RunResult run_closed_loop(const sim::VehicleParams& vehicle, const sim::Scenario& scenario_in,
                           const std::string& controller_name, const control::ControllerConfig& cfg, std::uint64_t seed,
                           const RunOptions& opt) {
@@ -238,17 +252,7 @@ RunResult run_closed_loop(const sim::VehicleParams& vehicle, const sim::Scenario
     acc.add(t, e, loop.rotor_speeds());
     if (opt.record_trace && t >= next_trace - 1e-9) {
       next_trace += 1.0 / opt.trace_rate_hz;
-      TraceRow r;
-      r.t = t;
-      r.e_p = e.e_p;
-      r.att_deg = e.att * math::kRadToDeg;
-      r.swing_deg = e.swing * math::kRadToDeg;
-      r.u1 = loop.u1();
-      const auto st = loop.controller_status();
-      r.gamma = st.gamma;
-      r.kappa0 = st.kappa_hat[0];
-      r.rho = st.rho;
-      out.trace.push_back(r);
+      out.trace.push_back(trace_row(loop, t, e));
     }
   }
   out.metrics = acc.finish(loop.time(), loop.rejected_states(), loop.saturated_steps());

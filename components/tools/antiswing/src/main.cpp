@@ -1,7 +1,7 @@
 /// `antiswing`: the project's command-line tool.
 ///   antiswing [--root DIR] eval --scenario S --controller NAME [--controller NAME ...] --seeds N --out DIR
 ///   antiswing [--root DIR] eval --envelope E --controller NAME [...] [--cases N] --out DIR
-///             [--graph deploy/graphs/sim.yaml] [--mcap]
+///             [--graph deploy/graphs/sim.yaml] [--mcap] [--traces]
 ///   antiswing [--root DIR] tune --controller NAME --scenario S --budget N --seeds K --out FILE
 ///   antiswing [--root DIR] tune --controller NAME --envelope E --search cmaes --cases N --budget B --out FILE
 ///   antiswing config-docs
@@ -110,14 +110,28 @@ std::pair<tools::EnvelopeConfig, std::vector<tools::EnvelopeCase>> load_envelope
 }
 
 int envelope_command(const fs::path& root, const std::string& file, const tools::EvalOptions& opt, int cases,
-                     const fs::path& out) {
+                     const fs::path& out, bool traces) {
   const auto [env, cs] = load_envelope(root, file, cases);
   if (!env.evaluation) spdlog::warn("'{}' is a tuning envelope (evaluation: false)", env.name);
   std::vector<std::pair<std::string, std::vector<tools::CaseMetrics>>> results;
   for (const auto& name : opt.controllers) {
     const auto cfg = config::load_file<control::ControllerConfig>(root / opt.config_dir / (name + ".yaml"));
     std::vector<tools::CaseMetrics> ms;
-    for (const auto& c : cs) ms.push_back(tools::run_case(c, name, cfg, opt.run));
+    if (traces || !opt.mcap_dir.empty()) fs::create_directories(root / out / name);
+    if (!opt.mcap_dir.empty()) fs::create_directories(root / opt.mcap_dir / name);
+    for (const auto& c : cs) {
+      tools::RunOptions run = opt.run;
+      const std::string stem = fmt::format("case_{}", c.seed);
+      if (!opt.mcap_dir.empty()) run.mcap = root / opt.mcap_dir / name / (stem + ".mcap");
+      tools::RunResult traced;
+      ms.push_back(tools::run_case(c, name, cfg, run, traces ? &traced.trace : nullptr));
+      if (traces) {
+        const fs::path f = root / out / name / (stem + ".csv");
+        std::ofstream csv(f);
+        tools::write_trace_csv(csv, traced);
+        check_written(csv, f);
+      }
+    }
     int div = 0;
     for (const auto& m : ms) div += m.diverged ? 1 : 0;
     spdlog::info("{}: {} cases, {} diverged", name, ms.size(), div);
@@ -352,7 +366,8 @@ int main(int argc, char** argv) {
   eval->add_option("--controller", eopt.controllers, "controller setting (config/controller/<name>.yaml)")->required();
   std::string envelope;
   int env_cases = 0;
-  eval->add_option("--envelope", envelope, "envelope YAML: Monte Carlo over the envelope instead of one scenario");
+  auto* envelope_opt =
+      eval->add_option("--envelope", envelope, "envelope YAML: Monte Carlo over the envelope instead of one scenario");
   eval->add_option("--cases", env_cases, "with --envelope: only the first N cases (0: all)")
       ->check(CLI::Range(0, 1000000));
   eval->add_option("--config-dir", config_dir, "directory of the controller YAML files");
@@ -367,7 +382,13 @@ int main(int argc, char** argv) {
   eval->add_option("--graph", eopt.run.graph, "graph file flown (composed in one process, docs/eval.md)");
   bool mcap = false;
   eval->add_flag("--mcap", mcap,
-                 "also write every flight's bus traffic as MCAP: <out>/mcap/<controller>/seed_<k>.mcap");
+                 "also write every flight's bus traffic as MCAP: <out>/mcap/<controller>/seed_<k>.mcap "
+                 "(with --envelope: case_<seed>.mcap)");
+  bool traces = false;
+  eval->add_flag("--traces", traces,
+                 "with --envelope: also write every case's trace (100 Hz, the columns of seed_<k>.csv) as "
+                 "<out>/<controller>/case_<seed>.csv")
+      ->needs(envelope_opt);
 
   auto* tune = app.add_subcommand("tune", "automated gain search on a tuning scenario");
   TuneArgs targs;
@@ -409,7 +430,7 @@ int main(int argc, char** argv) {
       eopt.config_dir = config_dir;
       eopt.run.root = root;
       if (mcap) eopt.mcap_dir = fs::path(out) / "mcap";
-      if (!envelope.empty()) return envelope_command(root, envelope, eopt, env_cases, out);
+      if (!envelope.empty()) return envelope_command(root, envelope, eopt, env_cases, out, traces);
       return eval_command(eopt, out, format, !no_plots);
     }
     if (tune->parsed()) {

@@ -363,6 +363,37 @@ TEST_F(TempDir, TuneWritesTheRatesItTunedAt) {
   EXPECT_NE(text.find("controller rate 300 Hz and 200 Hz"), std::string::npos) << text;
 }
 
+// With --envelope, --traces and --mcap write every case's trace and bus traffic (they were a
+// scenario eval's only); the figures are those of the same run without them.
+TEST_F(TempDir, EnvelopeEvalWritesEachCasesTraceAndMcapOnRequest) {
+  const auto run = [this](const std::string& extra, const fs::path& out) {
+    const std::string cmd = std::string(ANTISWING_TOOL) + " --root '" + kRoot.string() +
+                            "' --log-level error eval --envelope config/envelope/eval_short.yaml --cases 1"
+                            " --controller pid --no-plots" +
+                            extra + " --out '" + out.string() + "' > '" + (dir_ / "out.txt").string() + "' 2>&1";
+    return std::system(cmd.c_str());
+  };
+  ASSERT_EQ(run(" --traces --mcap", dir_ / "with"), 0) << slurp(dir_ / "out.txt");
+  ASSERT_EQ(run("", dir_ / "without"), 0) << slurp(dir_ / "out.txt");
+  EXPECT_EQ(slurp(dir_ / "with" / "envelope.csv"), slurp(dir_ / "without" / "envelope.csv"));
+  const auto env = config::load_file<EnvelopeConfig>(kRoot / "config/envelope/eval_short.yaml");
+  const EnvelopeCase c = draw_case(env, sim::VehicleParams{}, 0);
+  const std::string stem = "case_" + std::to_string(c.seed);
+  std::istringstream trace(slurp(dir_ / "with" / "pid" / (stem + ".csv")));
+  std::string line;
+  std::getline(trace, line);
+  EXPECT_EQ(line.rfind("t,ex,ey,ez,", 0), 0u) << line;
+  int rows = 0;
+  while (std::getline(trace, line)) ++rows;
+  EXPECT_NEAR(rows, 100.0 * c.scenario.duration, 2.0) << "100 Hz over the case";
+  EXPECT_GT(fs::file_size(dir_ / "with" / "mcap" / "pid" / (stem + ".mcap")), 1000u);
+  EXPECT_FALSE(fs::exists(dir_ / "without" / "pid"));
+  // A scenario eval always writes its traces: --traces there is a usage error.
+  const std::string bad = std::string(ANTISWING_TOOL) + " eval --scenario config/scenarios/hover_push_wind.yaml" +
+                          " --controller pid --traces > /dev/null 2>&1";
+  EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 2);
+}
+
 TEST_F(TempDir, EvalWritesTableJsonCsvAndPlots) {
   const std::string cmd = std::string(ANTISWING_TOOL) + " --root '" + kRoot.string() +
                           "' eval --scenario config/scenarios/hover_push_wind.yaml --duration 4 --seeds 2"

@@ -125,9 +125,11 @@ struct CaseMetrics {
 };
 
 /// Flies one case with one controller setting.
-/// `run`: the graph flown and where it is (root, graph); its other fields are not used.
+/// `run`: the graph flown and where it is (root, graph), `mcap` (non-empty: the flight's bus
+/// traffic is written there) and `trace_rate_hz`; its other fields are not used. `trace`
+/// non-null: the flight's trace rows are appended to it at `run.trace_rate_hz`.
 CaseMetrics run_case(const EnvelopeCase& c, const std::string& name, const control::ControllerConfig& cfg,
-                     const RunOptions& run = {});
+                     const RunOptions& run = {}, std::vector<TraceRow>* trace = nullptr);
 
 /// Scalar cost of a case for the search (docs/eval.md; the formula: case_cost_formula()).
 /// Effort (rad/s) is in it because a chattering attitude loop behind the delays is a failure

@@ -107,6 +107,10 @@ class GraphFlight {
   std::string not_armed_;
 };
 
+/// The trace row of `loop` at its time t with set-point errors `e` (the last wrench's u1 and
+/// the controller's adaptive status).
+TraceRow trace_row(const GraphFlight& loop, double t, const Errors& e);
+
 /// Runs one flight. `controller_name` is the setting's name (reported as controller_id).
 /// A flight that is never armed counts as diverged at t = 0 with the reason.
 /// @throws std::invalid_argument on inconsistent inputs.
