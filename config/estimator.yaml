@@ -25,7 +25,7 @@ filter:
   history_s: 0.3                    # s [0.01, 2], how far back a late measurement is still fused
   pose_timeout_s: 1.0               # s [0.005, 5], longest dead-reckoning on the IMU: no fused pose for this long, pose_valid false whatever the covariance (1.0: two or three chained 0.25 s mocap bursts are flown through; a real loss of mocap ends valid 1 s after the last pose)
   max_position_std: 0.02            # m [1e-4, 10], pose_valid false while the position 1-sigma (largest axis) exceeds this; the first pose after that resets position and attitude instead of being gated
-  imu_timeout_s: 0.05               # s [0.001, 5], no IMU sample for this long: pose_valid false
+  imu_timeout_s: 0.1                # s [0.001, 5], no IMU sample for this long: pose_valid and swing_valid false (0.1 = max_imu_gap_s: the 50-60 ms stalls of a loaded IMU source are integrated through, docs/estimator.md)
   swing_timeout_s: 0.1              # s [0.005, 5], no fused swing for this long: swing_valid false
   max_imu_gap_s: 0.1                # s [0.001, 5], a longer IMU gap re-initialises the navigation filter
   require_swing: true               # bool, valid needs swing_valid as well as pose_valid

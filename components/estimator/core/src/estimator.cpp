@@ -163,7 +163,10 @@ void visit_config(config::Visitor& v, EstimatorParams& p) {
          .description = "pose_valid false while the position 1-sigma (largest axis) exceeds this; the first pose "
                         "after that resets the position instead of being gated"});
   field(v, "imu_timeout_s", p.imu_timeout_s,
-        {.unit = "s", .min = 0.001, .max = 5.0, .description = "no IMU sample for this long: pose_valid false"});
+        {.unit = "s",
+         .min = 0.001,
+         .max = 5.0,
+         .description = "no IMU sample for this long: pose_valid and swing_valid false (not below max_imu_gap_s)"});
   field(v, "swing_timeout_s", p.swing_timeout_s,
         {.unit = "s", .min = 0.005, .max = 5.0, .description = "no fused swing for this long: swing_valid false"});
   field(v, "max_imu_gap_s", p.max_imu_gap_s,

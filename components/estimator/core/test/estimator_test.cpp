@@ -331,13 +331,50 @@ TEST(Estimator, ImuSilenceInvalidatesAndALongGapReinitialises) {
   Hover h;
   h.run(0, 500);
   EXPECT_TRUE(h.est.estimate(500 * kMs)->valid);
-  EXPECT_FALSE(h.est.estimate(600 * kMs)->pose_valid);  // imu_timeout_s 0.05
+  EXPECT_TRUE(h.est.estimate(598 * kMs)->pose_valid);   // 100 ms after the newest sample (498 ms)
+  EXPECT_FALSE(h.est.estimate(600 * kMs)->pose_valid);  // 102 ms > imu_timeout_s 0.1
+  EXPECT_FALSE(h.est.estimate(600 * kMs)->swing_valid);
   const std::uint64_t resets = h.est.stats().nav_resets;
   h.run(700, 800);  // IMU resumes after a 0.2 s gap > max_imu_gap_s
   EXPECT_EQ(h.est.stats().nav_resets, resets + 1);
   const auto e = h.est.estimate(800 * kMs);
   ASSERT_TRUE(e);
   EXPECT_TRUE(e->pose_valid);
+}
+
+// Issue 9: a loaded launched flight recorded the simulator (the IMU's source) stalled for 48 ms
+// (IMU, pose and swing samples then delivered in one burst): the estimator, judging the IMU at
+// its own clock with imu_timeout_s 0.05, published pose_valid = swing_valid = valid = false for
+// a few ticks (57 ms without a sample), and the monitor's estimator rule fails safe at once.
+TEST(Estimator, AStalledImuSourceStaysValidAndItsBunchedSamplesAreFused) {
+  Hover h;
+  h.run(0, 1000);
+  ASSERT_TRUE(h.est.estimate(999 * kMs)->valid);
+  // The source stalls 70 ms (newest IMU sample 998 ms): the estimator's ticks see nothing new.
+  for (int t = 1000; t < 1070; t += 4) {
+    const auto e = h.est.estimate(t * kMs);
+    ASSERT_TRUE(e);
+    EXPECT_TRUE(e->pose_valid) << "t = " << t << " ms";
+    EXPECT_TRUE(e->swing_valid) << "t = " << t << " ms";
+    EXPECT_TRUE(e->valid) << "t = " << t << " ms";
+    EXPECT_EQ(e->t_ns, 998 * kMs);  // the state's age is in its time
+  }
+  // Then everything sampled in the stall arrives at once (IMU first, as the node takes it).
+  const std::uint64_t resets = h.est.stats().nav_resets;
+  for (int t = 1000; t < 1070; t += 2)
+    h.est.add_imu(imu_at(t * kMs, h.gyro_bias, Vector3d(0.0, 0.0, math::kGravity) + h.accel_bias));
+  for (int tp = 992; tp < 1062; tp += 8) h.est.add_pose(pose_at(tp * kMs, h.p));
+  for (int t = 1000; t < 1070; t += 5) h.est.add_swing(SwingMeasurement{(t - 2) * kMs, h.alpha, std::nullopt});
+  EXPECT_EQ(h.est.stats().nav_resets, resets);  // 70 ms < max_imu_gap_s: integrated through
+  const auto e = h.est.estimate(1070 * kMs);
+  ASSERT_TRUE(e);
+  EXPECT_TRUE(e->valid);
+  EXPECT_EQ(e->t_ns, 1068 * kMs);
+  EXPECT_LT((e->x.q.head<3>() - h.p).norm(), 0.002);
+  EXPECT_NEAR(e->x.q[6], h.alpha.x(), 2e-3);
+  h.run(1070, 1500);
+  EXPECT_TRUE(h.est.estimate(1500 * kMs)->valid);
+  EXPECT_EQ(h.est.stats().rejected(), 0u);
 }
 
 TEST(Estimator, MeasurementNewerThanTheImuWaitsForIt) {

@@ -135,6 +135,34 @@ TEST_F(EstimatorNodeTest, WithoutMocapThePoseTurnsInvalidAfterTheTimeoutAndRecov
   EXPECT_TRUE(bus_.last_published(topics::kVehicleState)->valid());
 }
 
+// Issue 9 as recorded in a loaded launched flight: the simulator (the source of the IMU, mocap
+// and swing samples) stalls for 60 ms, the node keeps ticking at 250 Hz, then the stalled
+// samples arrive in one burst (sensors/imu keeps the newest 8 of the 30). vehicle/state stays
+// valid throughout (the state's age is in timestamp_sample), and the burst is fused.
+TEST_F(EstimatorNodeTest, AStalledSensorSourceKeepsTheStateValidAndTheBurstIsFused) {
+  run(0, 1000);
+  ASSERT_TRUE(bus_.last_published(topics::kVehicleState)->valid());
+  const std::size_t before = bus_.published(topics::kVehicleState).size();
+  for (int t = 1000; t < 1060; ++t) {
+    if (t % 4 == 3) node_.step(t * kMs);  // nothing arrives
+  }
+  for (int t = 1000; t < 1060; ++t) {  // the burst: everything sampled in the stall
+    if (t % 2 == 0) bus_.inject(topics::kImu, imu(t * kMs));
+    if ((t - 8) % 8 == 0) bus_.inject(topics::kMocapPose, pose((t - 8) * kMs));
+    if (t % 5 == 0) bus_.inject(topics::kSwing, swing((t - 2) * kMs));
+  }
+  run(1060, 1200);
+  const auto all = bus_.published(topics::kVehicleState);
+  ASSERT_GT(all.size(), before + 40);
+  for (std::size_t i = before; i < all.size(); ++i) {
+    EXPECT_TRUE(all[i].valid()) << "tick " << i - before << " after the stall began, timestamp " << all[i].timestamp();
+  }
+  EXPECT_EQ(all[before + 14].timestamp_sample(), static_cast<std::uint64_t>(998 * kMs));  // stalled: 57 ms old
+  EXPECT_EQ(node_.core().stats().nav_resets, 0u);
+  EXPECT_NEAR(all.back().q()[0], 0.2, 1e-3);
+  EXPECT_NEAR(all.back().q()[6], 0.05, 2e-3);
+}
+
 TEST_F(EstimatorNodeTest, NothingIsPublishedBeforeThePoseAndImuExist) {
   for (int t = 0; t < 100; t += 4) node_.step(t * kMs);
   EXPECT_EQ(bus_.publish_count(topics::kVehicleState.info.name), 0u);

@@ -77,7 +77,11 @@ struct EstimatorParams {
   /// m, pose not valid while the filter's position 1-sigma (largest axis) exceeds this: the
   /// validity of a dead-reckoned position follows from its variance (docs/estimator.md).
   double max_position_std = 0.02;
-  double imu_timeout_s = 0.05;   ///< s, no IMU sample for this long: pose not valid
+  /// s, no IMU sample for this long (judged at estimate()'s t_now): pose and swing not valid.
+  /// Not below max_imu_gap_s: a shorter silence is a stall of the IMU's source (a late, then
+  /// bunched delivery) that the filter integrates through once the samples arrive, and the
+  /// state's age is in its timestamp_sample for the consumers (docs/estimator.md, "Validity").
+  double imu_timeout_s = 0.1;
   double swing_timeout_s = 0.1;  ///< s, no swing measurement for this long: swing not valid
   double max_imu_gap_s = 0.1;    ///< s, a longer gap between IMU samples: navigation re-initialised
   bool require_swing = true;     ///< valid needs swing_valid as well as pose_valid
