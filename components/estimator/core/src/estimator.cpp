@@ -353,11 +353,13 @@ void Estimator::predict(const Node& from, Node& to) const {
   }
 }
 
-void Estimator::init_nav_at(Node& n, const PoseMeasurement& m, bool keep_rates) const {
+void Estimator::init_nav_at(Node& n, const PoseMeasurement& m, bool keep_biases) const {
   n.nav.p = m.p_WB;
   n.nav.q = m.q_WB.normalized();
-  if (!keep_rates) {
-    n.nav.v.setZero();
+  // The velocity always restarts at 0 with init_velocity_std: a re-initialisation follows poses
+  // that disagreed with the filter, and a velocity kept from before may be what disagreed.
+  n.nav.v.setZero();
+  if (!keep_biases) {
     n.nav.bg.setZero();
     n.nav.ba.setZero();
   }

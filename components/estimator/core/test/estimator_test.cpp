@@ -377,6 +377,44 @@ TEST(Estimator, AStalledImuSourceStaysValidAndItsBunchedSamplesAreFused) {
   EXPECT_EQ(h.est.stats().rejected(), 0u);
 }
 
+// Issue 9, LaunchFlight.RestartEstimatorMidFlightReturnsTheGraphToNominal under load (recorded):
+// the disarmed simulator's vehicle fell (no ground model) at ~10 m/s until SIM_RESET put it back on
+// its stand. The re-initialisation after 10 gated poses kept the fall's velocity, so no later
+// pose agreed with it (gated, then the position lost by its variance and reset, velocity kept
+// again): pose_valid flickered (false ~8 ms of every ~40 ms) for as long as the test waited
+// (15 s), and the monitor's estimator rule never held clear for its 0.5 s.
+TEST(Estimator, AVelocityNoPoseAgreesWithIsReinitialisedAndTheStateTurnsValidForGood) {
+  Estimator est;
+  const Vector3d p0(0.0, 0.0, 1.0);
+  auto fall = [&](double t) { return Vector3d(p0.x(), p0.y(), p0.z() - 0.5 * math::kGravity * t * t); };
+  // 1.2 s of free fall (specific force 0), mocap every 8 ms, 8 ms late.
+  for (int t = 0; t <= 1200; ++t) {
+    if (t % 2 == 0) est.add_imu(imu_at(t * kMs, Vector3d::Zero(), Vector3d::Zero()));
+    const int tp = t - 8;
+    if (tp >= 0 && tp % 8 == 0) est.add_pose(pose_at(tp * kMs, fall(tp * 1e-3)));
+  }
+  const auto falling = est.estimate(1200 * kMs);
+  ASSERT_TRUE(falling && falling->pose_valid);
+  ASSERT_LT(falling->x.qd[2], -10.0);  // m/s
+  // SIM_RESET: the vehicle is back at p0, at rest.
+  int valid_since = -1;
+  for (int t = 1201; t <= 3000; ++t) {
+    if (t % 2 == 0) est.add_imu(imu_at(t * kMs));
+    const int tp = t - 8;
+    if (tp > 1200 && tp % 8 == 0) est.add_pose(pose_at(tp * kMs, p0));
+    if (t % 4 == 0) {
+      const bool v = est.estimate(t * kMs)->pose_valid;
+      if (!v) valid_since = -1;
+      if (v && valid_since < 0) valid_since = t;
+    }
+  }
+  ASSERT_GE(valid_since, 0);
+  EXPECT_LT(valid_since, 1700) << "pose_valid flickered until " << valid_since << " ms";
+  const auto e = est.estimate(3000 * kMs);
+  EXPECT_LT((e->x.q.head<3>() - p0).norm(), 0.005);
+  EXPECT_LT(e->x.qd.head<3>().norm(), 0.05);
+}
+
 TEST(Estimator, MeasurementNewerThanTheImuWaitsForIt) {
   Estimator est;
   for (int t = 0; t <= 100; t += 2) est.add_imu(imu_at(t * kMs));

@@ -224,7 +224,8 @@ class Estimator {
   };
 
   void predict(const Node& from, Node& to) const;
-  void init_nav_at(Node& n, const PoseMeasurement& m, bool keep_rates) const;
+  /// Position and attitude from m, velocity 0 (init_velocity_std), biases kept if keep_biases.
+  void init_nav_at(Node& n, const PoseMeasurement& m, bool keep_biases) const;
   void reset_pose_at(Node& n, const PoseMeasurement& m) const;
   /// The position at node n is lost at t_ns: no fused pose within pose_timeout_s before t_ns,
   /// or its position 1-sigma above max_position_std. The one rule behind pose_valid and behind
