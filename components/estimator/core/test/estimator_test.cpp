@@ -331,13 +331,88 @@ TEST(Estimator, ImuSilenceInvalidatesAndALongGapReinitialises) {
   Hover h;
   h.run(0, 500);
   EXPECT_TRUE(h.est.estimate(500 * kMs)->valid);
-  EXPECT_FALSE(h.est.estimate(600 * kMs)->pose_valid);  // imu_timeout_s 0.05
+  EXPECT_TRUE(h.est.estimate(598 * kMs)->pose_valid);   // 100 ms after the newest sample (498 ms)
+  EXPECT_FALSE(h.est.estimate(600 * kMs)->pose_valid);  // 102 ms > imu_timeout_s 0.1
+  EXPECT_FALSE(h.est.estimate(600 * kMs)->swing_valid);
   const std::uint64_t resets = h.est.stats().nav_resets;
   h.run(700, 800);  // IMU resumes after a 0.2 s gap > max_imu_gap_s
   EXPECT_EQ(h.est.stats().nav_resets, resets + 1);
   const auto e = h.est.estimate(800 * kMs);
   ASSERT_TRUE(e);
   EXPECT_TRUE(e->pose_valid);
+}
+
+// Issue 9: a loaded launched flight recorded the simulator (the IMU's source) stalled for 48 ms
+// (IMU, pose and swing samples then delivered in one burst): the estimator, judging the IMU at
+// its own clock with imu_timeout_s 0.05, published pose_valid = swing_valid = valid = false for
+// a few ticks (57 ms without a sample), and the monitor's estimator rule fails safe at once.
+TEST(Estimator, AStalledImuSourceStaysValidAndItsBunchedSamplesAreFused) {
+  Hover h;
+  h.run(0, 1000);
+  ASSERT_TRUE(h.est.estimate(999 * kMs)->valid);
+  // The source stalls 70 ms (newest IMU sample 998 ms): the estimator's ticks see nothing new.
+  for (int t = 1000; t < 1070; t += 4) {
+    const auto e = h.est.estimate(t * kMs);
+    ASSERT_TRUE(e);
+    EXPECT_TRUE(e->pose_valid) << "t = " << t << " ms";
+    EXPECT_TRUE(e->swing_valid) << "t = " << t << " ms";
+    EXPECT_TRUE(e->valid) << "t = " << t << " ms";
+    EXPECT_EQ(e->t_ns, 998 * kMs);  // the state's age is in its time
+  }
+  // Then everything sampled in the stall arrives at once (IMU first, as the node takes it).
+  const std::uint64_t resets = h.est.stats().nav_resets;
+  for (int t = 1000; t < 1070; t += 2)
+    h.est.add_imu(imu_at(t * kMs, h.gyro_bias, Vector3d(0.0, 0.0, math::kGravity) + h.accel_bias));
+  for (int tp = 992; tp < 1062; tp += 8) h.est.add_pose(pose_at(tp * kMs, h.p));
+  for (int t = 1000; t < 1070; t += 5) h.est.add_swing(SwingMeasurement{(t - 2) * kMs, h.alpha, std::nullopt});
+  EXPECT_EQ(h.est.stats().nav_resets, resets);  // 70 ms < max_imu_gap_s: integrated through
+  const auto e = h.est.estimate(1070 * kMs);
+  ASSERT_TRUE(e);
+  EXPECT_TRUE(e->valid);
+  EXPECT_EQ(e->t_ns, 1068 * kMs);
+  EXPECT_LT((e->x.q.head<3>() - h.p).norm(), 0.002);
+  EXPECT_NEAR(e->x.q[6], h.alpha.x(), 2e-3);
+  h.run(1070, 1500);
+  EXPECT_TRUE(h.est.estimate(1500 * kMs)->valid);
+  EXPECT_EQ(h.est.stats().rejected(), 0u);
+}
+
+// Issue 9, LaunchFlight.RestartEstimatorMidFlightReturnsTheGraphToNominal under load (recorded):
+// the disarmed simulator's vehicle fell (no ground model) at ~10 m/s until SIM_RESET put it back on
+// its stand. The re-initialisation after 10 gated poses kept the fall's velocity, so no later
+// pose agreed with it (gated, then the position lost by its variance and reset, velocity kept
+// again): pose_valid flickered (false ~8 ms of every ~40 ms) for as long as the test waited
+// (15 s), and the monitor's estimator rule never held clear for its 0.5 s.
+TEST(Estimator, AVelocityNoPoseAgreesWithIsReinitialisedAndTheStateTurnsValidForGood) {
+  Estimator est;
+  const Vector3d p0(0.0, 0.0, 1.0);
+  auto fall = [&](double t) { return Vector3d(p0.x(), p0.y(), p0.z() - 0.5 * math::kGravity * t * t); };
+  // 1.2 s of free fall (specific force 0), mocap every 8 ms, 8 ms late.
+  for (int t = 0; t <= 1200; ++t) {
+    if (t % 2 == 0) est.add_imu(imu_at(t * kMs, Vector3d::Zero(), Vector3d::Zero()));
+    const int tp = t - 8;
+    if (tp >= 0 && tp % 8 == 0) est.add_pose(pose_at(tp * kMs, fall(tp * 1e-3)));
+  }
+  const auto falling = est.estimate(1200 * kMs);
+  ASSERT_TRUE(falling && falling->pose_valid);
+  ASSERT_LT(falling->x.qd[2], -10.0);  // m/s
+  // SIM_RESET: the vehicle is back at p0, at rest.
+  int valid_since = -1;
+  for (int t = 1201; t <= 3000; ++t) {
+    if (t % 2 == 0) est.add_imu(imu_at(t * kMs));
+    const int tp = t - 8;
+    if (tp > 1200 && tp % 8 == 0) est.add_pose(pose_at(tp * kMs, p0));
+    if (t % 4 == 0) {
+      const bool v = est.estimate(t * kMs)->pose_valid;
+      if (!v) valid_since = -1;
+      if (v && valid_since < 0) valid_since = t;
+    }
+  }
+  ASSERT_GE(valid_since, 0);
+  EXPECT_LT(valid_since, 1700) << "pose_valid flickered until " << valid_since << " ms";
+  const auto e = est.estimate(3000 * kMs);
+  EXPECT_LT((e->x.q.head<3>() - p0).norm(), 0.005);
+  EXPECT_LT(e->x.qd.head<3>().norm(), 0.05);
 }
 
 TEST(Estimator, MeasurementNewerThanTheImuWaitsForIt) {
