@@ -1,6 +1,6 @@
 # adaptive_baseline: gains from the envelope search (CMA-ES with IPOP restarts, components/tools/antiswing/src/cmaes.cpp, tune.cpp).
 # command: antiswing tune --controller adaptive_baseline --envelope config/envelope/tune.yaml --search cmaes --cases 20 --from config/controller/tune_init/adaptive_baseline.yaml --budget 100 --rng-seed 1 --sigma0 0.07 --out config/controller/adaptive_baseline.yaml
-# tuning envelope 'tune' (evaluation: false), cases with seeds 500000..500019 (disjoint from the evaluation envelope); controllers at the drawn rates; budget 100 evaluations, 10 generations, 0 restarts; mean case cost initial 146.5020 -> best 15.2760
+# tuning envelope 'tune' (evaluation: false), cases with seeds 500000..500019 (disjoint from the evaluation envelope); controllers at the drawn rates; budget 100 evaluations, 10 generations, 0 restarts; mean case cost initial 146.5942 -> best 15.7105
 # case cost (envelope.cpp case_cost): ||rms pos||/0.05 m + ||rms att||/5 deg + ||rms swing||/2.5 deg + min(settling, 8 s)/1 s + 4 if settling > 3 s (not settled: 8 s; no payload: 0) + max tilt/30 deg + altitude loss/0.1 m + effort/50 rad/s; diverged 200..300
 type: adaptive_baseline
 rate_hz: 250
@@ -33,11 +33,6 @@ anti_swing:
   mass_min: 0
   mass_max: 5
   robust_adaptive: true
-  attitude_loop: thesis_rows
-  attitude:
-    kp: [200, 200, 60]
-    kd: [28, 28, 15]
-    inertia: [0.0125, 0.0125, 0.023]
   cascade:
     max_tilt_deg: 35
     thrust_projection: body_z
@@ -48,12 +43,12 @@ anti_swing:
     gamma_0: 2
     gamma_2: 2
 adaptive_baseline:
-  kp: [3.604831205, 3.604831205, 7.610583677]
-  kd: [3.917336993, 3.917336993, 8.991710047]
-  lambda_s: -0.1980413038
+  kp: [3.227784296, 3.227784296, 20.0264243]
+  kd: [1.556178471, 1.556178471, 26.83006042]
+  lambda_s: 0.1174513088
   cable_length: 0.6
   theta_hat0: 15
-  k_theta: 2.343979184
+  k_theta: 20.6737875
   c_theta: 1
   theta_min: 0
   theta_max: 37
@@ -62,8 +57,8 @@ adaptive_baseline:
     thrust_projection: body_z
     u1_max: 37
   attitude:
-    kp: [51.20889199, 51.20889199, 60]
-    kd: [8.549708204, 8.549708204, 15]
+    kp: [40.58242129, 40.58242129, 60]
+    kd: [8.483034977, 8.483034977, 15]
     inertia: [0.0125, 0.0125, 0.0244]
 pid:
   pos_p: [1, 1, 1.5]

@@ -1,42 +1,42 @@
 # anti_swing with robust_adaptive: false (anti_swing_linear: Delta_tau = 0, no adaptation, same gains): gains from the envelope search (CMA-ES with IPOP restarts, components/tools/antiswing/src/cmaes.cpp, tune.cpp).
 # command: antiswing tune --controller anti_swing --envelope config/envelope/tune.yaml --search cmaes --cases 20 --from config/controller/tune_init/anti_swing.yaml --budget 100 --rng-seed 1 --sigma0 0.07 --out config/controller/anti_swing.yaml
-# tuning envelope 'tune' (evaluation: false), cases with seeds 500000..500019 (disjoint from the evaluation envelope); controllers at the drawn rates; budget 100 evaluations, 9 generations, 0 restarts; mean case cost initial 12.4086 -> best 11.1958
+# tuning envelope 'tune' (evaluation: false), cases with seeds 500000..500019 (disjoint from the evaluation envelope); controllers at the drawn rates; budget 100 evaluations, 9 generations, 0 restarts; mean case cost initial 12.7807 -> best 10.4393
 # case cost (envelope.cpp case_cost): ||rms pos||/0.05 m + ||rms att||/5 deg + ||rms swing||/2.5 deg + min(settling, 8 s)/1 s + 4 if settling > 3 s (not settled: 8 s; no payload: 0) + max tilt/30 deg + altitude loss/0.1 m + effort/50 rad/s; diverged 200..300
 type: anti_swing
 rate_hz: 250
 anti_swing:
-  upsilon_a: [3.262305962, 3.262305962, 2.155016617, 2.886056723, 2.886056723, 2]
-  gamma_a: [2.102408437, 2.102408437, 16.53073254, 31.27035744, 31.27035744, 12.63603402]
-  upsilon_u: [0.002652828895, 0.002652828895]
-  gamma_u: [-0.01390850731, -0.01390850731]
-  lambda: [3.12729787, 3.12729787, 1.905840465, 0.7857722224, 0.7857722224, 5.905137647]
+  upsilon_a: [2.556051244, 2.556051244, 2.07384917, 2.886056723, 2.886056723, 2]
+  gamma_a: [3.351406397, 3.351406397, 15.81716474, 31.27035744, 31.27035744, 12.63603402]
+  upsilon_u: [0.008707449428, 0.008707449428]
+  gamma_u: [-0.01132958132, -0.01132958132]
+  lambda: [1.693610947, 1.693610947, 7.625588903, 0.7857722224, 0.7857722224, 5.905137647]
   b_hat: [1.5, 1.5, 1.5, 0.02, 0.02, 0.04]
   b_hat_reading: nominal_inertia
   E: 0.3
-  beta: 13.73551413
+  beta: 32.79074459
   gamma_1: 1
   nu: 0.001
-  eps: 0.7911679649
-  kappa_hat0: [0.03053903424, 0.03053903424, 0.03053903424]
+  eps: 0.0868147886
+  kappa_hat0: [0.007600953328, 0.007600953328, 0.007600953328]
   gamma0: 0.1
   use_gamma: true
   swing_scale: 57.29577951
   swing_sign: -1
   gravity_ff_mass: 1.7
   kappa_max: 5
-  rho_max: 11.46423881
+  rho_max: 9.650928908
   freeze_on_saturation: true
-  sigma: 0.1432390955
+  sigma: 0.3666208798
   r_dead_zone: 0
-  mass_adapt_gain: 0.04486046899
+  mass_adapt_gain: 0.04445518268
   mass_leak: 0
   mass_min: 1
   mass_max: 3
   robust_adaptive: false
   attitude_loop: inner_pd
   attitude:
-    kp: [71.05131001, 71.05131001, 60]
-    kd: [12.74214669, 12.74214669, 15]
+    kp: [50.26360579, 50.26360579, 60]
+    kd: [11.76809232, 11.76809232, 15]
     inertia: [0.0125, 0.0125, 0.023]
   cascade:
     max_tilt_deg: 35
@@ -62,8 +62,8 @@ adaptive_baseline:
     thrust_projection: body_z
     u1_max: 40
   attitude:
-    kp: [200, 200, 60]
-    kd: [28, 28, 15]
+    kp: [40.58, 40.58, 60]
+    kd: [8.48, 8.48, 15]
     inertia: [0.0125, 0.0125, 0.023]
 pid:
   pos_p: [1, 1, 1.5]

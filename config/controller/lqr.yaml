@@ -1,6 +1,6 @@
 # lqr: gains from the envelope search (CMA-ES with IPOP restarts, components/tools/antiswing/src/cmaes.cpp, tune.cpp).
 # command: antiswing tune --controller lqr --envelope config/envelope/tune.yaml --search cmaes --cases 20 --from config/controller/tune_init/lqr.yaml --budget 100 --rng-seed 1 --sigma0 0.07 --out config/controller/lqr.yaml
-# tuning envelope 'tune' (evaluation: false), cases with seeds 500000..500019 (disjoint from the evaluation envelope); controllers at the drawn rates; budget 100 evaluations, 9 generations, 0 restarts; mean case cost initial 7.6728 -> best 6.3820
+# tuning envelope 'tune' (evaluation: false), cases with seeds 500000..500019 (disjoint from the evaluation envelope); controllers at the drawn rates; budget 100 evaluations, 9 generations, 0 restarts; mean case cost initial 8.2147 -> best 6.2234
 # case cost (envelope.cpp case_cost): ||rms pos||/0.05 m + ||rms att||/5 deg + ||rms swing||/2.5 deg + min(settling, 8 s)/1 s + 4 if settling > 3 s (not settled: 8 s; no payload: 0) + max tilt/30 deg + altitude loss/0.1 m + effort/50 rad/s; diverged 200..300
 type: lqr
 rate_hz: 250
@@ -33,11 +33,6 @@ anti_swing:
   mass_min: 0
   mass_max: 5
   robust_adaptive: true
-  attitude_loop: thesis_rows
-  attitude:
-    kp: [200, 200, 60]
-    kd: [28, 28, 15]
-    inertia: [0.0125, 0.0125, 0.023]
   cascade:
     max_tilt_deg: 35
     thrust_projection: body_z
@@ -93,21 +88,21 @@ lqr:
   inertia: [0.0125, 0.0125, 0.0244]
   rotor_time_constant: 0.03
   rate_hz: 250
-  q_pos_xy: 10.41249991
-  q_pos_z: 68.5467331
-  q_att_rp: 1.481409629
+  q_pos_xy: 1.243465659
+  q_pos_z: 466.2351635
+  q_att_rp: 1.686329485
   q_yaw: 1
-  q_swing: 1.909663071
-  q_vel_xy: 1.753314367
-  q_vel_z: 3.165029171
-  q_rate_rp: 0.04260393113
+  q_swing: 5.332510604
+  q_vel_xy: 0.5799637504
+  q_vel_z: 1.983712643
+  q_rate_rp: 0.6130860281
   q_rate_yaw: 0.05
-  q_swing_rate: 0.08804067913
-  q_int_xy: 1.061522965
-  q_int_z: 2.558068573
+  q_swing_rate: 0.0934125414
+  q_int_xy: 1.572824355
+  q_int_z: 1.01584786
   q_wrench: 1e-06
-  r_thrust: 0.003183882204
-  r_torque_rp: 61.82770698
+  r_thrust: 0.01590379712
+  r_torque_rp: 156.8406774
   r_torque_yaw: 50
   max_position_error: 1
   integral_limit: 1

@@ -1,6 +1,6 @@
 # pid: gains from the envelope search (CMA-ES with IPOP restarts, components/tools/antiswing/src/cmaes.cpp, tune.cpp).
 # command: antiswing tune --controller pid --envelope config/envelope/tune.yaml --search cmaes --cases 20 --from config/controller/tune_init/pid.yaml --budget 100 --rng-seed 1 --sigma0 0.07 --out config/controller/pid.yaml
-# tuning envelope 'tune' (evaluation: false), cases with seeds 500000..500019 (disjoint from the evaluation envelope); controllers at the drawn rates; budget 100 evaluations, 10 generations, 0 restarts; mean case cost initial 139.3442 -> best 12.9811
+# tuning envelope 'tune' (evaluation: false), cases with seeds 500000..500019 (disjoint from the evaluation envelope); controllers at the drawn rates; budget 100 evaluations, 10 generations, 0 restarts; mean case cost initial 142.1052 -> best 13.8724
 # case cost (envelope.cpp case_cost): ||rms pos||/0.05 m + ||rms att||/5 deg + ||rms swing||/2.5 deg + min(settling, 8 s)/1 s + 4 if settling > 3 s (not settled: 8 s; no payload: 0) + max tilt/30 deg + altitude loss/0.1 m + effort/50 rad/s; diverged 200..300
 type: pid
 rate_hz: 250
@@ -33,11 +33,6 @@ anti_swing:
   mass_min: 0
   mass_max: 5
   robust_adaptive: true
-  attitude_loop: thesis_rows
-  attitude:
-    kp: [200, 200, 60]
-    kd: [28, 28, 15]
-    inertia: [0.0125, 0.0125, 0.023]
   cascade:
     max_tilt_deg: 35
     thrust_projection: body_z
@@ -66,16 +61,16 @@ adaptive_baseline:
     kd: [28, 28, 15]
     inertia: [0.0125, 0.0125, 0.023]
 pid:
-  pos_p: [1.875916694, 1.875916694, 5.175010857]
-  vel_p: [4.055783732, 4.055783732, 2.54873959]
-  vel_i: [0.6260694151, 0.6260694151, 0.6084903701]
+  pos_p: [1.938959396, 1.938959396, 5.69397532]
+  vel_p: [1.684136132, 1.684136132, 4.587600933]
+  vel_i: [0.2222612171, 0.2222612171, 3.962936958]
   vel_d: [0, 0, 0]
   vel_max: 2
   vel_i_limit: 3
   d_filter: 0.02
-  att_p: [4.461575441, 4.461575441, 4]
+  att_p: [5.304744024, 5.304744024, 4]
   rate_max: 4
-  rate_p: [14.28139656, 14.28139656, 12]
+  rate_p: [11.84839976, 11.84839976, 12]
   rate_i: [2, 2, 1]
   rate_i_limit: 5
   mass: 1.7
