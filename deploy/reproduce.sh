@@ -7,7 +7,8 @@
 #   - section 0: the envelope report (config/envelope/eval.yaml, first 60 cases, every
 #     shipped setting), the Table 3.1 reproduction (hover_push_wind, seeds 0-9) and the
 #     attitude-bandwidth comparison (the same 60 cases, anti_swing and four check variants); the
-#     delay corner (config/envelope/corners.yaml, 8 cases, every tuned setting);
+#     delay corner (config/envelope/corners.yaml, 8 cases, every tuned setting); the searches
+#     re-run on today's code (config/controller/checks/rt_*) on the same 60 cases and Table 3.1;
 #   - docs/img/recording_*.png (docs/recording.md): `antiswing plot` on an eval flight's MCAP.
 # Only the text between the marker comments `<!-- generated:NAME -->` and
 # `<!-- /generated:NAME -->` is rewritten; the rest of docs/results.md is prose and tables
@@ -82,6 +83,14 @@ mkdir -p "$out"
 "$tool" --log-level warn eval "${envelope_args[@]}" --controller anti_swing --controller checks/as_inner_lag \
   --controller checks/as_rows_r4 --controller checks/as_att6 --controller checks/as_att10 \
   --out "$out/bandwidth" > /dev/null
+# Section 0, "The searches re-run" (blocks retuned, retuned31): the four searches re-run on today's code
+# (config/controller/checks/rt_*), against the shipped settings, on the envelope and on Table 3.1.
+"$tool" --log-level warn eval "${envelope_args[@]}" --controller anti_swing --controller checks/rt_anti_swing \
+  --controller adaptive_baseline --controller checks/rt_adaptive_baseline --controller pid --controller checks/rt_pid \
+  --controller lqr --controller checks/rt_lqr --out "$out/retuned" > /dev/null
+"$tool" --log-level warn eval --scenario config/scenarios/hover_push_wind.yaml --controller checks/rt_anti_swing \
+  --controller checks/rt_adaptive_baseline --controller checks/rt_pid --controller checks/rt_lqr \
+  "${table31_args[@]}" --out "$out/retuned31" --no-plots > /dev/null
 # Section 0, "The delay corner" (block corners): every tuned setting at the slow, late, light end
 # of the evaluation envelope's ranges.
 "$tool" --log-level warn eval "${corners_args[@]}" --controller anti_swing --controller anti_swing_linear \
@@ -127,6 +136,8 @@ replace_block envelope "$out/envelope/envelope.md"
 replace_block table31 "$out/table31/table.md"
 replace_block bandwidth "$out/bandwidth/envelope.md"
 replace_block corners "$out/corners/envelope.md"
+replace_block retuned "$out/retuned/envelope.md"
+replace_block retuned31 "$out/retuned31/table.md"
 
 # Outside the markers nothing may change.
 strip() { awk '/^<!-- generated:/ { skip = 1; next } /^<!-- \/generated:/ { skip = 0; next } !skip' "$1"; }
@@ -144,7 +155,7 @@ for png in position_error.png attitude_error.png swing_angles.png; do
     ((short)) || exit 1
   fi
 done
-for block in eval checks envelope table31 bandwidth corners; do
+for block in eval checks envelope table31 bandwidth corners retuned retuned31; do
   grep -qxF "<!-- generated:$block -->" "$docs_out/results.md" || { echo "reproduce: lost block $block" >&2; exit 1; }
 done
 grep -q '^| anti_swing |' "$docs_out/results.md" || { echo "reproduce: no anti_swing row in the eval table" >&2; exit 1; }

@@ -2,6 +2,7 @@
 # command: antiswing tune --controller lqr --envelope config/envelope/tune.yaml --search cmaes --cases 20 --from config/controller/tune_init/lqr.yaml --budget 100 --rng-seed 1 --sigma0 0.07 --out config/controller/lqr.yaml
 # tuning envelope 'tune' (evaluation: false), cases with seeds 500000..500019 (disjoint from the evaluation envelope); controllers at the drawn rates; budget 100 evaluations, 9 generations, 0 restarts; mean case cost initial 8.2147 -> best 6.2234
 # case cost (envelope.cpp case_cost): ||rms pos||/0.05 m + ||rms att||/5 deg + ||rms swing||/2.5 deg + min(settling, 8 s)/1 s + 4 if settling > 3 s (not settled: 8 s; no payload: 0) + max tilt/30 deg + altitude loss/0.1 m + effort/50 rad/s; diverged 200..300
+# Searched on the code before the controller node's rest until arming (rest_until_armed, 2026-12-15): the same command on today's code gives config/controller/checks/rt_<name>.yaml instead; docs/results.md, "The searches re-run", says why these are still the shipped gains.
 type: lqr
 rate_hz: 250
 anti_swing:
