@@ -298,9 +298,8 @@ RulesEngine::Eval RulesEngine::eval_stale(std::int64_t t_ns) const {
     std::int64_t age_ns = 0;
     std::string why;
     if (!tr.last_rx_ns) {
-      const std::int64_t since_start = t_ns - *start_ns_;
-      if (since_start <= to_ns(cfg_.startup_grace_s) + timeout_ns) continue;
-      age_ns = since_start;
+      if (in_startup_grace(t_ns, timeout)) continue;
+      age_ns = t_ns - *start_ns_;
       why = "never received";
     } else {
       age_ns = t_ns - *tr.last_rx_ns;
@@ -344,7 +343,7 @@ RulesEngine::Eval RulesEngine::eval_liveness(std::int64_t t_ns) const {
     const auto& h = heartbeats_[i];
     std::string why;
     if (!h.last_rx_ns) {
-      if (t_ns - *start_ns_ > to_ns(cfg_.startup_grace_s) + to_ns(c.timeout_s)) why = "no heartbeat";
+      if (!in_startup_grace(t_ns, c.timeout_s)) why = "no heartbeat";
     } else if (h.health == 3) {
       why = "STOPPING";
     } else if (h.health == 2) {
@@ -414,6 +413,10 @@ RulesEngine::Eval RulesEngine::eval_saturation(std::int64_t t_ns) const {
   return e;
 }
 
+bool RulesEngine::in_startup_grace(std::int64_t t_ns, double timeout_s) const {
+  return t_ns - *start_ns_ <= to_ns(cfg_.startup_grace_s) + to_ns(timeout_s);
+}
+
 std::string RulesEngine::waiting_for(std::int64_t t_ns) {
   waiting_rules_ = 0;
   std::string names;
@@ -422,7 +425,6 @@ std::string RulesEngine::waiting_for(std::int64_t t_ns) {
     waiting_rules_ |= rule_bit(rule);
     if (n++ < 3) names += (names.empty() ? "" : ", ") + what;
   };
-  const std::int64_t since_start = t_ns - *start_ns_;
   const auto evaluated = [this](SafetyRule rule) {
     const RuleCommon& c = *rules_[static_cast<std::size_t>(rule)].common;
     return c.enabled && !(c.armed_only && !armed());
@@ -430,7 +432,7 @@ std::string RulesEngine::waiting_for(std::int64_t t_ns) {
   if (evaluated(SafetyRule::kLiveness)) {
     for (std::size_t i = 0; i < heartbeats_.size(); ++i) {
       const auto& c = cfg_.liveness.components[i];
-      if (!heartbeats_[i].last_rx_ns && since_start <= to_ns(cfg_.startup_grace_s) + to_ns(c.timeout_s)) {
+      if (!heartbeats_[i].last_rx_ns && in_startup_grace(t_ns, c.timeout_s)) {
         add(SafetyRule::kLiveness, c.name + " heartbeat");
       }
     }
@@ -438,7 +440,7 @@ std::string RulesEngine::waiting_for(std::int64_t t_ns) {
   if (evaluated(SafetyRule::kStaleData)) {
     for (const auto& [topic, timeout] : stale_watch()) {
       if (timeout <= 0.0 || topics_[static_cast<std::size_t>(topic)].last_rx_ns) continue;
-      if (since_start <= to_ns(cfg_.startup_grace_s) + to_ns(timeout)) add(SafetyRule::kStaleData, topic_name(topic));
+      if (in_startup_grace(t_ns, timeout)) add(SafetyRule::kStaleData, topic_name(topic));
     }
   }
   if (n == 0) return {};

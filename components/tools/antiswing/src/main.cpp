@@ -117,7 +117,7 @@ int envelope_command(const fs::path& root, const std::string& file, const tools:
   for (const auto& name : opt.controllers) {
     const auto cfg = config::load_file<control::ControllerConfig>(root / opt.config_dir / (name + ".yaml"));
     std::vector<tools::CaseMetrics> ms;
-    if (traces || !opt.mcap_dir.empty()) fs::create_directories(root / out / name);
+    if (traces) fs::create_directories(root / out / name);
     if (!opt.mcap_dir.empty()) fs::create_directories(root / opt.mcap_dir / name);
     for (const auto& c : cs) {
       tools::RunOptions run = opt.run;

@@ -233,6 +233,9 @@ class RulesEngine {
   Eval eval_swing(bool rate) const;
   /// The stale_data rule's topics with their timeouts (s; 0: not watched).
   [[nodiscard]] std::array<std::pair<WatchedTopic, double>, 7> stale_watch() const;
+  /// True while an item with this timeout (s) that was never seen is not missing yet: within
+  /// startup_grace_s + timeout_s of the first update.
+  [[nodiscard]] bool in_startup_grace(std::int64_t t_ns, double timeout_s) const;
   /// "starting: waiting for ..." while a required heartbeat or watched topic has never been
   /// seen within its startup grace (empty once all were seen); sets waiting_rules_.
   std::string waiting_for(std::int64_t t_ns);
