@@ -4,11 +4,12 @@
 #   - section 2: the evaluation table (hover_push_wind, five settings, seeds 0-19) and the
 #     three figures (seed 0): flights of the composed graph deploy/graphs/sim.yaml (lockstep);
 #   - section 4: the table of the check variants (config/controller/checks, seeds 0-4);
-#   - section 0: the envelope report (config/envelope/eval.yaml, first 60 cases, every
+#   - section 0: the envelope report (config/envelope/eval.yaml, all 200 cases, every
 #     shipped setting), the Table 3.1 reproduction (hover_push_wind, seeds 0-9) and the
 #     attitude-bandwidth comparison (the same 60 cases, anti_swing and four check variants); the
 #     delay corner (config/envelope/corners.yaml, 8 cases, every tuned setting); the searches
 #     re-run on today's code (config/controller/checks/rt_*) on the same 60 cases and Table 3.1;
+#     the anti_swing searches with corners (config/controller/checks/ct*_anti_swing) likewise;
 #   - docs/img/recording_*.png (docs/recording.md): `antiswing plot` on an eval flight's MCAP.
 # Only the text between the marker comments `<!-- generated:NAME -->` and
 # `<!-- /generated:NAME -->` is rewritten; the rest of docs/results.md is prose and tables
@@ -34,7 +35,7 @@ while [[ $# -gt 0 ]]; do
     --short) short=1 ;;
     --bin) bin="$2"; shift ;;
     --out) out="$2"; shift ;;
-    -h | --help) sed -n '2,22p' "$0"; exit 0 ;;
+    -h | --help) sed -n '2,26p' "$0"; exit 0 ;;
     *) echo "reproduce: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -45,14 +46,19 @@ tool="$bin/antiswing"
 eval_args=(--seeds 20)
 checks_args=(--seeds 5)
 table31_args=(--seeds 10)
-envelope_args=(--envelope config/envelope/eval.yaml --cases 60)
-corners_args=(--envelope config/envelope/corners.yaml --cases 8)
+# The envelope evals fly $jobs cases at once (--jobs: the same figures for any number).
+jobs=$(nproc 2> /dev/null || echo 1)
+envelope_args=(--envelope config/envelope/eval.yaml --cases 60 --jobs "$jobs")
+# The envelope report itself flies every case of eval.yaml (200); the comparisons fly the first 60.
+envelope_all_args=(--envelope config/envelope/eval.yaml --cases 200 --jobs "$jobs")
+corners_args=(--envelope config/envelope/corners.yaml --cases 8 --jobs "$jobs")
 if ((short)); then
   eval_args=(--seeds 2 --duration 4)
   checks_args=(--seeds 1 --duration 3)
   table31_args=(--seeds 1 --duration 4)
-  envelope_args=(--envelope config/envelope/eval_short.yaml --cases 2)
-  corners_args=(--envelope config/envelope/corners.yaml --cases 1)
+  envelope_args=(--envelope config/envelope/eval_short.yaml --cases 2 --jobs "$jobs")
+  envelope_all_args=("${envelope_args[@]}")
+  corners_args=(--envelope config/envelope/corners.yaml --cases 1 --jobs "$jobs")
 fi
 # Every shipped setting, in the order of the section 0 tables.
 section0_controllers=(--controller anti_swing --controller anti_swing_linear --controller anti_swing_no_gamma
@@ -73,7 +79,7 @@ mkdir -p "$out"
   --controller round1_pid --controller pid_swing_rate_plus --controller pid_swing_rate_minus \
   "${checks_args[@]}" --out "$out/checks" --no-plots > /dev/null
 # Section 0: the envelope report and the Table 3.1 reproduction with every shipped setting.
-"$tool" --log-level warn eval "${envelope_args[@]}" "${section0_controllers[@]}" --out "$out/envelope" > /dev/null
+"$tool" --log-level warn eval "${envelope_all_args[@]}" "${section0_controllers[@]}" --out "$out/envelope" > /dev/null
 "$tool" --log-level warn eval --scenario config/scenarios/hover_push_wind.yaml "${section0_controllers[@]}" \
   "${table31_args[@]}" --out "$out/table31" --no-plots > /dev/null
 # Section 0, "The structures compared" (block bandwidth): the shipped anti_swing (inner attitude loop,
@@ -83,14 +89,22 @@ mkdir -p "$out"
 "$tool" --log-level warn eval "${envelope_args[@]}" --controller anti_swing --controller checks/as_inner_lag \
   --controller checks/as_rows_r4 --controller checks/as_att6 --controller checks/as_att10 \
   --out "$out/bandwidth" > /dev/null
-# Section 0, "The searches re-run" (blocks retuned, retuned31): the four searches re-run on today's code
-# (config/controller/checks/rt_*), against the shipped settings, on the envelope and on Table 3.1.
+# Section 0, "The searches re-run" (blocks retuned, retuned31): the four searches re-run on the code of
+# the previous round (config/controller/checks/rt_*), against the shipped settings, on the envelope and on Table 3.1.
 "$tool" --log-level warn eval "${envelope_args[@]}" --controller anti_swing --controller checks/rt_anti_swing \
   --controller adaptive_baseline --controller checks/rt_adaptive_baseline --controller pid --controller checks/rt_pid \
   --controller lqr --controller checks/rt_lqr --out "$out/retuned" > /dev/null
 "$tool" --log-level warn eval --scenario config/scenarios/hover_push_wind.yaml --controller checks/rt_anti_swing \
   --controller checks/rt_adaptive_baseline --controller checks/rt_pid --controller checks/rt_lqr \
   "${table31_args[@]}" --out "$out/retuned31" --no-plots > /dev/null
+# Section 0, "The searches with corners" (blocks cornered, cornered31): the anti_swing searches on the
+# tuning envelope with delay and swing corners (config/controller/checks/ct*: two from tune_init, one from the
+# shipped gains), against the shipped anti_swing and the LQR, on the envelope and on Table 3.1.
+cornered_controllers=(--controller anti_swing --controller checks/ct1_anti_swing --controller checks/ct2_anti_swing
+  --controller checks/ct3_anti_swing --controller lqr)
+"$tool" --log-level warn eval "${envelope_args[@]}" "${cornered_controllers[@]}" --out "$out/cornered" > /dev/null
+"$tool" --log-level warn eval --scenario config/scenarios/hover_push_wind.yaml "${cornered_controllers[@]}" \
+  "${table31_args[@]}" --out "$out/cornered31" --no-plots > /dev/null
 # Section 0, "The delay corner" (block corners): every tuned setting at the slow, late, light end
 # of the evaluation envelope's ranges.
 "$tool" --log-level warn eval "${corners_args[@]}" --controller anti_swing --controller anti_swing_linear \
@@ -138,6 +152,8 @@ replace_block bandwidth "$out/bandwidth/envelope.md"
 replace_block corners "$out/corners/envelope.md"
 replace_block retuned "$out/retuned/envelope.md"
 replace_block retuned31 "$out/retuned31/table.md"
+replace_block cornered "$out/cornered/envelope.md"
+replace_block cornered31 "$out/cornered31/table.md"
 
 # Outside the markers nothing may change.
 strip() { awk '/^<!-- generated:/ { skip = 1; next } /^<!-- \/generated:/ { skip = 0; next } !skip' "$1"; }
@@ -155,7 +171,7 @@ for png in position_error.png attitude_error.png swing_angles.png; do
     ((short)) || exit 1
   fi
 done
-for block in eval checks envelope table31 bandwidth corners retuned retuned31; do
+for block in eval checks envelope table31 bandwidth corners retuned retuned31 cornered cornered31; do
   grep -qxF "<!-- generated:$block -->" "$docs_out/results.md" || { echo "reproduce: lost block $block" >&2; exit 1; }
 done
 grep -q '^| anti_swing |' "$docs_out/results.md" || { echo "reproduce: no anti_swing row in the eval table" >&2; exit 1; }

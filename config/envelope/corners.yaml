@@ -1,7 +1,7 @@
 # The DELAY CORNER of the evaluation envelope (docs/results.md, "The delay corner"): the ranges
 # of eval.yaml, and every case set to their slow, late, light end (corner_every: 1) after its
-# class and disturbances were drawn. A vertex check: no random draw of eval.yaml's 60 cases
-# reaches it (seed 48, the one anti_swing diverges in, has 13/6/19/23 ms). Seeds 900000.., disjoint from eval.yaml
+# class and disturbances were drawn. A vertex check: no random draw of eval.yaml was seen to
+# reach it (seed 48, one anti_swing diverges in, has 13/6/19/23 ms). Seeds 900000.., disjoint from eval.yaml
 # (0..199) and tune.yaml (500000..).
 name: corners
 description: "the delay corner of eval.yaml: every case at the lowest rate (120 Hz), the largest latencies (imu/swing 15 ms, mocap 30 ms, command 10 ms + 2 periods), the slowest rotors (50 ms) and the lightest vehicle and inertia (-20 %); classes and disturbances drawn as in eval.yaml"
@@ -41,4 +41,4 @@ classes:
   pushes: 2
   gust: 1
   hover_empty_duration: 60
-  settle_window: 8
+  settle_window: 20               # s flown after the last disturbance: a swing that is not damped grows over 10-20 s (seed 7); 8 s hid it

@@ -38,4 +38,4 @@ classes:
   pushes: 2
   gust: 1
   hover_empty_duration: 60
-  settle_window: 8
+  settle_window: 20               # s flown after the last disturbance: a swing that is not damped grows over 10-20 s (seed 7); 8 s hid it

@@ -13,7 +13,8 @@ add_library(antiswing_eval STATIC
   src/eval.cpp
   src/report.cpp
   src/cmaes.cpp
-  src/envelope.cpp)
+  src/envelope.cpp
+  src/parallel.cpp)
 add_library(antiswing::eval ALIAS antiswing_eval)
 target_include_directories(antiswing_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(antiswing_eval PUBLIC antiswing::controller_core antiswing::mixer_core antiswing::simulator_core

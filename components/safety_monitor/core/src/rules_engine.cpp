@@ -108,7 +108,9 @@ bool RulesEngine::fresh(std::int64_t t_ns, WatchedTopic t, std::uint64_t ts) {
 
 void RulesEngine::on_state(std::int64_t t_ns, const StateSample& s) {
   if (reject_non_finite(t_ns, WatchedTopic::kVehicleState, all_finite(s.q) && all_finite(s.qd))) return;
-  if (fresh(t_ns, WatchedTopic::kVehicleState, s.timestamp_sample)) vehicle_ = s;
+  if (!fresh(t_ns, WatchedTopic::kVehicleState, s.timestamp_sample)) return;
+  vehicle_ = s;
+  if (estimator_ok(s)) estimator_ok_seen_ = true;
 }
 
 void RulesEngine::on_swing(std::int64_t t_ns, const SwingSample& s) {
@@ -369,10 +371,18 @@ RulesEngine::Eval RulesEngine::eval_liveness(std::int64_t t_ns) const {
   return e;
 }
 
-RulesEngine::Eval RulesEngine::eval_estimator() const {
+bool RulesEngine::estimator_ok(const StateSample& s) const {
+  const auto& r = cfg_.estimator;
+  return s.valid && (!r.require_pose_valid || s.pose_valid) && (!r.require_swing_valid || s.swing_valid);
+}
+
+RulesEngine::Eval RulesEngine::eval_estimator(std::int64_t t_ns) const {
   const auto& r = cfg_.estimator;
   Eval e;
   if (!vehicle_) return e;
+  // An estimator that has not converged yet is a start-up wait (waiting_for), not a failure,
+  // until it was valid once or the start-up grace is over.
+  if (!estimator_ok_seen_ && in_startup_grace(t_ns, 0.0)) return e;
   const char* why = nullptr;
   if (!vehicle_->valid) {
     why = "valid = false";
@@ -443,6 +453,9 @@ std::string RulesEngine::waiting_for(std::int64_t t_ns) {
       if (in_startup_grace(t_ns, timeout)) add(SafetyRule::kStaleData, topic_name(topic));
     }
   }
+  if (evaluated(SafetyRule::kEstimator) && vehicle_ && !estimator_ok_seen_ && in_startup_grace(t_ns, 0.0)) {
+    add(SafetyRule::kEstimator, "a valid vehicle/state");
+  }
   if (n == 0) return {};
   return fmt::format("starting: waiting for {}{}", names, n > 3 ? fmt::format(" (+{})", n - 3) : "");
 }
@@ -456,7 +469,7 @@ RulesEngine::Eval RulesEngine::eval(SafetyRule r, std::int64_t t_ns) const {
     case SafetyRule::kSwingRate: return eval_swing(true);
     case SafetyRule::kStaleData: return eval_stale(t_ns);
     case SafetyRule::kLiveness: return eval_liveness(t_ns);
-    case SafetyRule::kEstimator: return eval_estimator();
+    case SafetyRule::kEstimator: return eval_estimator(t_ns);
     case SafetyRule::kNonFinite: return eval_non_finite();
     case SafetyRule::kSaturation: return eval_saturation(t_ns);
   }
@@ -544,13 +557,18 @@ Decision RulesEngine::update(std::int64_t t_ns) {
     // a monitor that has not discovered the graph yet (docs/safety.md, "Start-up").
     if (state_ == SafetyState::kWarning) {
       d.cause |= waiting_rules_;
-      const bool heartbeats = (waiting_rules_ & rule_bit(SafetyRule::kLiveness)) != 0;
       if (d.worst_rule == kNoRule) {
-        d.worst_rule = static_cast<std::uint8_t>(heartbeats ? SafetyRule::kLiveness : SafetyRule::kStaleData);
+        for (const SafetyRule r : {SafetyRule::kLiveness, SafetyRule::kStaleData, SafetyRule::kEstimator}) {
+          if ((waiting_rules_ & rule_bit(r)) == 0) continue;
+          d.worst_rule = static_cast<std::uint8_t>(r);
+          break;
+        }
       }
     }
     d.violated |= waiting_rules_;
-    causes += (causes.empty() ? "" : "; ") + waiting;
+    // A cause only of a WARNING; above it (FAILSAFE for another rule) it is listed after the causes.
+    std::string& list = state_ == SafetyState::kWarning ? causes : others;
+    list += (list.empty() ? "" : "; ") + waiting;
   }
   if (state_ == SafetyState::kNominal) {
     d.reason = others;

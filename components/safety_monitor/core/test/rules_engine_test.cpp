@@ -431,6 +431,61 @@ TEST(RulesEngine, StartupWaitsUntilEveryHeartbeatAndStreamWasSeenOnce) {
   EXPECT_TRUE(d.reason.empty()) << d.reason;
 }
 
+// FAILSAFE for another rule while the start-up wait is on: that rule is the cause, and once it
+// has cleared while the FAILSAFE is held for min_dwell_s the reason says so, not
+// "FAILSAFE: starting: waiting for ..." (the wait is a WARNING's cause, never a FAILSAFE's).
+TEST(RulesEngine, AStartupWaitIsNotListedAsTheCauseOfAFailsafe) {
+  auto cfg = quiet_config();
+  cfg.startup_grace_s = 8.0;
+  cfg.min_dwell_s = 1.0;
+  cfg.geofence.max_W = {3.0, 3.0, 3.0};
+  cfg.geofence.common.clear_time_s = 0.0;
+  cfg.liveness.components = {{"controller", 3.0}};
+  Harness h(cfg);
+  auto d = h.run(100, h.state([](StateSample& s) { s.q[0] = 10.0; }));
+  EXPECT_EQ(d.state, SafetyState::kFailsafe);
+  EXPECT_EQ(d.reason.rfind("FAILSAFE: ", 0), 0u) << d.reason;
+  EXPECT_NE(d.reason.find("geofence"), std::string::npos) << d.reason;
+  EXPECT_EQ(d.cause & rule_bit(SafetyRule::kLiveness), 0u) << "waiting is not a cause of the FAILSAFE";
+  EXPECT_EQ(d.worst_rule, static_cast<std::uint8_t>(SafetyRule::kGeofence));
+  EXPECT_NE(d.violated & rule_bit(SafetyRule::kLiveness), 0u);
+  // Back inside the box; the FAILSAFE is held, and the wait is what holds now.
+  d = h.run(10, h.state());
+  EXPECT_EQ(d.state, SafetyState::kFailsafe);
+  EXPECT_EQ(d.reason.rfind("FAILSAFE held for min_dwell_s (FAILSAFE: ", 0), 0u) << d.reason;
+  EXPECT_NE(d.reason.find("now: starting: waiting for controller heartbeat"), std::string::npos) << d.reason;
+}
+
+// An estimator that has not converged at start-up (valid = false before its first fused pose
+// and swing) is a start-up wait, a WARNING: every composed flight began with a 10-20 ms
+// FAILSAFE for it before arming. Once it was valid, or after the grace, valid = false is the
+// FAILSAFE it always was.
+TEST(RulesEngine, AnEstimatorNotYetValidAtStartUpIsAWaitNotAFailsafe) {
+  auto cfg = quiet_config();
+  cfg.startup_grace_s = 2.0;
+  cfg.min_dwell_s = 0.0;
+  cfg.estimator.common.clear_time_s = 0.0;
+  Harness h(cfg);
+  const auto invalid = h.state([](StateSample& s) { s.valid = false; });
+  auto d = h.run(50, invalid);
+  EXPECT_EQ(d.state, SafetyState::kWarning) << d.reason;
+  EXPECT_NE(d.reason.find("starting: waiting for a valid vehicle/state"), std::string::npos) << d.reason;
+  EXPECT_EQ(d.worst_rule, static_cast<std::uint8_t>(SafetyRule::kEstimator));
+  EXPECT_EQ(h.transitions_seen, 1) << "NOMINAL -> WARNING only";
+  d = h.run(10, h.state());
+  EXPECT_EQ(d.state, SafetyState::kNominal) << d.reason;
+  d = h.run(10, invalid);
+  EXPECT_EQ(d.state, SafetyState::kFailsafe) << "valid once: valid = false is a failure";
+  EXPECT_NE(d.reason.find("estimator: vehicle/state valid = false"), std::string::npos) << d.reason;
+  // Never valid: a FAILSAFE once the grace is over.
+  Harness never(cfg);
+  d = never.run(1500, never.state([](StateSample& s) { s.swing_valid = false; }));
+  EXPECT_EQ(d.state, SafetyState::kWarning) << d.reason;
+  d = never.run(1000, never.state([](StateSample& s) { s.swing_valid = false; }));
+  EXPECT_EQ(d.state, SafetyState::kFailsafe) << d.reason;
+  EXPECT_NE(d.reason.find("swing_valid = false"), std::string::npos) << d.reason;
+}
+
 TEST(RulesEngine, LivenessDdsWriterLost) {
   auto cfg = quiet_config();
   cfg.stale_data.vehicle_state_s = 10.0;  // watched, but the samples are not what fails here

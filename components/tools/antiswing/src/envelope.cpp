@@ -84,6 +84,18 @@ void visit_config(config::Visitor& v, EnvelopeConfig& c) {
          .max = 1000000,
          .description = "every N-th case is a delay corner (lowest rate, largest latencies and extra periods, slowest "
                         "rotors, lightest vehicle and inertia; disturbances drawn as usual); 0: none"});
+  field(v, "corner_depth", c.corner_depth,
+        {.unit = "-",
+         .min = 0.0,
+         .max = 1.0,
+         .description = "how far a corner moves from its draw towards the slow, late, light end (latencies, "
+                        "rotor lag, mass, inertia: drawn + depth (end - drawn); the rate is the lowest); 1: the end"});
+  field(v, "swing_corner_every", c.swing_corner_every,
+        {.unit = "-",
+         .min = 0,
+         .max = 1000000,
+         .description = "every N-th case is a swing corner (shortest cable, heaviest payload, lightest vehicle, "
+                        "corner_depth of the way, set before the disturbances are drawn); 0: none"});
   field(v, "ranges", c.ranges, "parameter and disturbance ranges");
   field(v, "classes", c.classes, "disturbance sequences");
 }
@@ -125,6 +137,9 @@ sim::TimelineEvent gust_event(Draw& d, const EnvelopeRanges& r, double t) {
   return e;
 }
 
+/// A corner's value: `depth` (0..1) of the way from the draw to the range's end (1: the end itself).
+double toward(double drawn, double end, double depth) { return depth >= 1.0 ? end : drawn + depth * (end - drawn); }
+
 double end_of(const sim::TimelineEvent& e) {
   return (e.kind == sim::EventKind::kClasp || e.kind == sim::EventKind::kUnclasp) ? e.t : e.t + e.duration;
 }
@@ -165,6 +180,14 @@ EnvelopeCase draw_case(const EnvelopeConfig& env, const sim::VehicleParams& nomi
   p.mass_payload = d.u(r.payload_mass);
   p.cable_length = d.u(r.cable_length);
   p.mass_payload = std::max(p.mass_payload, 1e-3);
+  // A swing corner: set before the disturbances are drawn (their push cap is this plant's); no
+  // draw is skipped, so the other draws stay as they were.
+  if (env.swing_corner_every > 0 && (index + 1) % env.swing_corner_every == 0) {
+    c.swing_corner = true;
+    p.mass_payload = toward(p.mass_payload, r.payload_mass[1], env.corner_depth);
+    p.cable_length = toward(p.cable_length, r.cable_length[0], env.corner_depth);
+    p.mass_vehicle = toward(p.mass_vehicle, nominal.mass_vehicle * r.vehicle_mass_scale[0], env.corner_depth);
+  }
   c.vehicle = p;
 
   // Rate and delays.
@@ -240,21 +263,23 @@ EnvelopeCase draw_case(const EnvelopeConfig& env, const sim::VehicleParams& nomi
   // A delay corner: set after every draw, so that the other cases' draws stay as they were.
   if (env.corner_every > 0 && (index + 1) % env.corner_every == 0) {
     c.corner = true;
+    const auto to_end = [&env](double drawn, double end) { return toward(drawn, end, env.corner_depth); };
     if (!r.rates_hz.empty()) c.rate_hz = *std::min_element(r.rates_hz.begin(), r.rates_hz.end());
-    p.mass_vehicle = nominal.mass_vehicle * r.vehicle_mass_scale[0];
-    for (std::size_t i = 0; i < p.inertia.size(); ++i) p.inertia[i] = nominal.inertia[i] * r.inertia_scale[0];
-    p.rotor_time_constant = r.rotor_time_constant[1];
+    p.mass_vehicle = to_end(p.mass_vehicle, nominal.mass_vehicle * r.vehicle_mass_scale[0]);
+    for (std::size_t i = 0; i < p.inertia.size(); ++i)
+      p.inertia[i] = to_end(p.inertia[i], nominal.inertia[i] * r.inertia_scale[0]);
+    p.rotor_time_constant = to_end(p.rotor_time_constant, r.rotor_time_constant[1]);
     c.vehicle = p;
-    s.sensors.imu.latency = r.imu_latency[1];
-    s.sensors.swing.latency = r.swing_latency[1];
-    s.sensors.mocap.latency = r.mocap_latency[1];
-    s.command_latency = r.command_latency[1] + r.extra_periods[1] / c.rate_hz;
+    s.sensors.imu.latency = to_end(s.sensors.imu.latency, r.imu_latency[1]);
+    s.sensors.swing.latency = to_end(s.sensors.swing.latency, r.swing_latency[1]);
+    s.sensors.mocap.latency = to_end(s.sensors.mocap.latency, r.mocap_latency[1]);
+    s.command_latency = to_end(s.command_latency, r.command_latency[1] + r.extra_periods[1] / c.rate_hz);
   }
 
   c.summary = fmt::format(
       "{}{} rate {:.0f} Hz, payload {}, L {:.2f} m, M_q {:.2f} kg, T_m {:.0f} ms, lat imu/swing/mocap/cmd "
       "{:.0f}/{:.0f}/{:.0f}/{:.1f} ms, wind {:.1f} m/s",
-      c.corner ? "corner " : "", c.kind, c.rate_hz,
+      std::string(c.corner ? "corner " : "") + (c.swing_corner ? "swing corner " : ""), c.kind, c.rate_hz,
       s.payload_attached || c.kind == "clasp" ? fmt::format("{:.2f} kg", p.mass_payload) : "none", p.cable_length,
       p.mass_vehicle, 1e3 * p.rotor_time_constant, 1e3 * s.sensors.imu.latency, 1e3 * s.sensors.swing.latency,
       1e3 * s.sensors.mocap.latency, 1e3 * s.command_latency, w.norm());

@@ -1,9 +1,10 @@
 /// `antiswing`: the project's command-line tool.
 ///   antiswing [--root DIR] eval --scenario S --controller NAME [--controller NAME ...] --seeds N --out DIR
 ///   antiswing [--root DIR] eval --envelope E --controller NAME [...] [--cases N] --out DIR
-///             [--graph deploy/graphs/sim.yaml] [--mcap] [--traces]
+///             [--graph deploy/graphs/sim.yaml] [--mcap] [--traces] [--jobs J]
 ///   antiswing [--root DIR] tune --controller NAME --scenario S --budget N --seeds K --out FILE
 ///   antiswing [--root DIR] tune --controller NAME --envelope E --search cmaes --cases N --budget B --out FILE
+///             [--jobs J]
 ///   antiswing config-docs
 ///   antiswing record|info|plot|repair|view ...   (runs antiswing-record, docs/recording.md)
 ///   antiswing launch GRAPH ... | restart NAME --run-dir DIR   (runs antiswing-launch, docs/graph.md)
@@ -38,6 +39,7 @@
 #include "antiswing/tools/cost.hpp"
 #include "antiswing/tools/envelope.hpp"
 #include "antiswing/tools/eval.hpp"
+#include "antiswing/tools/parallel.hpp"
 #include "antiswing/tools/report.hpp"
 #include "antiswing/tools/tune.hpp"
 
@@ -110,28 +112,32 @@ std::pair<tools::EnvelopeConfig, std::vector<tools::EnvelopeCase>> load_envelope
 }
 
 int envelope_command(const fs::path& root, const std::string& file, const tools::EvalOptions& opt, int cases,
-                     const fs::path& out, bool traces) {
-  const auto [env, cs] = load_envelope(root, file, cases);
+                     const fs::path& out, bool traces, int jobs) {
+  const auto loaded = load_envelope(root, file, cases);
+  const auto& env = loaded.first;  // named references, not a structured binding: the case lambda captures them
+  const auto& cs = loaded.second;
   if (!env.evaluation) spdlog::warn("'{}' is a tuning envelope (evaluation: false)", env.name);
   std::vector<std::pair<std::string, std::vector<tools::CaseMetrics>>> results;
   for (const auto& name : opt.controllers) {
     const auto cfg = config::load_file<control::ControllerConfig>(root / opt.config_dir / (name + ".yaml"));
-    std::vector<tools::CaseMetrics> ms;
+    std::vector<tools::CaseMetrics> ms(cs.size());
     if (traces) fs::create_directories(root / out / name);
     if (!opt.mcap_dir.empty()) fs::create_directories(root / opt.mcap_dir / name);
-    for (const auto& c : cs) {
+    // Case i's metrics go to ms[i], its files are its own: the same output for any --jobs.
+    tools::parallel_for(static_cast<int>(cs.size()), jobs, [&](int i) {
+      const auto& c = cs[static_cast<std::size_t>(i)];
       tools::RunOptions run = opt.run;
       const std::string stem = fmt::format("case_{}", c.seed);
       if (!opt.mcap_dir.empty()) run.mcap = root / opt.mcap_dir / name / (stem + ".mcap");
       tools::RunResult traced;
-      ms.push_back(tools::run_case(c, name, cfg, run, traces ? &traced.trace : nullptr));
+      ms[static_cast<std::size_t>(i)] = tools::run_case(c, name, cfg, run, traces ? &traced.trace : nullptr);
       if (traces) {
         const fs::path f = root / out / name / (stem + ".csv");
         std::ofstream csv(f);
         tools::write_trace_csv(csv, traced);
         check_written(csv, f);
       }
-    }
+    });
     int div = 0;
     for (const auto& m : ms) div += m.diverged ? 1 : 0;
     spdlog::info("{}: {} cases, {} diverged", name, ms.size(), div);
@@ -158,6 +164,7 @@ struct TuneArgs {
   std::vector<double> also_rates;
   std::string envelope, search = "es";
   int cases = 12;
+  int jobs = 1;
   std::string graph = "deploy/graphs/sim.yaml";
 };
 
@@ -177,8 +184,13 @@ int tune_envelope_command(const fs::path& root, const TuneArgs& a) {
   run.root = root;
   run.graph = a.graph;
   auto cost = [&cs, &a, &run](const control::ControllerConfig& cfg) {
+    std::vector<double> costs(cs.size());
+    tools::parallel_for(static_cast<int>(cs.size()), a.jobs, [&](int i) {
+      const auto& c = cs[static_cast<std::size_t>(i)];
+      costs[static_cast<std::size_t>(i)] = tools::case_cost(tools::run_case(c, a.name, cfg, run), c);
+    });
     double s = 0.0;
-    for (const auto& c : cs) s += tools::case_cost(tools::run_case(c, a.name, cfg, run), c);
+    for (double c : costs) s += c;  // in case order: the same sum for any --jobs
     return s / static_cast<double>(cs.size());
   };
   tools::CmaesOptions co;
@@ -389,6 +401,12 @@ int main(int argc, char** argv) {
                  "with --envelope: also write every case's trace (100 Hz, the columns of seed_<k>.csv) as "
                  "<out>/<controller>/case_<seed>.csv")
       ->needs(envelope_opt);
+  int jobs = 1;
+  eval->add_option("--jobs", jobs,
+                   "with --envelope: fly this many cases at once, one thread each (the same figures for any "
+                   "number; default 1)")
+      ->check(CLI::Range(1, 256))
+      ->needs(envelope_opt);
 
   auto* tune = app.add_subcommand("tune", "automated gain search on a tuning scenario");
   TuneArgs targs;
@@ -421,6 +439,9 @@ int main(int argc, char** argv) {
   tune->add_option("--cases", targs.cases, "with --envelope: the first N cases are the sample of every evaluation")
       ->check(CLI::Range(1, 100000));
   tune->add_option("--graph", targs.graph, "graph file flown (composed in one process)");
+  tune->add_option("--jobs", targs.jobs,
+                   "with --envelope: fly this many cases of an evaluation at once (the same search for any number)")
+      ->check(CLI::Range(1, 256));
 
   auto* docs = app.add_subcommand("config-docs", "print the key tables of every config struct");
   return runtime::run_main("antiswing", app, argc, argv, [&] {
@@ -430,7 +451,7 @@ int main(int argc, char** argv) {
       eopt.config_dir = config_dir;
       eopt.run.root = root;
       if (mcap) eopt.mcap_dir = fs::path(out) / "mcap";
-      if (!envelope.empty()) return envelope_command(root, envelope, eopt, env_cases, out, traces);
+      if (!envelope.empty()) return envelope_command(root, envelope, eopt, env_cases, out, traces, jobs);
       return eval_command(eopt, out, format, !no_plots);
     }
     if (tune->parsed()) {

@@ -394,6 +394,28 @@ TEST_F(TempDir, EnvelopeEvalWritesEachCasesTraceAndMcapOnRequest) {
   EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 2);
 }
 
+// --jobs flies several cases at once; every figure, trace and table is the one of --jobs 1.
+TEST_F(TempDir, EnvelopeEvalGivesTheSameFiguresForAnyNumberOfJobs) {
+  const auto run = [this](const std::string& jobs, const fs::path& out) {
+    const std::string cmd = std::string(ANTISWING_TOOL) + " --root '" + kRoot.string() +
+                            "' --log-level error eval --envelope config/envelope/eval_short.yaml --cases 3"
+                            " --controller pid --controller anti_swing --no-plots --traces --jobs " +
+                            jobs + " --out '" + out.string() + "' > '" + (dir_ / "out.txt").string() + "' 2>&1";
+    return std::system(cmd.c_str());
+  };
+  ASSERT_EQ(run("1", dir_ / "one"), 0) << slurp(dir_ / "out.txt");
+  ASSERT_EQ(run("3", dir_ / "three"), 0) << slurp(dir_ / "out.txt");
+  const std::string csv = slurp(dir_ / "one" / "envelope.csv");
+  EXPECT_GT(std::count(csv.begin(), csv.end(), '\n'), 6);
+  EXPECT_EQ(csv, slurp(dir_ / "three" / "envelope.csv"));
+  EXPECT_EQ(slurp(dir_ / "one" / "envelope.md"), slurp(dir_ / "three" / "envelope.md"));
+  const auto env = config::load_file<EnvelopeConfig>(kRoot / "config/envelope/eval_short.yaml");
+  for (int k = 0; k < 3; ++k) {
+    const std::string f = "case_" + std::to_string(draw_case(env, sim::VehicleParams{}, k).seed) + ".csv";
+    EXPECT_EQ(slurp(dir_ / "one" / "anti_swing" / f), slurp(dir_ / "three" / "anti_swing" / f)) << f;
+  }
+}
+
 TEST_F(TempDir, EvalWritesTableJsonCsvAndPlots) {
   const std::string cmd = std::string(ANTISWING_TOOL) + " --root '" + kRoot.string() +
                           "' eval --scenario config/scenarios/hover_push_wind.yaml --duration 4 --seeds 2"

@@ -1,7 +1,10 @@
+#include <atomic>
 // Unit tests of the CMA-ES (standard test functions) and of the envelope draws and runner.
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <stdexcept>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -9,6 +12,7 @@
 #include "antiswing/tools/cmaes.hpp"
 #include "antiswing/tools/envelope.hpp"
 #include "antiswing/tools/metrics.hpp"
+#include "antiswing/tools/parallel.hpp"
 
 namespace antiswing::tools {
 namespace {
@@ -161,13 +165,19 @@ TEST(Envelope, DrawsStayInTheRangesAndTuningAndEvalShareNoSeed) {
   EXPECT_NE(draw_case(ev, nominal, 17).summary, draw_case(tu, nominal, 17).summary);
 }
 
+/// tune.yaml without its corners: the plain draws the corner tests compare against.
+EnvelopeConfig plain_tune() {
+  auto c = config::load_file<EnvelopeConfig>(repo_file("config/envelope/tune.yaml"));
+  c.corner_every = 0;
+  c.swing_corner_every = 0;
+  return c;
+}
+
 // corner_every 5: cases 4, 9, ... are delay corners (the slow, late, light end of every range),
 // with the class and disturbances of the plain draw; every other case is the plain draw.
 TEST(Envelope, EveryNthCaseIsADelayCornerAndTheOtherDrawsStayAsTheyWere) {
-  const auto tu = config::load_file<EnvelopeConfig>(repo_file("config/envelope/tune.yaml"));
-  EnvelopeConfig plain = tu;
-  plain.corner_every = 0;
-  EnvelopeConfig cornered = tu;
+  const EnvelopeConfig plain = plain_tune();
+  EnvelopeConfig cornered = plain;
   cornered.corner_every = 5;
   const sim::VehicleParams nominal;
   for (int k = 0; k < 20; ++k) {
@@ -196,6 +206,110 @@ TEST(Envelope, EveryNthCaseIsADelayCornerAndTheOtherDrawsStayAsTheyWere) {
     EXPECT_DOUBLE_EQ(b.scenario.command_latency, 0.01 + 2.0 / 120.0);
     EXPECT_EQ(b.summary.rfind("corner ", 0), 0u) << b.summary;
   }
+}
+
+// corner_depth 0.5: a corner moves half-way from its own draw towards that end; the rate is the
+// lowest, the disturbances are the plain draw's.
+TEST(Envelope, APartialCornerLiesBetweenItsDrawAndTheEnd) {
+  const EnvelopeConfig plain = plain_tune();
+  EnvelopeConfig half = plain;
+  half.corner_every = 5;
+  half.corner_depth = 0.5;
+  const sim::VehicleParams nominal;
+  for (int k = 4; k < 20; k += 5) {
+    const EnvelopeCase a = draw_case(plain, nominal, k);
+    const EnvelopeCase b = draw_case(half, nominal, k);
+    ASSERT_TRUE(b.corner) << k;
+    EXPECT_EQ(b.rate_hz, 120.0);
+    EXPECT_EQ(a.kind, b.kind);
+    EXPECT_EQ(a.vehicle.mass_payload, b.vehicle.mass_payload);
+    // Hand values: half-way, e.g. a drawn IMU latency of 3 ms goes to (3 + 15) / 2 = 9 ms.
+    EXPECT_NEAR(b.vehicle.mass_vehicle, 0.5 * (a.vehicle.mass_vehicle + 0.8 * nominal.mass_vehicle), 1e-12);
+    EXPECT_NEAR(b.vehicle.inertia[2], 0.5 * (a.vehicle.inertia[2] + 0.8 * nominal.inertia[2]), 1e-15);
+    EXPECT_NEAR(b.vehicle.rotor_time_constant, 0.5 * (a.vehicle.rotor_time_constant + 0.05), 1e-15);
+    EXPECT_NEAR(b.scenario.sensors.imu.latency, 0.5 * (a.scenario.sensors.imu.latency + 0.015), 1e-15);
+    EXPECT_NEAR(b.scenario.sensors.swing.latency, 0.5 * (a.scenario.sensors.swing.latency + 0.015), 1e-15);
+    EXPECT_NEAR(b.scenario.sensors.mocap.latency, 0.5 * (a.scenario.sensors.mocap.latency + 0.03), 1e-15);
+    EXPECT_NEAR(b.scenario.command_latency, 0.5 * (a.scenario.command_latency + 0.01 + 2.0 / 120.0), 1e-15);
+    EXPECT_LT(b.scenario.sensors.imu.latency, 0.015);
+  }
+  // The tuning envelope with corners is tune.yaml's draws, every 4th a delay corner and every
+  // 5th a swing corner at 0.7, flown 12 s after the last disturbance.
+  const auto tc = config::load_file<EnvelopeConfig>(repo_file("config/envelope/tune_corners.yaml"));
+  EXPECT_FALSE(tc.evaluation);
+  EXPECT_EQ(tc.first_seed, plain.first_seed);
+  EXPECT_EQ(tc.corner_every, 4);
+  EXPECT_EQ(tc.swing_corner_every, 5);
+  EXPECT_DOUBLE_EQ(tc.corner_depth, 0.7);
+  EXPECT_DOUBLE_EQ(tc.classes.settle_window, 12.0);
+  EXPECT_EQ(tc.classes.pushes, plain.classes.pushes);
+  EXPECT_EQ(draw_case(tc, nominal, 2).summary, draw_case(plain, nominal, 2).summary);
+  EXPECT_TRUE(draw_case(tc, nominal, 3).corner);
+  EXPECT_TRUE(draw_case(tc, nominal, 4).swing_corner);
+  EnvelopeConfig bad = half;
+  bad.corner_depth = 1.5;
+  EXPECT_THROW(config::validate(bad, "tune.yaml"), config::ConfigError);
+}
+
+// swing_corner_every 3: cases 2, 5, ... get the shortest cable, the heaviest payload and the
+// lightest vehicle before their pushes are drawn, so the pushes are capped for that plant; the
+// times and the other draws stay the plain draw's.
+TEST(Envelope, ASwingCornerIsTheFastestPendulumAndItsPushesAreCappedForIt) {
+  const EnvelopeConfig plain = plain_tune();
+  EnvelopeConfig sc = plain;
+  sc.swing_corner_every = 3;
+  const sim::VehicleParams nominal;
+  int pushes = 0;
+  for (int k = 0; k < 30; ++k) {
+    const EnvelopeCase a = draw_case(plain, nominal, k);
+    const EnvelopeCase b = draw_case(sc, nominal, k);
+    EXPECT_EQ(a.kind, b.kind);
+    EXPECT_EQ(a.rate_hz, b.rate_hz);
+    EXPECT_EQ(a.scenario.sensors.imu.latency, b.scenario.sensors.imu.latency);
+    ASSERT_EQ(a.scenario.events.size(), b.scenario.events.size());
+    if (k % 3 != 2) {
+      EXPECT_FALSE(b.swing_corner) << k;
+      EXPECT_EQ(a.summary, b.summary) << k;
+      continue;
+    }
+    EXPECT_TRUE(b.swing_corner) << k;
+    EXPECT_FALSE(b.corner) << k;
+    EXPECT_DOUBLE_EQ(b.vehicle.mass_payload, 0.5);
+    EXPECT_DOUBLE_EQ(b.vehicle.cable_length, 0.3);
+    EXPECT_DOUBLE_EQ(b.vehicle.mass_vehicle, 0.8 * nominal.mass_vehicle);
+    EXPECT_NE(b.summary.find("swing corner "), std::string::npos) << b.summary;
+    // Push cap for 0.5 kg on 0.3 m: 2.5 m/s x sqrt(0.3 / 0.6) x 0.5 kg = 0.884 N s > 0.5 N s, the
+    // largest drawn impulse: every push is its drawn impulse, at least the plain case's.
+    for (std::size_t i = 0; i < b.scenario.events.size(); ++i) {
+      const auto& ea = a.scenario.events[i];
+      const auto& eb = b.scenario.events[i];
+      EXPECT_EQ(ea.t, eb.t);
+      if (eb.kind != sim::EventKind::kPush) continue;
+      ++pushes;
+      const double ia = std::hypot(ea.force[0], ea.force[1]) * ea.duration;
+      const double ib = std::hypot(eb.force[0], eb.force[1]) * eb.duration;
+      EXPECT_LE(ib, 0.5 + 1e-9);
+      EXPECT_GE(ib, ia - 1e-9);
+    }
+  }
+  EXPECT_GT(pushes, 2);
+}
+
+TEST(ParallelFor, EveryIndexRunsOnceOnAnyNumberOfThreadsAndAnErrorIsRethrown) {
+  for (int jobs : {1, 2, 5, 40}) {
+    std::vector<std::atomic<int>> hits(37);
+    parallel_for(37, jobs, [&hits](int i) { ++hits[static_cast<std::size_t>(i)]; });
+    for (const auto& h : hits) EXPECT_EQ(h.load(), 1) << jobs;
+  }
+  std::atomic<int> calls{0};
+  EXPECT_THROW(parallel_for(50, 3,
+                            [&calls](int i) {
+                              ++calls;
+                              if (i == 4) throw std::runtime_error("case 4");
+                            }),
+               std::runtime_error);
+  EXPECT_GE(calls.load(), 5);
+  parallel_for(0, 4, [](int) { FAIL() << "no index"; });
 }
 
 TEST(Envelope, SettlingIsMeasuredFromAGustAndAClaspToo) {

@@ -241,7 +241,9 @@ class RulesEngine {
   std::string waiting_for(std::int64_t t_ns);
   Eval eval_stale(std::int64_t t_ns) const;
   Eval eval_liveness(std::int64_t t_ns) const;
-  Eval eval_estimator() const;
+  /// The estimator's flags as the rule requires them (valid, pose_valid, swing_valid).
+  [[nodiscard]] bool estimator_ok(const StateSample& s) const;
+  Eval eval_estimator(std::int64_t t_ns) const;
   Eval eval_non_finite() const;
   Eval eval_saturation(std::int64_t t_ns) const;
   void advance(RuleTrack& r, const Eval& e, std::int64_t t_ns);
@@ -252,6 +254,7 @@ class RulesEngine {
   std::vector<HeartbeatTrack> heartbeats_;  // per cfg_.liveness.components
   std::optional<std::int64_t> start_ns_;
   std::optional<StateSample> vehicle_;
+  bool estimator_ok_seen_ = false;  ///< a vehicle/state with every required flag set was seen
   std::optional<SwingSample> swing_;
   std::optional<PoseSample> pose_;
   std::optional<SetpointSample> setpoint_;

@@ -82,6 +82,16 @@ struct EnvelopeConfig {
   /// slowest rotors, the lightest vehicle and inertia). 0: none. A vertex check for a search:
   /// no random draw of a few cases reaches that corner.
   int corner_every = 0;
+  /// How far a corner goes from its draw towards that end, 0..1: every latency, the rotor
+  /// time constant, the vehicle mass and inertia are drawn + corner_depth (end - drawn); the
+  /// rate is the lowest either way. 1 (default): the end itself. A partial corner (0.8 is
+  /// seed 48 of the evaluation envelope) is a case a search can still fly.
+  double corner_depth = 1.0;
+  /// Every swing_corner_every-th case is a swing corner: the shortest cable, the heaviest
+  /// payload and the lightest vehicle (the fastest pendulum with the largest mass ratio), set
+  /// before its disturbances are drawn, so that the push cap (push_max_dv) is this plant's;
+  /// moved corner_depth of the way from the draw. No other draw changes. 0: none.
+  int swing_corner_every = 0;
   EnvelopeRanges ranges;
   EnvelopeClasses classes;
 };
@@ -97,8 +107,9 @@ struct EnvelopeCase {
   double rate_hz = 250.0;
   double t_last_end = 0.0;  ///< end of the last disturbance, s
   bool payload_at_end = true;
-  bool corner = false;  ///< a delay corner (EnvelopeConfig::corner_every)
-  std::string summary;  ///< one line: the draws that matter
+  bool corner = false;        ///< a delay corner (EnvelopeConfig::corner_every)
+  bool swing_corner = false;  ///< a swing corner (EnvelopeConfig::swing_corner_every)
+  std::string summary;        ///< one line: the draws that matter
 };
 
 /// Draws case `index` (0-based) of `env` around the nominal vehicle.
