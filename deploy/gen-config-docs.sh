@@ -32,5 +32,5 @@ section antiswing-mocap-bridge config/mocap_bridge.yaml
 section antiswing-safety-monitor config/safety_monitor.yaml
 section antiswing-estimator config/estimator.yaml
 section antiswing-topic config/topic.yaml
-printf '\n## `antiswing` (tool): gains, vehicle and scenario files\n\n'
+printf '\n## `antiswing` (tool): gains, vehicle, scenario and envelope files\n\n'
 "$bin/antiswing" config-docs | sed 's/^## /### /'

@@ -312,6 +312,8 @@ int config_docs_command() {
   section("Controller (ControllerConfig)", "config/controller/<name>.yaml", control::ControllerConfig{});
   section("Vehicle (vehicle::VehicleParams, components/common/vehicle)", "config/vehicle/*.yaml", sim::VehicleParams{});
   section("Scenario (sim::Scenario, simulator helper)", "config/scenarios/*.yaml", sim::Scenario{});
+  section("Envelope (tools::EnvelopeConfig, `antiswing eval|tune --envelope`, docs/eval.md)", "config/envelope/*.yaml",
+          tools::EnvelopeConfig{});
   return runtime::kExitOk;
 }
 
