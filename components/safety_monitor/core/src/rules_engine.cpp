@@ -110,7 +110,7 @@ void RulesEngine::on_state(std::int64_t t_ns, const StateSample& s) {
   if (reject_non_finite(t_ns, WatchedTopic::kVehicleState, all_finite(s.q) && all_finite(s.qd))) return;
   if (!fresh(t_ns, WatchedTopic::kVehicleState, s.timestamp_sample)) return;
   vehicle_ = s;
-  if (estimator_ok(s)) estimator_ok_seen_ = true;
+  if (estimator_failure(s) == nullptr) estimator_ok_seen_ = true;
 }
 
 void RulesEngine::on_swing(std::int64_t t_ns, const SwingSample& s) {
@@ -371,26 +371,23 @@ RulesEngine::Eval RulesEngine::eval_liveness(std::int64_t t_ns) const {
   return e;
 }
 
-bool RulesEngine::estimator_ok(const StateSample& s) const {
+const char* RulesEngine::estimator_failure(const StateSample& s) const {
   const auto& r = cfg_.estimator;
-  return s.valid && (!r.require_pose_valid || s.pose_valid) && (!r.require_swing_valid || s.swing_valid);
+  if (!s.valid) return "valid = false";
+  if (r.require_pose_valid && !s.pose_valid) return "pose_valid = false";
+  if (r.require_swing_valid && !s.swing_valid) return "swing_valid = false";
+  return nullptr;
+}
+
+bool RulesEngine::estimator_starting(std::int64_t t_ns) const {
+  return !estimator_ok_seen_ && in_startup_grace(t_ns, 0.0);
 }
 
 RulesEngine::Eval RulesEngine::eval_estimator(std::int64_t t_ns) const {
-  const auto& r = cfg_.estimator;
   Eval e;
-  if (!vehicle_) return e;
-  // An estimator that has not converged yet is a start-up wait (waiting_for), not a failure,
-  // until it was valid once or the start-up grace is over.
-  if (!estimator_ok_seen_ && in_startup_grace(t_ns, 0.0)) return e;
-  const char* why = nullptr;
-  if (!vehicle_->valid) {
-    why = "valid = false";
-  } else if (r.require_pose_valid && !vehicle_->pose_valid) {
-    why = "pose_valid = false";
-  } else if (r.require_swing_valid && !vehicle_->swing_valid) {
-    why = "swing_valid = false";
-  }
+  // An estimator that has not converged yet is a start-up wait (waiting_for), not a failure.
+  if (!vehicle_ || estimator_starting(t_ns)) return e;
+  const char* why = estimator_failure(*vehicle_);
   e.over = why != nullptr;
   e.clear = !e.over;
   e.value = e.over ? 1.0 : 0.0;
@@ -453,7 +450,7 @@ std::string RulesEngine::waiting_for(std::int64_t t_ns) {
       if (in_startup_grace(t_ns, timeout)) add(SafetyRule::kStaleData, topic_name(topic));
     }
   }
-  if (evaluated(SafetyRule::kEstimator) && vehicle_ && !estimator_ok_seen_ && in_startup_grace(t_ns, 0.0)) {
+  if (evaluated(SafetyRule::kEstimator) && vehicle_ && estimator_starting(t_ns)) {
     add(SafetyRule::kEstimator, "a valid vehicle/state");
   }
   if (n == 0) return {};

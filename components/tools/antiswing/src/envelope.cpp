@@ -140,6 +140,9 @@ sim::TimelineEvent gust_event(Draw& d, const EnvelopeRanges& r, double t) {
 /// A corner's value: `depth` (0..1) of the way from the draw to the range's end (1: the end itself).
 double toward(double drawn, double end, double depth) { return depth >= 1.0 ? end : drawn + depth * (end - drawn); }
 
+/// Case `index` (0-based) is the every-th of its kind (index + 1 divisible by it); 0: none.
+bool every_nth(int index, int every) { return every > 0 && (index + 1) % every == 0; }
+
 double end_of(const sim::TimelineEvent& e) {
   return (e.kind == sim::EventKind::kClasp || e.kind == sim::EventKind::kUnclasp) ? e.t : e.t + e.duration;
 }
@@ -182,11 +185,12 @@ EnvelopeCase draw_case(const EnvelopeConfig& env, const sim::VehicleParams& nomi
   p.mass_payload = std::max(p.mass_payload, 1e-3);
   // A swing corner: set before the disturbances are drawn (their push cap is this plant's); no
   // draw is skipped, so the other draws stay as they were.
-  if (env.swing_corner_every > 0 && (index + 1) % env.swing_corner_every == 0) {
+  const auto to_end = [&env](double drawn, double end) { return toward(drawn, end, env.corner_depth); };
+  if (every_nth(index, env.swing_corner_every)) {
     c.swing_corner = true;
-    p.mass_payload = toward(p.mass_payload, r.payload_mass[1], env.corner_depth);
-    p.cable_length = toward(p.cable_length, r.cable_length[0], env.corner_depth);
-    p.mass_vehicle = toward(p.mass_vehicle, nominal.mass_vehicle * r.vehicle_mass_scale[0], env.corner_depth);
+    p.mass_payload = to_end(p.mass_payload, r.payload_mass[1]);
+    p.cable_length = to_end(p.cable_length, r.cable_length[0]);
+    p.mass_vehicle = to_end(p.mass_vehicle, nominal.mass_vehicle * r.vehicle_mass_scale[0]);
   }
   c.vehicle = p;
 
@@ -261,9 +265,8 @@ EnvelopeCase draw_case(const EnvelopeConfig& env, const sim::VehicleParams& nomi
   s.duration = c.kind == "hover_empty" ? k.hover_empty_duration : t_end + k.settle_window;
 
   // A delay corner: set after every draw, so that the other cases' draws stay as they were.
-  if (env.corner_every > 0 && (index + 1) % env.corner_every == 0) {
+  if (every_nth(index, env.corner_every)) {
     c.corner = true;
-    const auto to_end = [&env](double drawn, double end) { return toward(drawn, end, env.corner_depth); };
     if (!r.rates_hz.empty()) c.rate_hz = *std::min_element(r.rates_hz.begin(), r.rates_hz.end());
     p.mass_vehicle = to_end(p.mass_vehicle, nominal.mass_vehicle * r.vehicle_mass_scale[0]);
     for (std::size_t i = 0; i < p.inertia.size(); ++i)

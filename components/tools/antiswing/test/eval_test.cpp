@@ -73,6 +73,14 @@ class TempDir : public ::testing::Test {
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
+  /// `antiswing eval --envelope config/envelope/eval_short.yaml ARGS --no-plots --out OUT`, its
+  /// output in dir_/out.txt; returns std::system's status.
+  int short_envelope_eval(const std::string& args, const fs::path& out) const {
+    const std::string cmd = std::string(ANTISWING_TOOL) + " --root '" + kRoot.string() +
+                            "' --log-level error eval --envelope config/envelope/eval_short.yaml " + args +
+                            " --no-plots --out '" + out.string() + "' > '" + (dir_ / "out.txt").string() + "' 2>&1";
+    return std::system(cmd.c_str());
+  }
   fs::path dir_;
 };
 
@@ -367,11 +375,7 @@ TEST_F(TempDir, TuneWritesTheRatesItTunedAt) {
 // scenario eval's only); the figures are those of the same run without them.
 TEST_F(TempDir, EnvelopeEvalWritesEachCasesTraceAndMcapOnRequest) {
   const auto run = [this](const std::string& extra, const fs::path& out) {
-    const std::string cmd = std::string(ANTISWING_TOOL) + " --root '" + kRoot.string() +
-                            "' --log-level error eval --envelope config/envelope/eval_short.yaml --cases 1"
-                            " --controller pid --no-plots" +
-                            extra + " --out '" + out.string() + "' > '" + (dir_ / "out.txt").string() + "' 2>&1";
-    return std::system(cmd.c_str());
+    return short_envelope_eval("--cases 1 --controller pid" + extra, out);
   };
   ASSERT_EQ(run(" --traces --mcap", dir_ / "with"), 0) << slurp(dir_ / "out.txt");
   ASSERT_EQ(run("", dir_ / "without"), 0) << slurp(dir_ / "out.txt");
@@ -397,11 +401,7 @@ TEST_F(TempDir, EnvelopeEvalWritesEachCasesTraceAndMcapOnRequest) {
 // --jobs flies several cases at once; every figure, trace and table is the one of --jobs 1.
 TEST_F(TempDir, EnvelopeEvalGivesTheSameFiguresForAnyNumberOfJobs) {
   const auto run = [this](const std::string& jobs, const fs::path& out) {
-    const std::string cmd = std::string(ANTISWING_TOOL) + " --root '" + kRoot.string() +
-                            "' --log-level error eval --envelope config/envelope/eval_short.yaml --cases 3"
-                            " --controller pid --controller anti_swing --no-plots --traces --jobs " +
-                            jobs + " --out '" + out.string() + "' > '" + (dir_ / "out.txt").string() + "' 2>&1";
-    return std::system(cmd.c_str());
+    return short_envelope_eval("--cases 3 --controller pid --controller anti_swing --traces --jobs " + jobs, out);
   };
   ASSERT_EQ(run("1", dir_ / "one"), 0) << slurp(dir_ / "out.txt");
   ASSERT_EQ(run("3", dir_ / "three"), 0) << slurp(dir_ / "out.txt");

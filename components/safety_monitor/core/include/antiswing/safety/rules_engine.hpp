@@ -241,8 +241,12 @@ class RulesEngine {
   std::string waiting_for(std::int64_t t_ns);
   Eval eval_stale(std::int64_t t_ns) const;
   Eval eval_liveness(std::int64_t t_ns) const;
-  /// The estimator's flags as the rule requires them (valid, pose_valid, swing_valid).
-  [[nodiscard]] bool estimator_ok(const StateSample& s) const;
+  /// The first of the flags the estimator rule requires (valid, pose_valid, swing_valid) that
+  /// `s` does not set, as the reason's text ("valid = false"); nullptr if it sets them all.
+  [[nodiscard]] const char* estimator_failure(const StateSample& s) const;
+  /// True while no vehicle/state with every required flag was seen and the start-up grace is
+  /// not over: the estimator is still converging, a start-up wait rather than a failure.
+  [[nodiscard]] bool estimator_starting(std::int64_t t_ns) const;
   Eval eval_estimator(std::int64_t t_ns) const;
   Eval eval_non_finite() const;
   Eval eval_saturation(std::int64_t t_ns) const;
