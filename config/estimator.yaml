@@ -21,7 +21,7 @@ filter:
   swing_rate_std: 0.1               # rad/s [1e-4, 100], noise of a measured swing rate (if fused)
   pose_gate_chi2: 30.0              # - [1, 1e6], Mahalanobis gate of a pose (6 DoF; 22.5 is p = 0.999)
   swing_gate_chi2: 25.0             # - [1, 1e6], Mahalanobis gate of a swing measurement (2 or 4 DoF)
-  reset_after_rejections: 10        # - [1, 1000], consecutive gated measurements re-initialise that filter
+  reset_after_rejections: 10        # - [1, 1000], consecutive gated measurements re-initialise that filter at their own rate (sooner, from the third, at half the validity timeout)
   history_s: 0.3                    # s [0.01, 2], how far back a late measurement is still fused
   pose_timeout_s: 1.0               # s [0.005, 5], longest dead-reckoning on the IMU: no fused pose for this long, pose_valid false whatever the covariance (1.0: two or three chained 0.25 s mocap bursts are flown through; a real loss of mocap ends valid 1 s after the last pose)
   max_position_std: 0.02            # m [1e-4, 10], pose_valid false while the position 1-sigma (largest axis) exceeds this; the first pose after that resets position and attitude instead of being gated

@@ -10,6 +10,8 @@
 #     delay corner (config/envelope/corners.yaml, 8 cases, every tuned setting); the searches
 #     re-run on today's code (config/controller/checks/rt_*) on the same 60 cases and Table 3.1;
 #     the anti_swing searches with corners (config/controller/checks/ct*_anti_swing) likewise;
+#     the robust term at the envelope's edges (checks/as_no_robust_term against anti_swing and
+#     anti_swing_linear: all 200 cases, the 24 cases of tune_corners.yaml, Table 3.1);
 #   - docs/img/recording_*.png (docs/recording.md): `antiswing plot` on an eval flight's MCAP.
 # Only the text between the marker comments `<!-- generated:NAME -->` and
 # `<!-- /generated:NAME -->` is rewritten; the rest of docs/results.md is prose and tables
@@ -35,7 +37,7 @@ while [[ $# -gt 0 ]]; do
     --short) short=1 ;;
     --bin) bin="$2"; shift ;;
     --out) out="$2"; shift ;;
-    -h | --help) sed -n '2,26p' "$0"; exit 0 ;;
+    -h | --help) sed -n '2,28p' "$0"; exit 0 ;;
     *) echo "reproduce: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -52,6 +54,7 @@ envelope_args=(--envelope config/envelope/eval.yaml --cases 60 --jobs "$jobs")
 # The envelope report itself flies every case of eval.yaml (200); the comparisons fly the first 60.
 envelope_all_args=(--envelope config/envelope/eval.yaml --cases 200 --jobs "$jobs")
 corners_args=(--envelope config/envelope/corners.yaml --cases 8 --jobs "$jobs")
+tune_corners_args=(--envelope config/envelope/tune_corners.yaml --cases 24 --jobs "$jobs")
 if ((short)); then
   eval_args=(--seeds 2 --duration 4)
   checks_args=(--seeds 1 --duration 3)
@@ -59,6 +62,7 @@ if ((short)); then
   envelope_args=(--envelope config/envelope/eval_short.yaml --cases 2 --jobs "$jobs")
   envelope_all_args=("${envelope_args[@]}")
   corners_args=(--envelope config/envelope/corners.yaml --cases 1 --jobs "$jobs")
+  tune_corners_args=(--envelope config/envelope/tune_corners.yaml --cases 1 --jobs "$jobs")
 fi
 # Every shipped setting, in the order of the section 0 tables.
 section0_controllers=(--controller anti_swing --controller anti_swing_linear --controller anti_swing_no_gamma
@@ -105,6 +109,15 @@ cornered_controllers=(--controller anti_swing --controller checks/ct1_anti_swing
 "$tool" --log-level warn eval "${envelope_args[@]}" "${cornered_controllers[@]}" --out "$out/cornered" > /dev/null
 "$tool" --log-level warn eval --scenario config/scenarios/hover_push_wind.yaml "${cornered_controllers[@]}" \
   "${table31_args[@]}" --out "$out/cornered31" --no-plots > /dev/null
+# Section 0, "The robust term at the envelope's edges" (blocks robust, robust_tune, robust31): the shipped
+# anti_swing against the same gains with the robust term's amplitude capped at 1e-6 (checks/as_no_robust_term)
+# and against anti_swing_linear, on all 200 evaluation cases, on the 24 cases of the tuning envelope with corners,
+# and on Table 3.1.
+robust_controllers=(--controller anti_swing --controller checks/as_no_robust_term --controller anti_swing_linear)
+"$tool" --log-level warn eval "${envelope_all_args[@]}" "${robust_controllers[@]}" --out "$out/robust" > /dev/null
+"$tool" --log-level warn eval "${tune_corners_args[@]}" "${robust_controllers[@]}" --out "$out/robust_tune" > /dev/null
+"$tool" --log-level warn eval --scenario config/scenarios/hover_push_wind.yaml "${robust_controllers[@]}" \
+  "${table31_args[@]}" --out "$out/robust31" --no-plots > /dev/null
 # Section 0, "The delay corner" (block corners): every tuned setting at the slow, late, light end
 # of the evaluation envelope's ranges.
 "$tool" --log-level warn eval "${corners_args[@]}" --controller anti_swing --controller anti_swing_linear \
@@ -154,6 +167,9 @@ replace_block retuned "$out/retuned/envelope.md"
 replace_block retuned31 "$out/retuned31/table.md"
 replace_block cornered "$out/cornered/envelope.md"
 replace_block cornered31 "$out/cornered31/table.md"
+replace_block robust "$out/robust/envelope.md"
+replace_block robust_tune "$out/robust_tune/envelope.md"
+replace_block robust31 "$out/robust31/table.md"
 
 # Outside the markers nothing may change.
 strip() { awk '/^<!-- generated:/ { skip = 1; next } /^<!-- \/generated:/ { skip = 0; next } !skip' "$1"; }
@@ -171,7 +187,7 @@ for png in position_error.png attitude_error.png swing_angles.png; do
     ((short)) || exit 1
   fi
 done
-for block in eval checks envelope table31 bandwidth corners retuned retuned31 cornered cornered31; do
+for block in eval checks envelope table31 bandwidth corners retuned retuned31 cornered cornered31 robust robust_tune robust31; do
   grep -qxF "<!-- generated:$block -->" "$docs_out/results.md" || { echo "reproduce: lost block $block" >&2; exit 1; }
 done
 grep -q '^| anti_swing |' "$docs_out/results.md" || { echo "reproduce: no anti_swing row in the eval table" >&2; exit 1; }

@@ -29,6 +29,15 @@
           <transport_id>antiswing_udp_loopback</transport_id>
         </userTransports>
         <builtin>
+          <!-- A participant announces itself every 0.5 s (Fast DDS default: 3 s). A component
+               restarted in a running graph (`antiswing restart`) was matched by the others only
+               at their next periodic announcement, up to 3 s later (docs/dds.md, "Discovery"). -->
+          <discovery_config>
+            <leaseAnnouncement>
+              <sec>0</sec>
+              <nanosec>500000000</nanosec>
+            </leaseAnnouncement>
+          </discovery_config>
           <metatrafficUnicastLocatorList>
             <locator>
               <udpv4>

@@ -26,6 +26,13 @@
           <transport_id>antiswing_udp</transport_id>
         </userTransports>
         <builtin>
+          <!-- Announce every 0.5 s, as the loopback profile (docs/dds.md, "Discovery"). -->
+          <discovery_config>
+            <leaseAnnouncement>
+              <sec>0</sec>
+              <nanosec>500000000</nanosec>
+            </leaseAnnouncement>
+          </discovery_config>
           <initialPeersList>
             <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
             <locator><udpv4><address>192.0.2.10</address></udpv4></locator>

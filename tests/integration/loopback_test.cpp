@@ -93,6 +93,11 @@ TEST(Loopback, FastDdsParticipantsBindOnlyTo127001) {
   const auto qos = a.participant()->get_qos();
   EXPECT_FALSE(qos.transport().use_builtin_transports);
   EXPECT_TRUE(qos.wire_protocol().builtin.metatrafficMulticastLocatorList.empty());
+  // A participant that joins a running graph (a restarted component) is matched when the
+  // others next announce themselves: every 0.5 s, not Fast DDS's default 3 s (docs/dds.md).
+  const auto& period = qos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod;
+  EXPECT_EQ(period.seconds, 0);
+  EXPECT_EQ(period.nanosec, 500'000'000u);
 
   const auto sockets = own_udp_sockets();
   ASSERT_FALSE(sockets.empty()) << "expected the participants' UDP sockets";

@@ -5,8 +5,11 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <cstdio>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -31,7 +34,34 @@ class ProcessFixture : public ::testing::Test {
            ("antiswing_" + std::string(info->test_suite_name()) + "_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir_);
   }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
+  /// A failed test prints the tail of every log its processes wrote under the fixture's
+  /// directory (a launcher's run/logs/*.log) before the directory goes: what CI shows of them.
+  void TearDown() override {
+    if (HasFailure()) print_log_tails(40);
+    std::filesystem::remove_all(dir_);
+  }
+
+  /// The last `lines` lines of every *.log under the fixture's directory, to stdout.
+  void print_log_tails(std::size_t lines) const {
+    std::error_code ec;
+    std::vector<std::filesystem::path> logs;
+    for (auto it = std::filesystem::recursive_directory_iterator(dir_, ec);
+         !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
+      if (it->is_regular_file() && it->path().extension() == ".log") logs.push_back(it->path());
+    }
+    std::sort(logs.begin(), logs.end());
+    for (const auto& log : logs) {
+      std::ifstream in(log);
+      std::deque<std::string> tail;
+      for (std::string line; std::getline(in, line);) {
+        tail.push_back(line);
+        if (tail.size() > lines) tail.pop_front();
+      }
+      std::printf("---- %s (last %zu lines)\n", log.lexically_relative(dir_).c_str(), tail.size());
+      for (const auto& line : tail) std::printf("%s\n", line.c_str());
+    }
+    std::fflush(stdout);
+  }
 
   /// Writes `text` to `name` in the fixture's directory; returns its path.
   std::string write_file(const std::string& name, const std::string& text) const {

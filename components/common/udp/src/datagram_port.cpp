@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cstring>
+#include <ctime>
 #include <stdexcept>
 
 namespace antiswing::udp {
@@ -62,6 +63,8 @@ UdpPort::UdpPort(const UdpOptions& o) : buffer_(std::max<std::size_t>(o.max_data
     const int one = 1;
     if (o.reuse_address && ::setsockopt(fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof(one)) != 0)
       fail("SO_REUSEADDR", where);
+    // Kernel receive stamps (CLOCK_REALTIME), converted to the steady clock in receive().
+    if (::setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof(one)) != 0) fail("SO_TIMESTAMPNS", where);
     sockaddr_in a{};
     a.sin_family = AF_INET;
     a.sin_port = htons(o.port);
@@ -97,12 +100,28 @@ UdpPort::~UdpPort() {
   if (fd_ >= 0) ::close(fd_);
 }
 
+namespace {
+std::int64_t to_ns(const timespec& ts) { return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec; }
+std::int64_t clock_ns(clockid_t id) {
+  timespec ts{};
+  ::clock_gettime(id, &ts);
+  return to_ns(ts);
+}
+}  // namespace
+
 std::optional<Datagram> UdpPort::receive() {
   for (;;) {
     sockaddr_in from{};
-    socklen_t len = sizeof(from);
-    const ssize_t n = ::recvfrom(fd_, buffer_.data(), buffer_.size(), MSG_TRUNC | MSG_DONTWAIT,
-                                 reinterpret_cast<sockaddr*>(&from), &len);
+    iovec iov{buffer_.data(), buffer_.size()};
+    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec))] = {};
+    msghdr msg{};
+    msg.msg_name = &from;
+    msg.msg_namelen = sizeof(from);
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = control;
+    msg.msg_controllen = sizeof(control);
+    const ssize_t n = ::recvmsg(fd_, &msg, MSG_TRUNC | MSG_DONTWAIT);
     if (n < 0) {
       if (errno == EINTR) continue;
       return std::nullopt;  // EAGAIN, or an ICMP error of an earlier send: nothing to read
@@ -112,6 +131,17 @@ std::optional<Datagram> UdpPort::receive() {
     d.truncated = static_cast<std::size_t>(n) > buffer_.size() - 1;
     d.bytes.assign(buffer_.begin(), buffer_.begin() + static_cast<std::ptrdiff_t>(got));
     d.from = {ntohl(from.sin_addr.s_addr), ntohs(from.sin_port)};
+    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+      if (c->cmsg_level != SOL_SOCKET || c->cmsg_type != SCM_TIMESTAMPNS) continue;
+      timespec ts{};
+      std::memcpy(&ts, CMSG_DATA(c), sizeof(ts));
+      const std::int64_t arrived_real = to_ns(ts);
+      // The age of the datagram on the realtime clock, subtracted from the steady clock's now
+      // (never in the future: a realtime step backwards would otherwise put it there).
+      const std::int64_t mono = clock_ns(CLOCK_MONOTONIC);
+      const std::int64_t age = std::max<std::int64_t>(0, clock_ns(CLOCK_REALTIME) - arrived_real);
+      d.received_ns = mono - age;
+    }
     return d;
   }
 }
@@ -157,7 +187,7 @@ bool MemoryNetwork::deliver(const Endpoint& from, const Endpoint& to, std::span<
       ++dropped_;
       continue;
     }
-    p->queue_.push_back(Datagram{{bytes.begin(), bytes.end()}, from, false});
+    p->queue_.push_back(Datagram{{bytes.begin(), bytes.end()}, from, false, std::nullopt});
   }
   return any || to.is_multicast();  // unicast to nobody: like ECONNREFUSED
 }

@@ -1,6 +1,7 @@
 #include "antiswing/udp/datagram_port.hpp"
 
 #include <gtest/gtest.h>
+#include <poll.h>
 
 #include <chrono>
 #include <thread>
@@ -18,6 +19,12 @@ std::optional<Datagram> receive_within(DatagramPort& p, std::chrono::millisecond
 }
 
 const std::vector<std::uint8_t> kHello{1, 2, 3, 4, 5};
+
+/// The steady clock in ns (CLOCK_MONOTONIC, what runtime::SteadyClock reads).
+std::int64_t steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
 
 UdpOptions loopback(std::uint16_t port = 0) {
   UdpOptions o;
@@ -51,6 +58,47 @@ TEST(UdpPort, UnicastOverLoopbackWithSourceEndpointAndTruncationFlag) {
   EXPECT_EQ(d->from, a.local_endpoint());
   EXPECT_TRUE(d->truncated);
   EXPECT_EQ(d->bytes.size(), 16u);
+}
+
+// A datagram that waited in the socket buffer carries the kernel's arrival time, not the time
+// it was read (the bridge's sample time is the arrival minus the server's latency: a read one
+// poll period later must not shift it). On the steady clock: after the send, not after the
+// moment poll(2) saw it waiting, and 30 ms before the read.
+TEST(UdpPort, ADatagramCarriesItsKernelArrivalTimeNotTheTimeItWasRead) {
+  UdpPort a(loopback());
+  UdpPort b(loopback());
+  // Linux turns receive stamps on for the whole machine lazily, the first time a socket asks
+  // (net_enable_timestamp defers it to a work item); a datagram that arrives before that work
+  // has run is stamped when it is read (net/socket.c, __sock_recv_timestamp: "Race occurred
+  // between timestamp enabling and packet receiving"). On a machine where no other socket has
+  // them on, that is this test's own. So first wait, with a timeout, until a datagram that
+  // waited 2 ms is stamped before its read; without kernel stamps that never comes and the
+  // checks below fail.
+  const auto primed_by = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (std::chrono::steady_clock::now() < primed_by) {
+    ASSERT_TRUE(a.send_to(b.local_endpoint(), std::vector<std::uint8_t>(1, 0)));
+    pollfd wait{b.native_handle(), POLLIN, 0};
+    ASSERT_EQ(::poll(&wait, 1, 5000), 1);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    const std::int64_t read_at = steady_ns();
+    const auto primer = b.receive();
+    ASSERT_TRUE(primer.has_value());
+    if (primer->received_ns.has_value() && read_at - *primer->received_ns >= 1'000'000) break;
+  }
+  const std::int64_t t_send = steady_ns();
+  ASSERT_TRUE(a.send_to(b.local_endpoint(), std::vector<std::uint8_t>(8, 1)));
+  pollfd pfd{b.native_handle(), POLLIN, 0};
+  ASSERT_EQ(::poll(&pfd, 1, 5000), 1);  // it has arrived (and is still waiting)
+  const std::int64_t t_waiting = steady_ns();
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));  // the datagram waits: the case under test
+  const std::int64_t t_read = steady_ns();
+  const auto d = b.receive();
+  ASSERT_TRUE(d.has_value());
+  ASSERT_TRUE(d->received_ns.has_value());
+  constexpr std::int64_t kClockPair = 1'000'000;  // ns: reading CLOCK_REALTIME and CLOCK_MONOTONIC is not atomic
+  EXPECT_GE(*d->received_ns, t_send - kClockPair);
+  EXPECT_LE(*d->received_ns, t_waiting + kClockPair);
+  EXPECT_GE(t_read - *d->received_ns, 29'000'000 - kClockPair);
 }
 
 TEST(UdpPort, BadAddressesThrowWithTheAddress) {
@@ -98,6 +146,7 @@ TEST(MemoryNetwork, UnicastMulticastEphemeralPortsAndQueueLimit) {
   const auto d = server->receive();
   ASSERT_TRUE(d.has_value());
   EXPECT_EQ(d->from, client->local_endpoint());
+  EXPECT_FALSE(d->received_ns.has_value());  // no arrival clock in memory: the reader's time stands for it
   EXPECT_FALSE(client->send_to({0x7F000001u, 9}, kHello));  // nobody there
   EXPECT_TRUE(server->send_to({0xEFFF2A63u, 1511}, kHello));
   EXPECT_TRUE(m1->receive().has_value());

@@ -66,21 +66,83 @@ void check(bool ok, const std::string& what) {
 
 std::int64_t to_ns(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
 
+/// The least-squares slope of the values over their times (per second), 0 for fewer than two.
+/// Only the run's newest continuous stretch counts: the samples after the newest step between
+/// consecutive ones faster than `max_rate` (per second; a jump, across which a slope is no
+/// motion at all).
+Vector3d run_slope(const std::vector<std::pair<std::int64_t, Vector3d>>& run, double max_rate) {
+  std::size_t first = run.empty() ? 0 : run.size() - 1;
+  while (first > 0) {
+    const auto& [t1, v1] = run[first];
+    const auto& [t0, v0] = run[first - 1];
+    const double dt = static_cast<double>(t1 - t0) * 1e-9;
+    if (!(dt > 0.0) || (v1 - v0).norm() > max_rate * dt) break;
+    --first;
+  }
+  const std::size_t count = run.size() - first;
+  if (count < 2) return Vector3d::Zero();
+  const std::int64_t t0 = run.back().first;
+  double st = 0.0;
+  Vector3d sv = Vector3d::Zero();
+  for (std::size_t i = first; i < run.size(); ++i) {
+    st += static_cast<double>(run[i].first - t0) * 1e-9;
+    sv += run[i].second;
+  }
+  const double n = static_cast<double>(count), tm = st / n;
+  const Vector3d vm = sv / n;
+  double stt = 0.0;
+  Vector3d stv = Vector3d::Zero();
+  for (std::size_t i = first; i < run.size(); ++i) {
+    const double dt = static_cast<double>(run[i].first - t0) * 1e-9 - tm;
+    stt += dt * dt;
+    stv += dt * (run[i].second - vm);
+  }
+  return stt > 0.0 ? Vector3d(stv / stt) : Vector3d::Zero();
+}
+
+/// When consecutive gated measurements re-initialise their filter.
+struct GateLimit {
+  int count = 10;                             ///< this many (reset_after_rejections)
+  std::optional<std::int64_t> last_fused_ns;  ///< the newest fused sample of the kind
+  double timeout_s = 1.0;                     ///< the kind's validity timeout
+  double max_rate = 30.0;                     ///< per s: a faster step within the run is a jump (run_slope)
+};
+
+/// A re-initialisation from a run of rejected measurements: the rate it restarts at
+/// (run_slope); the run is emptied and the re-initialisation counted in `resets`.
+Vector3d take_run_rate(std::vector<std::pair<std::int64_t, Vector3d>>& run, double max_rate, std::uint64_t& resets) {
+  Vector3d rate = run_slope(run, max_rate);
+  run.clear();
+  ++resets;
+  return rate;
+}
+
 /// The gate shared by the pose and the swing update: `update(a, true)` corrects with the
-/// innovation gate; a rejection is counted in `gated`, and after `limit` consecutive ones the
-/// filter is re-initialised from the measurement (`a.reinit`, counted in `resets`). Returns
-/// false if the measurement was rejected (and not used for a re-initialisation).
-template <class A, class Update>
-bool gated_update(A& a, int limit, int& rejections, std::uint64_t& gated, std::uint64_t& resets, const Update& update) {
+/// innovation gate; a rejection is counted in `gated` and kept in `run` (time, `value`). The
+/// filter is re-initialised from the measurement (`a.reinit`, counted in `resets`) after
+/// `limit.count` consecutive rejections, or sooner, from the third on, once the run reaches
+/// half the kind's validity timeout after its newest fused sample: the gate alone must not
+/// run the validity out while the sensor streams (a push on a light payload changes the swing
+/// rate faster than the filter's model allows; with a 133 Hz stream and 8 ms of latency, 10
+/// samples were past swing_timeout_s). The filter restarts with the rate the run moves at
+/// (`a.reinit_rate`): the measurements disagreed with the filter, not with each other, so
+/// their motion is the best rate there is (two-point initiation of a track, generalised to a
+/// least-squares line). Returns false if the measurement was rejected (and not used for a
+/// re-initialisation).
+template <class A, class Run, class Update>
+bool gated_update(A& a, const Vector3d& value, const GateLimit& limit, Run& run, std::uint64_t& gated,
+                  std::uint64_t& resets, const Update& update) {
   if (update(a, true)) {
-    rejections = 0;
+    run.clear();
     return true;
   }
   ++gated;
-  if (++rejections < limit) return false;
-  rejections = 0;
-  ++resets;
+  run.emplace_back(a.m.t_ns, value);
+  const std::int64_t since = limit.last_fused_ns.value_or(run.front().first);
+  const bool long_run = run.size() >= 3 && static_cast<double>(a.m.t_ns - since) * 1e-9 >= 0.5 * limit.timeout_s;
+  if (static_cast<int>(run.size()) < limit.count && !long_run) return false;
   a.reinit = true;
+  a.reinit_rate = take_run_rate(run, limit.max_rate, resets);
   (void)update(a, false);
   return true;
 }
@@ -147,7 +209,9 @@ void visit_config(config::Visitor& v, EstimatorParams& p) {
         {.unit = "-",
          .min = 1,
          .max = 1000,
-         .description = "this many consecutive gated measurements of one kind re-initialise that filter from it"});
+         .description = "this many consecutive gated measurements of one kind re-initialise that filter from it, at "
+                        "their own rate (sooner, from the third, once the run reaches half of the kind's validity "
+                        "timeout)"});
   field(v, "history_s", p.history_s,
         {.unit = "s", .min = 0.01, .max = 2.0, .description = "how far back a late measurement is still fused"});
   field(v, "pose_timeout_s", p.pose_timeout_s,
@@ -181,10 +245,20 @@ void visit_config(config::Visitor& v, EstimatorParams& p) {
         {.unit = "m/s^2", .min = 1.0, .max = 10000.0, .description = "plausible |accel| per axis"});
   field(v, "max_position", p.max_position,
         {.unit = "m", .min = 0.1, .max = 1e5, .description = "plausible |p_WB| per axis"});
+  field(v, "max_speed", p.max_speed,
+        {.unit = "m/s",
+         .min = 0.1,
+         .max = 1e4,
+         .description = "fastest motion between consecutive poses: a re-initialisation takes its velocity from the "
+                        "rejected poses after a faster step (a jump of the tracked body), not across it"});
   field(v, "max_swing_deg", p.max_swing_deg,
         {.unit = "deg", .min = 1.0, .max = 89.0, .description = "plausible |alpha| per axis"});
   field(v, "max_swing_rate", p.max_swing_rate,
-        {.unit = "rad/s", .min = 0.1, .max = 1000.0, .description = "plausible |alpha'| per axis"});
+        {.unit = "rad/s",
+         .min = 0.1,
+         .max = 1000.0,
+         .description = "plausible |alpha'| per axis; also: swing measurements that step faster are a jump, which a "
+                        "re-initialisation does not take its rate across (as max_speed for poses)"});
 }
 
 // ---- free functions ------------------------------------------------------------------------
@@ -238,6 +312,7 @@ Estimator::Estimator(const EstimatorParams& p) : p_(p) {
                         p.max_gyro,
                         p.max_accel,
                         p.max_position,
+                        p.max_speed,
                         p.max_swing_deg,
                         p.max_swing_rate};
   for (double x : pos) check(std::isfinite(x) && x > 0.0, "every noise, gate, time and limit must be finite and > 0");
@@ -254,7 +329,8 @@ void Estimator::reset() {
   last_swing_t_.reset();
   last_pose_fused_t_.reset();
   last_swing_fused_t_.reset();
-  pose_rejections_ = swing_rejections_ = 0;
+  pose_run_.clear();
+  swing_run_.clear();
 }
 
 InputResult Estimator::count(InputResult r) {
@@ -353,12 +429,13 @@ void Estimator::predict(const Node& from, Node& to) const {
   }
 }
 
-void Estimator::init_nav_at(Node& n, const PoseMeasurement& m, bool keep_biases) const {
+void Estimator::init_nav_at(Node& n, const PoseMeasurement& m, bool keep_biases, const Vector3d& v) const {
   n.nav.p = m.p_WB;
   n.nav.q = m.q_WB.normalized();
-  // The velocity always restarts at 0 with init_velocity_std: a re-initialisation follows poses
-  // that disagreed with the filter, and a velocity kept from before may be what disagreed.
-  n.nav.v.setZero();
+  // The velocity restarts with init_velocity_std, at v: 0 at start-up, the rejected poses'
+  // own motion at a re-initialisation (they disagreed with the filter, and a velocity kept
+  // from before may be what disagreed).
+  n.nav.v = v;
   if (!keep_biases) {
     n.nav.bg.setZero();
     n.nav.ba.setZero();
@@ -400,7 +477,7 @@ bool Estimator::pose_lost(const Node& n, std::int64_t t_ns) const {
 bool Estimator::update_pose(Node& n, const Applied<PoseMeasurement>& a, bool gate) {
   const PoseMeasurement& m = a.m;
   if (a.reinit) {
-    init_nav_at(n, m, true);
+    init_nav_at(n, m, true, a.reinit_rate);
     return true;
   }
   if (a.reset) {
@@ -449,7 +526,9 @@ bool Estimator::update_swing(Node& n, const Applied<SwingMeasurement>& a, bool g
   if (!n.sw.init || a.reinit) {
     n.sw.init = true;
     n.sw.s.head<2>() = m.alpha;
-    n.sw.s.tail<2>() = rates ? *m.alpha_rate : Vector2d::Zero();
+    // The measured rates if fused; else at a re-initialisation the gated run's slope, at
+    // start-up 0 (both with init_swing_rate_std).
+    n.sw.s.tail<2>() = rates ? *m.alpha_rate : Vector2d(a.reinit_rate.x(), a.reinit_rate.y());
     const double sr = rates ? p_.swing_rate_std : p_.init_swing_rate_std;
     n.sw.P = Vector4d(sa * sa, sa * sa, sr * sr, sr * sr).asDiagonal();
     return true;
@@ -530,17 +609,29 @@ bool Estimator::fuse_pose(std::size_t i, const PoseMeasurement& m) {
   Applied<PoseMeasurement> a{m, false};
   if (pose_lost(n, m.t_ns)) {
     // Not valid any more (dead-reckoned too long, or too uncertain): nothing trustworthy to
-    // gate against. A pose inside the gate is fused; one outside resets position and attitude.
-    if (!update_pose(n, a, true)) {
-      a.reset = true;
+    // gate against. A pose inside the gate is fused; one outside resets position and attitude
+    // (the velocity kept: after a mocap gap it is the dead-reckoned one). Such resets belong
+    // to the run of rejected poses like the gated ones: if the velocity is what disagrees (a
+    // filter started or re-initialised on a vehicle that moves faster than init_velocity_std),
+    // every reset is lost again within a few samples, and the run's re-initialisation at the
+    // poses' own rate is what ends it.
+    if (update_pose(n, a, true)) {
+      pose_run_.clear();
+    } else {
+      pose_run_.emplace_back(m.t_ns, m.p_WB);
+      if (static_cast<int>(pose_run_.size()) >= p_.reset_after_rejections) {
+        a.reinit = true;
+        a.reinit_rate = take_run_rate(pose_run_, p_.max_speed, stats_.nav_resets);
+      } else {
+        a.reset = true;
+        ++stats_.pose_lost_resets;
+      }
       (void)update_pose(n, a, false);
-      ++stats_.pose_lost_resets;
     }
-    pose_rejections_ = 0;
   } else {
     const auto update = [&](const Applied<PoseMeasurement>& x, bool gate) { return update_pose(n, x, gate); };
-    if (!gated_update(a, p_.reset_after_rejections, pose_rejections_, stats_.pose_gated, stats_.nav_resets, update))
-      return false;
+    const GateLimit limit{p_.reset_after_rejections, last_pose_fused_t_, p_.pose_timeout_s, p_.max_speed};
+    if (!gated_update(a, m.p_WB, limit, pose_run_, stats_.pose_gated, stats_.nav_resets, update)) return false;
   }
   n.pose = a;
   ++stats_.pose_accepted;
@@ -552,7 +643,9 @@ bool Estimator::fuse_swing(std::size_t i, const SwingMeasurement& m) {
   Node& n = history_[i];
   Applied<SwingMeasurement> a{m, false};
   const auto update = [&](const Applied<SwingMeasurement>& x, bool gate) { return update_swing(n, x, gate); };
-  if (!gated_update(a, p_.reset_after_rejections, swing_rejections_, stats_.swing_gated, stats_.swing_resets, update)) {
+  const Vector3d value(m.alpha.x(), m.alpha.y(), 0.0);
+  const GateLimit limit{p_.reset_after_rejections, last_swing_fused_t_, p_.swing_timeout_s, p_.max_swing_rate};
+  if (!gated_update(a, value, limit, swing_run_, stats_.swing_gated, stats_.swing_resets, update)) {
     return false;
   }
   n.swing = a;

@@ -3,7 +3,9 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
+#include <vector>
 
 #include "antiswing/estimator/estimator.hpp"
 #include "antiswing/math/rotation.hpp"
@@ -13,6 +15,7 @@ namespace {
 
 constexpr std::int64_t kMs = 1'000'000;
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 ImuMeasurement imu_at(std::int64_t t, const Vector3d& gyro = Vector3d::Zero(),
                       const Vector3d& accel = Vector3d(0.0, 0.0, math::kGravity)) {
@@ -201,6 +204,197 @@ TEST(Estimator, GatesAnOutlierPoseAndReinitialisesAfterConsecutiveOnes) {
   const auto e = h.est.estimate(2100 * kMs);
   ASSERT_TRUE(e);
   EXPECT_LT((e->x.q.head<3>() - h.p).norm(), 0.01);
+}
+
+/// A payload at rest under a still vehicle is pushed at t = 1 s: its swing rate jumps from 0 to
+/// `kick` rad/s (a push is an impulse on the payload, so the angle is continuous and the rate
+/// is not). The swing is measured every `period_ms` and delivered `latency_ms` late; validity
+/// is judged every millisecond, as the node's ticks would. The truth is the pendulum
+/// ax'' = -(g/L) sin(ax) (ay = 0), integrated here with RK4 at 0.1 ms, not with the
+/// estimator's model.
+struct PushedSwing {
+  EstimatorParams prm;
+  double kick = 4.0;
+  int period_ms = 10, latency_ms = 15;
+  int invalid_ms_after_push = 0;         // ms after the push with swing_valid false
+  double rate_err_at_reset = kInfinity;  // |estimated - true rate| just after the first reset
+  std::uint64_t swing_resets = 0, swing_gated = 0;
+  void run() {
+    Estimator est(prm);
+    const double w2 = math::kGravity / prm.cable_length;
+    double ax = 0.0, axd = 0.0;
+    std::vector<double> angle(2001, 0.0), rate(2001, 0.0);  // truth per ms
+    for (std::size_t t = 0; t <= 2000; ++t) {
+      if (t == 1000) axd += kick;
+      angle[t] = ax;
+      rate[t] = axd;
+      for (int k = 0; k < 10; ++k) {  // RK4 over 1 ms in 10 steps
+        const double h = 1e-4;
+        const double k1a = axd, k1b = -w2 * std::sin(ax);
+        const double k2a = axd + 0.5 * h * k1b, k2b = -w2 * std::sin(ax + 0.5 * h * k1a);
+        const double k3a = axd + 0.5 * h * k2b, k3b = -w2 * std::sin(ax + 0.5 * h * k2a);
+        const double k4a = axd + h * k3b, k4b = -w2 * std::sin(ax + h * k3a);
+        ax += h / 6.0 * (k1a + 2 * k2a + 2 * k3a + k4a);
+        axd += h / 6.0 * (k1b + 2 * k2b + 2 * k3b + k4b);
+      }
+    }
+    for (int t = 0; t <= 2000; ++t) {
+      const std::int64_t tn = t * kMs;
+      if (t % 2 == 0) est.add_imu(imu_at(tn));
+      if (t >= 8 && (t - 8) % 8 == 0) est.add_pose(pose_at((t - 8) * kMs));
+      const int ts = t - latency_ms;
+      if (ts >= 20 && ts % period_ms == 0) {
+        const auto resets = est.stats().swing_resets;
+        const auto i = static_cast<std::size_t>(ts);
+        est.add_swing(SwingMeasurement{ts * kMs, Vector2d(angle[i], 0.0), std::nullopt});
+        const auto e = est.estimate(tn);
+        if (resets == 0 && est.stats().swing_resets > 0 && e) {
+          rate_err_at_reset = std::abs(e->x.qd[idx::kAlphaX] - rate[static_cast<std::size_t>(e->t_ns / kMs)]);
+        }
+      }
+      const auto e = est.estimate(tn);
+      if (t > 1000 && e && !e->swing_valid) ++invalid_ms_after_push;
+    }
+    swing_resets = est.stats().swing_resets;
+    swing_gated = est.stats().swing_gated;
+  }
+};
+
+TEST(Estimator, APushedSwingOutrunsTheGateButTheStateStaysValid) {
+  // A push on a 0.08 kg payload on 0.4 m (seed 158 of the evaluation envelope): the gate
+  // rejects the swing, whose rate the filter's model cannot change in one step. The run of
+  // gated samples re-initialises the filter at half of swing_timeout_s (count 10 would take
+  // 80 ms at 125 Hz, past the 100 ms timeout with 15 ms of latency), so the state never turns
+  // invalid and the monitor does not fail safe.
+  PushedSwing p;
+  p.prm.cable_length = 0.4;
+  p.run();
+  EXPECT_GT(p.swing_gated, 0u);  // the push is outside the gate: the case is the one meant
+  EXPECT_GE(p.swing_resets, 1u);
+  EXPECT_EQ(p.invalid_ms_after_push, 0);
+}
+
+TEST(Estimator, AReinitialisedSwingStartsAtTheRateTheGatedSamplesMoveAt) {
+  // The re-initialisation restarts the rate at the gated run's slope, not at 0: just after it
+  // the rate is within 0.5 rad/s of the truth (a 4 rad/s kick; restarting at 0 starts 3-4
+  // rad/s off, a transient the swing damping of every law would act on).
+  PushedSwing p;
+  p.prm.cable_length = 0.4;
+  p.run();
+  ASSERT_GE(p.swing_resets, 1u);
+  EXPECT_LT(p.rate_err_at_reset, 0.5);
+  EXPECT_EQ(p.swing_resets, 1u);
+}
+
+TEST(Estimator, TwoRogueSwingSamplesAfterAGapAreGatedWithoutAReinitialisation) {
+  // The time rule needs three gated samples: two rogue ones (a glitching pot) arriving 80 ms
+  // after the last fused sample, past half of swing_timeout_s, are rejected and leave the
+  // swing estimate alone; the next good sample is fused again.
+  Hover h;
+  h.run(0, 2000);
+  for (int t = 2000; t <= 2090; t += 2) {  // IMU and poses on, no swing for 85 ms
+    h.est.add_imu(imu_at(t * kMs));
+    if (t % 8 == 0) h.est.add_pose(pose_at((t - 8) * kMs, h.p));
+  }
+  const auto before = h.est.stats();
+  EXPECT_EQ(h.est.add_swing(SwingMeasurement{2078 * kMs, Vector2d(0.6, -0.5), std::nullopt}), InputResult::kGated);
+  EXPECT_EQ(h.est.add_swing(SwingMeasurement{2079 * kMs, Vector2d(-0.6, 0.5), std::nullopt}), InputResult::kGated);
+  EXPECT_EQ(h.est.stats().swing_resets, before.swing_resets);
+  EXPECT_EQ(h.est.add_swing(SwingMeasurement{2080 * kMs, h.alpha, std::nullopt}), InputResult::kAccepted);
+  const auto e = h.est.estimate(2080 * kMs);
+  ASSERT_TRUE(e);
+  EXPECT_NEAR(e->x.q[idx::kAlphaX], h.alpha.x(), 2e-3);
+  EXPECT_NEAR(e->x.q[idx::kAlphaY], h.alpha.y(), 2e-3);
+}
+
+TEST(Estimator, APoseReinitialisationTakesTheVelocityOfTheGatedPoses) {
+  // The vehicle flies at 1 m/s along X when the mocap re-origins by 0.5 m: the gated poses
+  // re-initialise the filter with their own motion, so the velocity right after it is 1 m/s,
+  // not 0 (which the old re-initialisation set, with init_velocity_std 0.5 m/s).
+  EstimatorParams prm;
+  prm.reset_after_rejections = 5;
+  Estimator est(prm);
+  const double v = 1.0;
+  auto p_at = [&](int t) { return Vector3d(v * 1e-3 * t + (t >= 2000 ? 0.5 : 0.0), 0.0, 1.0); };
+  std::optional<std::int64_t> reset_t;
+  for (int t = 0; t <= 2200; ++t) {
+    if (t % 2 == 0) est.add_imu(imu_at(t * kMs));
+    const int tp = t - 8;
+    if (tp < 0 || tp % 8 != 0) continue;
+    const auto resets = est.stats().nav_resets;
+    est.add_pose(pose_at(tp * kMs, p_at(tp)));
+    if (tp > 1000 && !reset_t && est.stats().nav_resets > resets) {
+      reset_t = tp;
+      const auto e = est.estimate(t * kMs);
+      ASSERT_TRUE(e);
+      EXPECT_NEAR(e->x.qd[idx::kX], v, 0.05);
+      EXPECT_NEAR(e->x.q[idx::kX], p_at(static_cast<int>(e->t_ns / kMs)).x(), 0.01);
+    }
+  }
+  ASSERT_TRUE(reset_t);
+  EXPECT_GE(*reset_t, 2000);
+}
+
+TEST(Estimator, AReinitialisationAcrossAJumpTakesTheVelocityOfThePosesAfterIt) {
+  // The simulator's SIM_RESET in a launched graph (LaunchFlight.RestartEstimatorMidFlight...):
+  // the vehicle falls (free fall for 1 s, 9.8 m/s at the end), the last poses before the reset
+  // fail the gate, then the body is back on its stand 6 m higher, at rest. The gated run
+  // straddles the jump: its least-squares slope is tens of m/s upwards, and a filter
+  // restarted at that velocity drifts out of the gate again within a few samples. The velocity
+  // must come from the poses after the jump (consecutive poses farther apart than max_speed
+  // allows are a discontinuity, not a motion).
+  Estimator est;
+  auto falling = [](int t) { return t >= 1000 && t < 2000; };
+  auto p_at = [&](int t) {
+    const double s = (t - 1000) * 1e-3;
+    return falling(t) ? Vector3d(0.0, 0.0, 1.0 - 0.5 * math::kGravity * s * s) : Vector3d(0.0, 0.0, 1.0);
+  };
+  double worst_v = 0.0;
+  bool valid_at_end = false;
+  for (int t = 0; t <= 3000; ++t) {
+    if (t % 2 == 0)
+      est.add_imu(imu_at(t * kMs, Vector3d::Zero(), falling(t) ? Vector3d::Zero() : Vector3d(0, 0, math::kGravity)));
+    if (t % 8 == 0) {
+      Vector3d p = p_at(t);
+      if (t >= 1976 && t < 2000) p.z() += 0.05;  // the last 3 frames of the fall 5 cm off (gated)
+      est.add_pose(pose_at(t * kMs, p));
+    }
+    if (t > 2000 && t % 4 == 0) {
+      const auto e = est.estimate(t * kMs);
+      ASSERT_TRUE(e);
+      if (est.stats().nav_resets > 0) worst_v = std::max(worst_v, e->x.qd.head<3>().norm());
+      valid_at_end = e->pose_valid && (e->x.q.head<3>() - p_at(t)).norm() < 0.01;
+    }
+  }
+  EXPECT_GE(est.stats().nav_resets, 1u);
+  EXPECT_LT(worst_v, 1.0);  // m/s, after the first re-initialisation
+  EXPECT_TRUE(valid_at_end);
+}
+
+TEST(Estimator, StartedOnAVehicleMovingFasterThanItsInitialVelocityStdItConvergesByReinitialising) {
+  // `antiswing restart estimator` while the vehicle moves at 4 m/s: the filter starts at the
+  // first pose with velocity 0 (init_velocity_std 0.5 m/s), so the next poses fail the gate and
+  // its position variance passes max_position_std within a few samples (pose lost). A lost
+  // filter resets its position to each rejected pose but keeps its velocity; those resets must
+  // count towards reset_after_rejections like the gated poses, or the filter alternates between
+  // gated and reset for ever with its velocity still 0.
+  Estimator est;
+  const double v = 4.0;  // m/s along X
+  auto p_at = [&](int t) { return Vector3d(v * 1e-3 * t, 0.0, 1.0); };
+  bool converged = false;
+  for (int t = 0; t <= 1500; ++t) {
+    if (t % 2 == 0) est.add_imu(imu_at(t * kMs));
+    if (t % 8 == 0) est.add_pose(pose_at(t * kMs, p_at(t)));
+    if (t >= 1000 && t % 4 == 0) {
+      const auto e = est.estimate(t * kMs);
+      ASSERT_TRUE(e);
+      EXPECT_TRUE(e->pose_valid) << t;
+      EXPECT_NEAR(e->x.qd[idx::kX], v, 0.1) << t;
+      converged = true;
+    }
+  }
+  EXPECT_TRUE(converged);
+  EXPECT_GE(est.stats().nav_resets, 1u);
 }
 
 TEST(Estimator, PredictsThroughADropoutThenInvalidThenRecovers) {

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "antiswing/bus/text.hpp"
@@ -155,7 +156,11 @@ void MocapBridgeNode::step(std::int64_t t, const runtime::LoopStats& stats) {
   for (std::int64_t i = 0; i < cfg_.max_datagrams_per_step; ++i) {
     auto d = data_.receive();
     if (!d) break;
-    const auto pose = core_.on_data(d->bytes, d->truncated, t);
+    // The frame's time is its arrival (the kernel's stamp on a UDP socket), not this tick's:
+    // a frame that waited in the socket buffer for the poll is as old as it is. Never after
+    // the tick (a stamp from the future would only be a clock-conversion error).
+    const std::int64_t arrived = std::min(d->received_ns.value_or(t), t);
+    const auto pose = core_.on_data(d->bytes, d->truncated, arrived);
     if (!pose) continue;
     msg::MocapPose out;
     out.timestamp_sample(static_cast<std::uint64_t>(pose->t_sample_ns));

@@ -98,6 +98,59 @@ TEST_F(BridgeNodeTest, ConnectsResolvesTheBodyByNameAndPublishesPosesInEveryVers
   }
 }
 
+/// A data port that stamps every datagram it passes on with a scripted arrival time, as a
+/// UdpPort does with the kernel's receive stamp.
+class ArrivalStampedPort final : public udp::DatagramPort {
+ public:
+  explicit ArrivalStampedPort(udp::DatagramPort& inner) : inner_(inner) {}
+  std::optional<udp::Datagram> receive() override {
+    auto d = inner_.receive();
+    if (d) d->received_ns = arrival_ns;
+    return d;
+  }
+  bool send_to(const udp::Endpoint& to, std::span<const std::uint8_t> bytes) override {
+    return inner_.send_to(to, bytes);
+  }
+  udp::Endpoint local_endpoint() const override { return inner_.local_endpoint(); }
+  std::optional<std::int64_t> arrival_ns;
+
+ private:
+  udp::DatagramPort& inner_;
+};
+
+// The sample time is the frame's arrival minus the server's latency, not the poll's time
+// minus it: a frame that waited 4 ms in the socket buffer for the node's next tick is 4 ms
+// older than the tick says. An arrival stamp after the tick (a clock-conversion error) is
+// taken as the tick.
+TEST_F(BridgeNodeTest, TheSampleTimeIsTheFramesArrivalNotThePollMinusTheServersLatency) {
+  const nn::Version v{3, 1};
+  cfg_ = MocapBridgeConfig{};
+  command_ = net_.open({kLo, 0});
+  data_ = net_.open({kLo, static_cast<std::uint16_t>(cfg_.data_port)});
+  ArrivalStampedPort stamped(*data_);
+  node_ = std::make_unique<MocapBridgeNode>(bus_, cfg_, *command_, stamped);
+  std::int64_t t = 0;
+  for (int i = 0; i < 5; ++i, t += 2 * kMs) {
+    node_->step(t);
+    serve(v);
+  }
+  ASSERT_EQ(node_->core().body_id(), 5);
+  send_frame(1, v);  // the server's latency: 3 ms
+  stamped.arrival_ns = t - 4 * kMs;
+  node_->step(t);
+  auto pose = bus_.last_published(bus::topics::kMocapPose);
+  ASSERT_TRUE(pose.has_value());
+  EXPECT_EQ(pose->timestamp(), static_cast<std::uint64_t>(t));
+  EXPECT_EQ(pose->timestamp_sample(), static_cast<std::uint64_t>(t - 7 * kMs));
+  t += 8 * kMs;
+  send_frame(2, v);
+  stamped.arrival_ns = t + 1 * kMs;
+  node_->step(t);
+  pose = bus_.last_published(bus::topics::kMocapPose);
+  ASSERT_TRUE(pose.has_value());
+  EXPECT_EQ(pose->timestamp_sample(), static_cast<std::uint64_t>(t - 3 * kMs));
+}
+
 TEST_F(BridgeNodeTest, SilentServerIsReportedOnStatusWithTheLikelyCause) {
   MocapBridgeConfig c;
   c.connect_timeout_s = 0.05;

@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
     sm::CycloneMonitorPorts ports(dp);
     rt::WallClock clock;
     rt::FixedRateLoop loop(clock, cfg.rate_hz);
-    sm::SafetyMonitorNode node(ports, cfg);
+    sm::SafetyMonitorNode node(ports, cfg, &clock);
     spdlog::info("safety monitor at {} Hz on domain {} (Cyclone DDS); safety/status every {} s", cfg.rate_hz,
                  args.domain, cfg.publish_period_s);
     std::printf("ready\n");

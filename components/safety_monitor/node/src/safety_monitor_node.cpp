@@ -4,6 +4,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace antiswing::safety_monitor {
@@ -62,8 +63,8 @@ void MonitorInputs::clear() {
   readers.fill(std::nullopt);
 }
 
-SafetyMonitorNode::SafetyMonitorNode(MonitorPorts& ports, const SafetyMonitorConfig& cfg)
-    : ports_(ports), cfg_(cfg), engine_(cfg.rules) {}
+SafetyMonitorNode::SafetyMonitorNode(MonitorPorts& ports, const SafetyMonitorConfig& cfg, runtime::Clock* clock)
+    : ports_(ports), cfg_(cfg), clock_(clock), engine_(cfg.rules) {}
 
 void SafetyMonitorNode::feed(std::int64_t t_ns) {
   // Statuses first: a sample that arrived after a deadline miss ends it.
@@ -96,9 +97,10 @@ void SafetyMonitorNode::publish(std::int64_t t_ns) {
   last_publish_ns_ = t_ns;
 }
 
-void SafetyMonitorNode::step(std::int64_t t_ns, const runtime::LoopStats& loop) {
+void SafetyMonitorNode::step(std::int64_t tick_ns, const runtime::LoopStats& loop) {
   inputs_.clear();
   ports_.read(inputs_);
+  const std::int64_t t_ns = clock_ != nullptr ? std::max(tick_ns, clock_->now_ns()) : tick_ns;
   const std::uint64_t bad_before = decision_.non_finite_samples;
   feed(t_ns);
   decision_ = engine_.update(t_ns);

@@ -20,13 +20,17 @@ using safety::SafetyState;
 using safety::WatchedTopic;
 constexpr std::int64_t kMs = 1'000'000;
 
-/// Ports of a test: `next` is handed over at the next read(); publications are recorded.
+/// Ports of a test: `next` is handed over at the next read(); publications are recorded. With
+/// `clock` set, a read() takes `read_takes_ns` of that clock (a tick preempted before its read).
 class FakePorts final : public MonitorPorts {
  public:
   void read(MonitorInputs& in) override {
+    if (clock != nullptr) clock->advance(read_takes_ns);
     in = next;
     next.clear();
   }
+  runtime::ManualClock* clock = nullptr;
+  std::int64_t read_takes_ns = 0;
   void publish(std::int64_t t_ns, const safety::Decision& d) override { published.push_back({t_ns, d}); }
   void heartbeat(const MonitorHeartbeat& hb, bool last) override {
     beats.push_back(hb);
@@ -106,6 +110,48 @@ TEST(SafetyMonitorNode, PublishesPeriodicallyAndAtOnceOnATransition) {
   EXPECT_EQ(ports.published.back().first, failsafe_t);
   EXPECT_EQ(ports.published.back().second.state, SafetyState::kFailsafe);
   EXPECT_EQ(ports.published.back().second.cause, safety::rule_bit(safety::SafetyRule::kStaleData));
+}
+
+// The process's tick starts, is preempted, and reads a controller's STOPPING heartbeat that was
+// sent after the tick began: the FAILSAFE it causes is stamped at the read, after its cause,
+// not at the tick's start (the flight report ends a flight at the mixer's STOPPING heartbeat
+// and must not find the monitor's reaction to it inside the flight). In lockstep (no clock)
+// the stamp is the step's time.
+TEST(SafetyMonitorNode, ADecisionIsStampedAfterTheInputsItReadNotAtTheTicksStart) {
+  runtime::ManualClock clock(0);
+  FakePorts ports;
+  ports.clock = &clock;
+  ports.read_takes_ns = 5 * kMs;
+  auto cfg = quiet();
+  cfg.publish_period_s = 0.001;  // every tick
+  SafetyMonitorNode node(ports, cfg, &clock);
+  std::int64_t t = 0;
+  for (int i = 0; i < 10; ++i) {
+    t = clock.now_ns() + 10 * kMs;
+    clock.sleep_until(t);
+    ports.next.states.push_back(hover(t));
+    ports.next.heartbeats.push_back(beat(t));
+    node.step(t);
+    ASSERT_EQ(ports.published.back().first, t + 5 * kMs);
+  }
+  ASSERT_EQ(node.decision().state, SafetyState::kNominal);
+  t = clock.now_ns() + 10 * kMs;
+  clock.sleep_until(t);
+  auto stopping = beat(t + 2 * kMs);  // sent while the tick that started at t waited for the CPU
+  stopping.health = 3;
+  ports.next.states.push_back(hover(t));
+  ports.next.heartbeats.push_back(stopping);
+  node.step(t);
+  ASSERT_NE(node.decision().state, SafetyState::kNominal);
+  EXPECT_NE(node.decision().reason.find("controller STOPPING"), std::string::npos) << node.decision().reason;
+  EXPECT_GT(ports.published.back().first, static_cast<std::int64_t>(stopping.timestamp_sample));
+  EXPECT_EQ(ports.published.back().first, t + 5 * kMs);
+
+  FakePorts lockstep;
+  SafetyMonitorNode stepped(lockstep, cfg);
+  lockstep.next.states.push_back(hover(10 * kMs));
+  stepped.step(10 * kMs);
+  EXPECT_EQ(lockstep.published.back().first, 10 * kMs);
 }
 
 TEST(SafetyMonitorNode, DeadlineMissedStatusFromThePortGoesToTheRules) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <random>
 #include <sstream>
@@ -427,6 +428,65 @@ std::pair<double, int> quantile(std::vector<std::pair<double, int>> v, double q)
   return v[k];
 }
 
+/// Diverged / cases, settled within kSettleGoal / cases with a payload at the end, summed case
+/// cost: the counts of the main table and one cell of the per-class and per-range tables.
+struct Tally {
+  int cases = 0, diverged = 0, with_swing = 0, settled = 0;
+  double cost = 0.0;
+  void add(const CaseMetrics& m, const EnvelopeCase& c) {
+    ++cases;
+    cost += case_cost(m, c);
+    if (m.diverged) {
+      ++diverged;
+    } else if (m.has_swing) {
+      ++with_swing;
+      if (std::isfinite(m.settling) && m.settling <= kSettleGoal) ++settled;
+    }
+  }
+};
+
+/// A table with a column per label; `bin(case)` is its column (outside [0, labels): left out).
+void tally_table(std::ostringstream& o, const std::vector<std::string>& labels, const std::vector<EnvelopeCase>& cases,
+                 const std::vector<std::pair<std::string, std::vector<CaseMetrics>>>& results,
+                 const std::function<int(const EnvelopeCase&)>& bin, bool with_cost = false) {
+  o << "| controller |";
+  for (const auto& l : labels) o << " " << l << " |";
+  o << "\n|---|";
+  for (std::size_t i = 0; i < labels.size(); ++i) o << "---|";
+  o << "\n";
+  for (const auto& [name, ms] : results) {
+    std::vector<Tally> t(labels.size());
+    for (std::size_t i = 0; i < ms.size(); ++i) {
+      const int b = bin(cases[i]);
+      if (b >= 0 && b < static_cast<int>(t.size())) t[static_cast<std::size_t>(b)].add(ms[i], cases[i]);
+    }
+    o << "| " << name << " |";
+    for (const auto& x : t) {
+      o << fmt::format(" {}/{}, {}/{}", x.diverged, x.cases, x.settled, x.with_swing);
+      if (with_cost) o << fmt::format(", {:.2f}", x.cost / std::max(1, x.cases));
+      o << " |";
+    }
+    o << "\n";
+  }
+}
+
+/// `n` equal bins of the range [lo, hi] (the last one closed), labelled with `label_fmt`.
+struct RangeBins {
+  std::vector<std::string> labels;
+  std::function<int(double)> bin;
+};
+RangeBins range_bins(const std::array<double, 2>& range, int n, const char* label_fmt) {
+  RangeBins b;
+  b.labels.reserve(static_cast<std::size_t>(n));
+  const double lo = range[0], w = (range[1] - range[0]) / n;
+  for (int i = 0; i < n; ++i) b.labels.push_back(fmt::format(fmt::runtime(label_fmt), lo + i * w, lo + (i + 1) * w));
+  b.bin = [lo, w, n](double v) {
+    if (!(w > 0.0)) return 0;
+    return std::clamp(static_cast<int>(std::floor((v - lo) / w)), 0, n - 1);
+  };
+  return b;
+}
+
 }  // namespace
 
 std::string envelope_report(const EnvelopeConfig& env, const std::vector<EnvelopeCase>& cases,
@@ -446,12 +506,12 @@ std::string envelope_report(const EnvelopeConfig& env, const std::vector<Envelop
   for (const auto& [name, ms] : results) {
     std::vector<std::pair<double, int>> tilt, alt, peak, settle;
     std::vector<int> div;
-    int with_swing = 0, within = 0;
+    Tally all;
     double eff = 0.0, kmax = 0.0;
-    int nf = 0;
     for (std::size_t i = 0; i < ms.size(); ++i) {
       const auto& m = ms[i];
       const int seed = static_cast<int>(cases[i].seed);
+      all.add(m, cases[i]);
       if (m.diverged) {
         div.push_back(seed);
         continue;
@@ -459,16 +519,13 @@ std::string envelope_report(const EnvelopeConfig& env, const std::vector<Envelop
       tilt.emplace_back(m.max_tilt_deg, seed);
       alt.emplace_back(m.altitude_loss, seed);
       eff += m.effort;
-      ++nf;
       kmax = std::max(kmax, m.max_kappa);
       if (m.has_swing) {
         peak.emplace_back(m.peak_swing_deg, seed);
-        ++with_swing;
-        const double s = std::isfinite(m.settling) ? m.settling : 1e9;
-        settle.emplace_back(s, seed);
-        if (s <= 3.0) ++within;
+        settle.emplace_back(std::isfinite(m.settling) ? m.settling : 1e9, seed);
       }
     }
+    const int nf = all.cases - all.diverged, with_swing = all.with_swing;
     std::string dtext = fmt::format("{}/{}", div.size(), ms.size());
     if (!div.empty()) {
       dtext += " [";
@@ -486,7 +543,7 @@ std::string envelope_report(const EnvelopeConfig& env, const std::vector<Envelop
         "|\n",
         name, dtext, f(quantile(tilt, 1.0), "{:.1f} [{}]"), quantile(tilt, 0.95).first, quantile(tilt, 0.99).first,
         f(quantile(alt, 1.0), "{:.3f} [{}]"), quantile(alt, 0.95).first, f(quantile(peak, 1.0), "{:.1f} [{}]"),
-        quantile(peak, 0.95).first, within, with_swing, with_swing ? 100.0 * within / with_swing : 0.0,
+        quantile(peak, 0.95).first, all.settled, with_swing, with_swing ? 100.0 * all.settled / with_swing : 0.0,
         s95.second < 0 ? "-" : sf(s95.first),
         sw.second < 0 ? std::string("-") : sf(sw.first) + fmt::format(" [{}]", sw.second), nf ? eff / nf : 0.0, kmax);
   }
@@ -512,31 +569,36 @@ std::string envelope_report(const EnvelopeConfig& env, const std::vector<Envelop
                      s[1] / a, s[2] / a, s[3] / a, s[4] / a, s[5] / a, s[6] / b, s[7] / b);
   }
   // Per class.
+  std::vector<std::string> kinds;
+  kinds.reserve(per_kind.size());
+  for (const auto& [k, n] : per_kind) kinds.push_back(k);
   o << "\nPer class: diverged / cases, settled within 3 s / cases with a payload at the end, mean cost:\n\n";
-  o << "| controller |";
-  for (const auto& [k, n] : per_kind) o << " " << k << " |";
-  o << "\n|---|";
-  for (std::size_t i = 0; i < per_kind.size(); ++i) o << "---|";
+  tally_table(
+      o, kinds, cases, results,
+      [&kinds](const EnvelopeCase& c) {
+        return static_cast<int>(std::find(kinds.begin(), kinds.end(), c.kind) - kinds.begin());
+      },
+      true);
+  // Where in the ranges the misses are.
+  const auto& rg = env.ranges;
+  o << "\nBy cable length, by payload at the end and by control rate: diverged / cases, settled within 3 s / cases "
+       "with a payload at the end:\n\n";
+  const auto cable = range_bins(rg.cable_length, 4, "{:.3g}-{:.3g} m");
+  tally_table(o, cable.labels, cases, results,
+              [&](const EnvelopeCase& c) { return cable.bin(c.vehicle.cable_length); });
   o << "\n";
-  for (const auto& [name, ms] : results) {
-    o << "| " << name << " |";
-    for (const auto& [k, n] : per_kind) {
-      int d = 0, w = 0, sw = 0;
-      double cost = 0.0;
-      for (std::size_t i = 0; i < ms.size(); ++i) {
-        if (cases[i].kind != k) continue;
-        cost += case_cost(ms[i], cases[i]);
-        if (ms[i].diverged) {
-          ++d;
-        } else if (ms[i].has_swing) {
-          ++sw;
-          if (std::isfinite(ms[i].settling) && ms[i].settling <= 3.0) ++w;
-        }
-      }
-      o << fmt::format(" {}/{}, {}/{}, {:.2f} |", d, n, w, sw, cost / std::max(1, n));
-    }
-    o << "\n";
-  }
+  auto payload = range_bins(rg.payload_mass, 3, "{:.3g}-{:.3g} kg");
+  payload.labels.insert(payload.labels.begin(), "no payload");
+  tally_table(o, payload.labels, cases, results,
+              [&](const EnvelopeCase& c) { return c.payload_at_end ? 1 + payload.bin(c.vehicle.mass_payload) : 0; });
+  o << "\n";
+  std::vector<std::string> rates;
+  rates.reserve(rg.rates_hz.size());
+  for (double r : rg.rates_hz) rates.push_back(fmt::format("{:g} Hz", r));
+  tally_table(o, rates, cases, results, [&rg](const EnvelopeCase& c) {
+    const auto it = std::find(rg.rates_hz.begin(), rg.rates_hz.end(), c.rate_hz);
+    return static_cast<int>(it - rg.rates_hz.begin());
+  });
   return o.str();
 }
 

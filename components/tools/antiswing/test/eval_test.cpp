@@ -63,6 +63,34 @@ RunOptions in_repo() {
 
 std::string root_arg() { return "--root '" + kRoot.string() + "'"; }
 
+/// vehicle/state's validity over a flight: valid at some point, and how many samples were not
+/// valid after the first valid one.
+struct Validity {
+  bool was_valid = false;
+  int invalid_after_valid = 0;
+};
+
+/// Flies `f` to its end, asserting no divergence at any step; `each_step` runs after every step
+/// (to poll the caller's own subscribers).
+template <class EachStep>
+Validity fly_watching_validity(GraphFlight& f, const EachStep& each_step) {
+  Validity v;
+  auto state = f.graph().bus().subscriber(bus::topics::kVehicleState);
+  state.on_sample([&](const msg::VehicleState& s) {
+    if (s.valid()) v.was_valid = true;
+    if (v.was_valid && !s.valid()) ++v.invalid_after_valid;
+  });
+  while (!f.done()) {
+    f.step();
+    state.poll();
+    each_step();
+    const std::string diverged = divergence_reason(f.truth());
+    EXPECT_EQ(diverged, "") << "t = " << f.time() << ": " << f.failsafe_reason();
+    if (!diverged.empty()) break;
+  }
+  return v;
+}
+
 class TempDir : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -113,33 +141,43 @@ TEST(GraphFlight, EvalEnvelopeCase42ChainedMocapBurstsAreFlownThroughValid) {
   ASSERT_EQ(c.seed, 42u);
   ASSERT_EQ(c.kind, "hover_empty");
   GraphFlight f(c.vehicle, c.scenario, "lqr", controller("lqr.yaml"), c.seed, c.rate_hz, in_repo());
-  auto state = f.graph().bus().subscriber(bus::topics::kVehicleState);
   auto pose = f.graph().bus().subscriber(bus::topics::kMocapPose);
-  bool was_valid = false;
-  int invalid_after_valid = 0;
   std::optional<std::uint64_t> last_tracked;
   std::uint64_t longest_gap_ns = 0;
-  state.on_sample([&](const msg::VehicleState& s) {
-    if (s.valid()) was_valid = true;
-    if (was_valid && !s.valid()) ++invalid_after_valid;
-  });
   pose.on_sample([&](const msg::MocapPose& p) {
     if (!p.tracking_valid()) return;
     if (last_tracked) longest_gap_ns = std::max(longest_gap_ns, p.timestamp_sample() - *last_tracked);
     last_tracked = p.timestamp_sample();
   });
-  while (!f.done()) {
-    f.step();
-    state.poll();
-    pose.poll();
-    ASSERT_EQ(divergence_reason(f.truth()), "") << "t = " << f.time() << ": " << f.failsafe_reason();
-  }
+  const Validity v = fly_watching_validity(f, [&] { pose.poll(); });
+  ASSERT_FALSE(HasFailure());
   EXPECT_GT(f.time(), 59.9);
   EXPECT_GT(longest_gap_ns, 450'000'000u);  // the draw still holds the chained bursts
-  EXPECT_TRUE(was_valid);
-  EXPECT_EQ(invalid_after_valid, 0);
+  EXPECT_TRUE(v.was_valid);
+  EXPECT_EQ(v.invalid_after_valid, 0);
   EXPECT_EQ(f.failsafe_reason(), "");
   EXPECT_EQ(f.graph().estimator()->core().stats().pose_lost_resets, 0u);
+}
+
+TEST(GraphFlight, EvalEnvelopeCase158APushOnALightPayloadKeepsTheStateValid) {
+  // Case 158 of config/envelope/eval.yaml: a push on a 0.08 kg payload on 0.40 m at 120 Hz,
+  // 8 ms of swing latency. The push kicks the swing rate beyond what the estimator's pendulum
+  // model lets it follow, so the swing is gated; 10 gated samples of the ~133 Hz stream took
+  // longer than swing_timeout_s, vehicle/state turned invalid, the monitor failed safe and the
+  // mixer's descent landed every controller. Now the gated run re-initialises the swing filter
+  // at half the timeout, at the run's own rate (docs/estimator.md, "Validity").
+  const auto env = config::load_file<EnvelopeConfig>(kRoot / "config/envelope/eval.yaml");
+  const EnvelopeCase c = draw_case(env, vehicle(), 158);
+  ASSERT_EQ(c.seed, 158u);
+  ASSERT_EQ(c.kind, "pushes");
+  ASSERT_LT(c.vehicle.mass_payload, 0.1);  // the draw is still the light payload
+  GraphFlight f(c.vehicle, c.scenario, "lqr", controller("lqr.yaml"), c.seed, c.rate_hz, in_repo());
+  const Validity v = fly_watching_validity(f, [] {});
+  ASSERT_FALSE(HasFailure());
+  EXPECT_TRUE(v.was_valid);
+  EXPECT_EQ(v.invalid_after_valid, 0);
+  EXPECT_EQ(f.failsafe_reason(), "");
+  EXPECT_GE(f.graph().estimator()->core().stats().swing_resets, 1u);  // the push was outside the gate
 }
 
 TEST(GraphFlight, ThesisVerbatimIsNeverArmed) {

@@ -334,6 +334,46 @@ TEST(Envelope, SettlingIsMeasuredFromAGustAndAClaspToo) {
   EXPECT_DOUBLE_EQ(first_disturbance_start(s), 2.0);  // the steady wind is not a disturbance
 }
 
+// The report breaks the cases down by cable length (4 equal bins of the range), by payload at
+// the end (none, then 3 bins of the mass range) and by control rate: each cell is diverged /
+// cases, settled within 3 s / cases with a payload at the end. Four cases, worked by hand:
+//   0: L 0.31 m, 0.45 kg, 120 Hz, diverged       -> cable bin 0.3-0.525, payload 0.35-0.5, 120 Hz
+//   1: L 0.60 m, 0.10 kg, 250 Hz, settled in 2 s -> 0.525-0.75, 0.05-0.2, 250 Hz
+//   2: L 1.20 m, 0.20 kg, 250 Hz, not settled    -> 0.975-1.2 (the range's end), 0.2-0.35, 250 Hz
+//   3: L 1.00 m, no payload at the end, 1000 Hz  -> 0.975-1.2, no payload, 1000 Hz
+TEST(Envelope, TheReportBreaksTheCasesDownByCableLengthPayloadAndRate) {
+  EnvelopeConfig env;
+  env.ranges.cable_length = {0.3, 1.2};
+  env.ranges.payload_mass = {0.05, 0.5};
+  env.ranges.rates_hz = {120.0, 250.0, 1000.0};
+  const double L[4] = {0.31, 0.60, 1.20, 1.00}, mass[4] = {0.45, 0.10, 0.20, 0.30}, rate[4] = {120, 250, 250, 1000};
+  std::vector<EnvelopeCase> cases(4);
+  std::vector<CaseMetrics> ms(4);
+  for (std::size_t i = 0; i < 4; ++i) {
+    cases[i].seed = i;
+    cases[i].kind = "pushes";
+    cases[i].scenario.duration = 10.0;
+    cases[i].vehicle.cable_length = L[i];
+    cases[i].vehicle.mass_payload = mass[i];
+    cases[i].rate_hz = rate[i];
+  }
+  cases[3].payload_at_end = false;
+  ms[0].diverged = true;
+  ms[0].t_diverged = 5.0;
+  ms[1].settling = 2.0;
+  ms[3].has_swing = false;
+  const std::string text = envelope_report(env, cases, {{"law", ms}});
+  const auto has = [&text](const std::string& line) {
+    EXPECT_NE(text.find(line), std::string::npos) << line << " not in:\n" << text;
+  };
+  has("| controller | 0.3-0.525 m | 0.525-0.75 m | 0.75-0.975 m | 0.975-1.2 m |\n");
+  has("| law | 1/1, 0/0 | 0/1, 1/1 | 0/0, 0/0 | 0/2, 0/1 |\n");
+  has("| controller | no payload | 0.05-0.2 kg | 0.2-0.35 kg | 0.35-0.5 kg |\n");
+  has("| law | 0/1, 0/0 | 0/1, 1/1 | 0/1, 0/1 | 1/1, 0/0 |\n");
+  has("| controller | 120 Hz | 250 Hz | 1000 Hz |\n");
+  has("| law | 1/1, 0/0 | 0/2, 1/2 | 0/1, 0/0 |\n");
+}
+
 // A diverged case's reason carries the failsafe's reasons, with commas and quotes: the CSV
 // quotes that field (RFC 4180) so that every row keeps the header's columns.
 TEST(Envelope, CsvQuotesAReasonWithCommasAndQuotes) {

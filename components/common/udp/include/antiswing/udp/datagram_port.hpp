@@ -34,6 +34,11 @@ struct Datagram {
   std::vector<std::uint8_t> bytes;
   Endpoint from;
   bool truncated = false;  ///< larger than the receive buffer: `bytes` holds its beginning only
+  /// When the datagram arrived, ns on the steady clock (runtime::SteadyClock, CLOCK_MONOTONIC):
+  /// the kernel's receive stamp for a UdpPort (SO_TIMESTAMPNS), so the time it waited in the
+  /// socket buffer for the reader's next poll is not lost. Unset if not known (MemoryPort: the
+  /// reader's own time stands for it).
+  std::optional<std::int64_t> received_ns;
 };
 
 class DatagramPort {
@@ -71,6 +76,8 @@ class UdpPort final : public DatagramPort {
   std::optional<Datagram> receive() override;
   bool send_to(const Endpoint& to, std::span<const std::uint8_t> bytes) override;
   Endpoint local_endpoint() const override { return local_; }
+  /// The socket, for poll(2) or epoll (reading from it directly bypasses receive()'s stamps).
+  int native_handle() const { return fd_; }
 
  private:
   int fd_ = -1;

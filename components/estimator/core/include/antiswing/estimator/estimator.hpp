@@ -86,9 +86,13 @@ struct EstimatorParams {
   double max_imu_gap_s = 0.1;    ///< s, a longer gap between IMU samples: navigation re-initialised
   bool require_swing = true;     ///< valid needs swing_valid as well as pose_valid
   // Plausibility limits (absurd inputs are rejected).
-  double max_gyro = 35.0;        ///< rad/s
-  double max_accel = 160.0;      ///< m/s^2
-  double max_position = 100.0;   ///< m, |p| in W
+  double max_gyro = 35.0;       ///< rad/s
+  double max_accel = 160.0;     ///< m/s^2
+  double max_position = 100.0;  ///< m, |p| in W
+  /// m/s, the fastest motion between consecutive poses: a re-initialisation takes its
+  /// velocity from the rejected poses after the newest faster step (a jump of the tracked
+  /// body, e.g. a reset of the simulator or a re-origin of the mocap), not across it.
+  double max_speed = 30.0;
   double max_swing_deg = 85.0;   ///< deg, |alpha| per axis
   double max_swing_rate = 20.0;  ///< rad/s
 };
@@ -135,7 +139,8 @@ struct EstimatorStats {
   std::uint64_t not_ready = 0;   ///< swing before the first pose, IMU before the first pose
   std::uint64_t nav_resets = 0;  ///< navigation re-initialised (gap, divergence, rejections)
   /// Poses that failed the gate while the position was lost (not valid by pose_timeout_s or
-  /// max_position_std): position and attitude reset to them instead of rejecting them.
+  /// max_position_std): position and attitude reset to them instead of rejecting them (the
+  /// reset_after_rejections-th rejected pose in a row re-initialises instead: nav_resets).
   std::uint64_t pose_lost_resets = 0;
   std::uint64_t swing_resets = 0;
   std::uint64_t pose_dropouts = 0;       ///< untracked frames reported with note_pose_dropout()
@@ -203,7 +208,11 @@ class Estimator {
   struct Applied {
     M m;
     bool reinit = false;  // re-initialise the filter from m instead of correcting it
-    bool reset = false;   // pose only: the filter was lost, position and attitude reset to m
+    /// With reinit: the rate the consecutive gated measurements before m move at (their
+    /// least-squares slope, W; swing: the first two components), the velocity/swing rate the
+    /// filter restarts with.
+    Vector3d reinit_rate = Vector3d::Zero();
+    bool reset = false;  // pose only: the filter was lost, position and attitude reset to m
   };
   struct PendingSwing {
     SwingMeasurement m;
@@ -224,8 +233,8 @@ class Estimator {
   };
 
   void predict(const Node& from, Node& to) const;
-  /// Position and attitude from m, velocity 0 (init_velocity_std), biases kept if keep_biases.
-  void init_nav_at(Node& n, const PoseMeasurement& m, bool keep_biases) const;
+  /// Position and attitude from m, velocity v (init_velocity_std), biases kept if keep_biases.
+  void init_nav_at(Node& n, const PoseMeasurement& m, bool keep_biases, const Vector3d& v = Vector3d::Zero()) const;
   void reset_pose_at(Node& n, const PoseMeasurement& m) const;
   /// The position at node n is lost at t_ns: no fused pose within pose_timeout_s before t_ns,
   /// or its position 1-sigma above max_position_std. The one rule behind pose_valid and behind
@@ -253,7 +262,10 @@ class Estimator {
   std::optional<ImuMeasurement> pending_imu_, last_imu_;  // newest IMU sample (before the first pose / ever)
   std::optional<std::int64_t> last_imu_t_, last_pose_t_, last_swing_t_;  // ns, newest input of each kind
   std::optional<std::int64_t> last_pose_fused_t_, last_swing_fused_t_;   // ns, newest fused sample time
-  int pose_rejections_ = 0, swing_rejections_ = 0;                       // consecutive gated
+  /// The consecutive gated measurements of each kind since the last fused one: sample time
+  /// (ns) and value (pose: p_WB; swing: alpha in W, third component 0).
+  using RejectedRun = std::vector<std::pair<std::int64_t, Vector3d>>;
+  RejectedRun pose_run_, swing_run_;
   EstimatorStats stats_;
 };
 

@@ -4,10 +4,14 @@
 /// process, cyclone_ports.hpp; a test fills the inputs itself), feeds the rules engine
 /// (antiswing::safety, components/safety_monitor/core) and publishes the decision.
 ///
-/// Per step(t_ns):
+/// Per step(tick_ns):
 ///   1. ports.read(): every sample of every watched topic since the last step, and each
 ///      reader's DDS statuses (deadline missed, alive writers).
-///   2. Reader statuses, then samples, go to the engine at t_ns; update(t_ns) decides.
+///   2. Reader statuses, then samples, go to the engine at t; update(t) decides. t is tick_ns,
+///      or, with a clock, the clock's time after the read (never earlier than tick_ns): a decision
+///      is never stamped before an input it is based on arrived, so a reader of several
+///      processes' stamps (the flight report, a recording) sees the monitor's reaction after
+///      its cause even when the tick was preempted between its start and the read.
 ///   3. safety/status is published on every transition (logged: warn for WARNING/NOMINAL,
 ///      error for FAILSAFE/KILL, with the reason) and at least every publish_period_s.
 ///   4. The mixer's state (actuators/status) is logged when it changes (context for the log;
@@ -22,6 +26,7 @@
 #include <vector>
 
 #include "antiswing/config/schema.hpp"
+#include "antiswing/runtime/clock.hpp"
 #include "antiswing/runtime/loop.hpp"
 #include "antiswing/safety/rules_engine.hpp"
 
@@ -79,11 +84,13 @@ class MonitorPorts {
 
 class SafetyMonitorNode {
  public:
-  /// Throws std::invalid_argument on an inconsistent rules config.
-  SafetyMonitorNode(MonitorPorts& ports, const SafetyMonitorConfig& cfg);
+  /// Throws std::invalid_argument on an inconsistent rules config. `clock` (the process's wall
+  /// clock; nullptr in lockstep, where time moves only between steps): read after the inputs
+  /// to stamp the decision (step, 2.).
+  SafetyMonitorNode(MonitorPorts& ports, const SafetyMonitorConfig& cfg, runtime::Clock* clock = nullptr);
 
-  /// One loop tick at t_ns (ns, the node's clock); `loop` feeds the heartbeat.
-  void step(std::int64_t t_ns, const runtime::LoopStats& loop = {});
+  /// One loop tick, due at tick_ns (ns, the node's clock); `loop` feeds the heartbeat.
+  void step(std::int64_t tick_ns, const runtime::LoopStats& loop = {});
   /// Publishes the final heartbeat (HEALTH_STOPPING); the mixer then sees the monitor fall silent.
   void stop(std::int64_t t_ns, const runtime::LoopStats& loop = {});
 
@@ -98,6 +105,7 @@ class SafetyMonitorNode {
 
   MonitorPorts& ports_;
   SafetyMonitorConfig cfg_;
+  runtime::Clock* clock_;
   safety::RulesEngine engine_;
   MonitorInputs inputs_;
   safety::Decision decision_;
