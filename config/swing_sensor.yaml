@@ -14,9 +14,9 @@ use_event_time: true             # input_event stamps (CLOCK_MONOTONIC via EVIOC
 max_event_age_s: 0.5
 max_events_per_step: 4096
 calibration:                     # measure on the bench: docs/swing_sensor.md "Calibration"
-  beta_x: {axis: 0, centre_counts: 511.5, counts_per_rad: 651.27, inverted: false}
-  beta_y: {axis: 1, centre_counts: 511.5, counts_per_rad: 651.27, inverted: false}
-  max_angle: 1.2217              # rad (70 deg)
+  beta_x: {axis: 0, centre_counts: 511.5, counts_per_rad: 366.34, inverted: false}
+  beta_y: {axis: 1, centre_counts: 511.5, counts_per_rad: 366.34, inverted: false}
+  max_angle: 1.3963              # rad (80 deg): a pot with +-80 deg of travel (the simulated one; 1023 counts over 160 deg)
 filter:
   accel_psd: 0.5                 # rad^2/s^3
   measurement_std: 0.0022        # rad

@@ -17,7 +17,7 @@ antiswing_add_gtest(antiswing_swing_node_test SOURCES test/swing_sensor_node_tes
 
 # Integration: the process over Fast DDS on loopback.
 antiswing_add_gtest(antiswing_swing_process_test SOURCES test/swing_sensor_process_test.cpp
-  LIBS antiswing::test_support antiswing::bus_fastdds antiswing::evdev LABELS integration)
+  LIBS antiswing::test_support antiswing::bus_fastdds antiswing::evdev antiswing::swing_core LABELS integration)
 target_compile_definitions(antiswing_swing_process_test PRIVATE
   SWING_SENSOR_BIN="$<TARGET_FILE:antiswing_swing_sensor>")
 add_dependencies(antiswing_swing_process_test antiswing_swing_sensor)

@@ -123,6 +123,23 @@ TEST(ImuModel, BiasRandomWalkGrowsWithSqrtTime) {
   EXPECT_NEAR(stats(finals).std, 0.01 * std::sqrt(4.0), 0.2 * 0.02);
 }
 
+// The default pot reads every swing up to the safety monitor's swing limit (70 deg,
+// config/safety_monitor.yaml) and the envelope's largest pushes (about 62 deg free) inside its
+// travel: a pot that sat at its rail there (the earlier +-45 deg) reported 45 deg for a 60-80
+// deg swing.
+TEST(SwingSensorModel, TheDefaultPotReadsSwingsBeyondTheSafetyLimitInsideItsTravel) {
+  SwingSensorConfig c;
+  c.noise_std_deg = 0.0;
+  SwingSensorModel m(c, 1);
+  const int full = (1 << c.adc_bits) - 1;
+  for (double deg : {-75.0, -70.0, 62.0, 70.0, 75.0}) {
+    const int code = m.encode(deg * math::kDegToRad);
+    EXPECT_GT(code, 0) << deg;
+    EXPECT_LT(code, full) << deg;
+    EXPECT_NEAR(m.decode(code), deg * math::kDegToRad, m.quantum()) << deg;
+  }
+}
+
 TEST(SwingSensorModel, QuantisationStepAndCalibration) {
   SwingSensorConfig c;
   c.adc_bits = 10;

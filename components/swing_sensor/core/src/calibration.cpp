@@ -36,6 +36,12 @@ BodyAngles counts_to_body(const std::array<std::int64_t, 2>& counts, const Swing
       return out;
     }
   }
+  for (std::size_t i = 0; i < 2; ++i) {
+    if (counts[i] == range.min[i] || counts[i] == range.max[i]) {
+      out.check = CountCheck::kAtRail;
+      return out;
+    }
+  }
   const AxisCalibration* axes[2] = {&cal.beta_x, &cal.beta_y};
   for (int i = 0; i < 2; ++i) {
     const AxisCalibration& a = *axes[i];

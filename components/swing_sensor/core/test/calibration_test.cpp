@@ -46,7 +46,10 @@ TEST(Calibration, OutOfRangeCountsAndImplausibleAnglesAreRejected) {
   range.max = {1000, 1000};
   EXPECT_EQ(counts_to_body({5, 500}, cal, range).check, CountCheck::kOutOfRange);
   EXPECT_EQ(counts_to_body({500, 1001}, cal, range).check, CountCheck::kOutOfRange);
-  EXPECT_EQ(counts_to_body({10, 1000}, cal, range).check, CountCheck::kOk) << "the limits are inclusive";
+  EXPECT_EQ(counts_to_body({11, 999}, cal, range).check, CountCheck::kOk) << "inside the limits";
+  // At a limit the pot is at the end of its travel: the cable is at least that far out.
+  EXPECT_EQ(counts_to_body({10, 500}, cal, range).check, CountCheck::kAtRail);
+  EXPECT_EQ(counts_to_body({500, 1000}, cal, range).check, CountCheck::kAtRail);
   cal.max_angle = 20.0 * kDeg;
   EXPECT_EQ(counts_to_body({511 + 300, 511}, cal, range).check, CountCheck::kAngleTooLarge);  // ~26 deg
 }

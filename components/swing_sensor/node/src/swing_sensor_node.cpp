@@ -322,14 +322,27 @@ bool SwingSensorNode::process(std::int64_t t_ns, const Reading& r) {
   ++stats_.readings;
   const auto b = swing::counts_to_body(r.counts, cfg_.calibration, range_);
   if (b.check != swing::CountCheck::kOk) {
-    const bool range = b.check == swing::CountCheck::kOutOfRange;
-    ++(range ? stats_.out_of_range : stats_.too_large);
+    std::string why;
+    switch (b.check) {
+      case swing::CountCheck::kOutOfRange:
+        ++stats_.out_of_range;
+        why = fmt::format("outside the range [{}, {}] x [{}, {}] (disconnected or shorted pot?)", range_.min[0],
+                          range_.max[0], range_.min[1], range_.max[1]);
+        break;
+      case swing::CountCheck::kAtRail:
+        ++stats_.at_rail;
+        why = fmt::format(
+            "at an end of the range [{}, {}] x [{}, {}]: the pot is at the end of its travel, the swing is at "
+            "least that large (or the wiper lost contact)",
+            range_.min[0], range_.max[0], range_.min[1], range_.max[1]);
+        break;
+      default:
+        ++stats_.too_large;
+        why = "angle beyond calibration.max_angle";
+        break;
+    }
     mark_rejected(t_ns);
-    warn(t_ns, kRange,
-         fmt::format("swing pot: reading ({}, {}) counts rejected: {}", r.counts[0], r.counts[1],
-                     range ? fmt::format("outside the range [{}, {}] x [{}, {}] (disconnected or shorted pot?)",
-                                         range_.min[0], range_.max[0], range_.min[1], range_.max[1])
-                           : "angle beyond calibration.max_angle"));
+    warn(t_ns, kRange, fmt::format("swing pot: reading ({}, {}) counts rejected: {}", r.counts[0], r.counts[1], why));
     return false;
   }
   if (!attitude_fresh()) ++stats_.no_attitude;

@@ -45,8 +45,11 @@ SwingSensorNodeConfig level_cfg() {
   return c;
 }
 
-/// Counts of a body angle with the default calibration (10 bit over +-45 deg).
-std::int32_t counts_of(double beta) { return static_cast<std::int32_t>(std::lround(511.5 + beta * 651.27)); }
+/// Counts of a body angle with the default calibration (10 bit over +-80 deg).
+std::int32_t counts_of(double beta) {
+  const swing::AxisCalibration a;
+  return static_cast<std::int32_t>(std::lround(a.centre_counts + beta * a.counts_per_rad));
+}
 
 class SwingNodeTest : public ::testing::Test {
  protected:
@@ -204,6 +207,33 @@ TEST_F(SwingNodeTest, DeviceRangeFromEviocgabsElseConfigAndOutOfRangeRejected) {
   SwingSensorNode node(bus, cfg, &dev);
   node.step(kT0);
   EXPECT_EQ(node.range().max[0], 4095) << "EVIOCGABS wins when use_device_range";
+}
+
+// A pot at the end of its travel reads its rail, however far out the cable is: that count is
+// a bound, not the angle, and must not reach the filter as one (a 60 deg swing on a 45 deg pot
+// read as 45 deg hid it from the controller and the safety monitor's swing limit). Rejected,
+// counted, and the stream turns invalid once it is stale; a reading inside the travel is
+// accepted again.
+TEST_F(SwingNodeTest, APotAtTheEndOfItsTravelIsRejectedNotReportedAsTheRailsAngle) {
+  auto cfg = level_cfg();
+  SwingSensorNode node(bus, cfg, &dev);  // no abs info: the range is range_* (0..1023)
+  std::int64_t t = kT0;
+  run_frames(node, t, 40, counts_of(0.5), counts_of(0.0));
+  ASSERT_TRUE(bus.last_published(topics::kSwing)->valid());
+  const auto accepted = node.stats().accepted;
+  run_frames(node, t, 40, 1023, counts_of(0.0));  // 200 ms at the rail
+  EXPECT_EQ(node.stats().at_rail, 40u);
+  EXPECT_EQ(node.stats().accepted, accepted);
+  EXPECT_GE(node.stats().rejected_inputs(), 40u);
+  const auto last = bus.last_published(topics::kSwing);
+  EXPECT_FALSE(last->valid()) << "no measurement for longer than stale_timeout_s";
+  EXPECT_LT(last->alpha_x(), 0.6) << "the rail's angle (1.40 rad) never entered the filter";
+  run_frames(node, t, 3, 0, counts_of(0.0));  // the other rail
+  EXPECT_EQ(node.stats().at_rail, 43u);
+  run_frames(node, t, 40, counts_of(1.2), counts_of(0.0));  // 69 deg: inside the travel
+  EXPECT_GT(node.stats().accepted, accepted);
+  EXPECT_TRUE(bus.last_published(topics::kSwing)->valid());
+  EXPECT_NEAR(bus.last_published(topics::kSwing)->alpha_x(), 1.2, 5e-3);
 }
 
 TEST_F(SwingNodeTest, StaleFifoLikeStreamPublishesInvalidAndRecovers) {

@@ -15,6 +15,7 @@
 
 #include "antiswing/bus/fastdds_bus.hpp"
 #include "antiswing/evdev/input_event.hpp"
+#include "antiswing/swing/calibration.hpp"
 #include "child_process.hpp"
 #include "process_fixture.hpp"
 
@@ -23,6 +24,7 @@ using antiswing::testing::ChildProcess;
 using namespace std::chrono_literals;
 namespace topics = antiswing::bus::topics;
 namespace ev = antiswing::evdev;
+const antiswing::swing::AxisCalibration kCal;  // the default calibration (the simulated pot)
 
 std::int64_t now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
@@ -107,7 +109,8 @@ TEST_F(SwingProcess, FifoDeviceDisappearsComesBackAndSurvivesGarbage) {
   auto stream_until_valid = [&](int w, double alpha_x) {
     const auto end = std::chrono::steady_clock::now() + 15s;
     while (std::chrono::steady_clock::now() < end) {
-      const auto b = frame_bytes(static_cast<std::int32_t>(std::lround(511.5 + alpha_x * 651.27)), 512);
+      const auto b =
+          frame_bytes(static_cast<std::int32_t>(std::lround(kCal.centre_counts + alpha_x * kCal.counts_per_rad)), 512);
       if (::write(w, b.data(), b.size()) < 0) return false;
       if (swing_sub.wait_for_sample(5ms) && swing_sub.latest().valid() &&
           std::abs(swing_sub.latest().alpha_x() - alpha_x) < 0.01)

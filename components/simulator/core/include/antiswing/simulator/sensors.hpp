@@ -51,7 +51,7 @@ struct SwingSensorConfig {
   double latency = 0.002;      ///< s
   double noise_std_deg = 0.1;  ///< deg, before quantisation
   int adc_bits = 10;           ///< ADC resolution, bits
-  double span_deg = 45.0;      ///< +-span maps to the full ADC range, deg
+  double span_deg = 80.0;      ///< +-span maps to the full ADC range, deg (beyond it the counts sit at a rail)
 };
 struct SensorConfig {
   MocapConfig mocap;

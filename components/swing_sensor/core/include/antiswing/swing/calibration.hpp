@@ -24,7 +24,7 @@ namespace antiswing::swing {
 struct AxisCalibration {
   std::int64_t axis = 0;           ///< device axis giving this angle: 0 (x / adc_x) or 1 (y / adc_y)
   double centre_counts = 511.5;    ///< counts at beta = 0 (cable along -Z_B)
-  double counts_per_rad = 651.27;  ///< counts per rad (10-bit ADC over +-45 deg: 1023 / (pi/2))
+  double counts_per_rad = 366.34;  ///< counts per rad (10-bit ADC over +-80 deg: 1023 / (160 deg in rad))
   bool inverted = false;           ///< true: counts grow toward negative beta
 };
 void visit_config(config::Visitor& v, AxisCalibration& c);
@@ -34,7 +34,7 @@ struct SwingCalibration {
   AxisCalibration beta_x{.axis = 0};
   AxisCalibration beta_y{.axis = 1};
   /// Largest plausible |beta| (body frame), rad: a reading beyond it is out of range.
-  double max_angle = 1.2217;  // rad (70 deg)
+  double max_angle = 1.3963;  // rad (80 deg: the simulated pot's travel)
 };
 void visit_config(config::Visitor& v, SwingCalibration& c);
 
@@ -44,11 +44,13 @@ struct CountRange {
   std::array<std::int64_t, 2> max{1023, 1023};
 };
 
-enum class CountCheck : std::uint8_t { kOk = 0, kOutOfRange = 1, kAngleTooLarge = 2 };
+enum class CountCheck : std::uint8_t { kOk = 0, kOutOfRange = 1, kAngleTooLarge = 2, kAtRail = 3 };
 
 /// Body-frame angles of a reading, or why it is rejected: a count outside `range`
-/// (kOutOfRange: the pot is disconnected or shorted, or the range is wrong) or
-/// |beta| > max_angle (kAngleTooLarge).
+/// (kOutOfRange: the pot is disconnected or shorted, or the range is wrong), a count equal to
+/// either end of `range` (kAtRail: the pot is at the end of its travel, so the cable is at
+/// least that far out and the reading is a bound, not a measurement; a pot whose wiper lost
+/// contact reads there too) or |beta| > max_angle (kAngleTooLarge).
 struct BodyAngles {
   CountCheck check = CountCheck::kOk;
   Vector2d beta = Vector2d::Zero();  ///< rad, body frame (valid when check == kOk)

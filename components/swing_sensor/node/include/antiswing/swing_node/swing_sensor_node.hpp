@@ -88,6 +88,7 @@ struct SwingSensorNodeStats {
   std::uint64_t accepted = 0;        ///< readings given to the filter
   std::uint64_t out_of_range = 0;    ///< counts outside the range
   std::uint64_t too_large = 0;       ///< |beta| above max_angle
+  std::uint64_t at_rail = 0;         ///< a count at an end of the range: the pot at the end of its travel
   std::uint64_t out_of_order = 0;    ///< reading time not after the previous one
   std::uint64_t clock_mismatch = 0;  ///< event stamp implausible: receive time used
   std::uint64_t held_repeats = 0;    ///< held values of a quiet evdev device re-used
@@ -102,8 +103,8 @@ struct SwingSensorNodeStats {
   std::uint64_t published = 0;
   std::uint64_t published_invalid = 0;
   [[nodiscard]] std::uint64_t rejected_inputs() const {
-    return out_of_range + too_large + out_of_order + open_failures + disconnects + syn_dropped + stale_episodes +
-           attitude_rejected;
+    return out_of_range + too_large + at_rail + out_of_order + open_failures + disconnects + syn_dropped +
+           stale_episodes + attitude_rejected;
   }
 };
 
