@@ -11,7 +11,9 @@
 #     re-run on today's code (config/controller/checks/rt_*) on the same 60 cases and Table 3.1;
 #     the anti_swing searches with corners (config/controller/checks/ct*_anti_swing) likewise;
 #     the robust term at the envelope's edges (checks/as_no_robust_term against anti_swing and
-#     anti_swing_linear: all 200 cases, the 24 cases of tune_corners.yaml, Table 3.1);
+#     anti_swing_linear: all 200 cases, the 24 cases of tune_corners.yaml, Table 3.1), with two
+#     points between them (checks/as_rho0_1, as_rho0_5), and the same sweep and the LQR on the
+#     tuning envelope measured as the evaluation envelope is (config/envelope/tune_check.yaml);
 #   - docs/img/recording_*.png (docs/recording.md): `antiswing plot` on an eval flight's MCAP.
 # Only the text between the marker comments `<!-- generated:NAME -->` and
 # `<!-- /generated:NAME -->` is rewritten; the rest of docs/results.md is prose and tables
@@ -55,6 +57,7 @@ envelope_args=(--envelope config/envelope/eval.yaml --cases 60 --jobs "$jobs")
 envelope_all_args=(--envelope config/envelope/eval.yaml --cases 200 --jobs "$jobs")
 corners_args=(--envelope config/envelope/corners.yaml --cases 8 --jobs "$jobs")
 tune_corners_args=(--envelope config/envelope/tune_corners.yaml --cases 24 --jobs "$jobs")
+tune_check_args=(--envelope config/envelope/tune_check.yaml --cases 200 --jobs "$jobs")
 if ((short)); then
   eval_args=(--seeds 2 --duration 4)
   checks_args=(--seeds 1 --duration 3)
@@ -63,6 +66,7 @@ if ((short)); then
   envelope_all_args=("${envelope_args[@]}")
   corners_args=(--envelope config/envelope/corners.yaml --cases 1 --jobs "$jobs")
   tune_corners_args=(--envelope config/envelope/tune_corners.yaml --cases 1 --jobs "$jobs")
+  tune_check_args=(--envelope config/envelope/tune_check.yaml --cases 1 --jobs "$jobs")
 fi
 # Every shipped setting, in the order of the section 0 tables.
 section0_controllers=(--controller anti_swing --controller anti_swing_linear --controller anti_swing_no_gamma
@@ -112,12 +116,17 @@ cornered_controllers=(--controller anti_swing --controller checks/ct1_anti_swing
 # Section 0, "The robust term at the envelope's edges" (blocks robust, robust_tune, robust31): the shipped
 # anti_swing against the same gains with the robust term's amplitude capped at 1e-6 (checks/as_no_robust_term)
 # and against anti_swing_linear, on all 200 evaluation cases, on the 24 cases of the tuning envelope with corners,
-# and on Table 3.1.
-robust_controllers=(--controller anti_swing --controller checks/as_no_robust_term --controller anti_swing_linear)
+# and on Table 3.1; with two caps between (checks/as_rho0_1, checks/as_rho0_5).
+robust_controllers=(--controller anti_swing --controller checks/as_rho0_5 --controller checks/as_rho0_1
+  --controller checks/as_no_robust_term --controller anti_swing_linear)
 "$tool" --log-level warn eval "${envelope_all_args[@]}" "${robust_controllers[@]}" --out "$out/robust" > /dev/null
 "$tool" --log-level warn eval "${tune_corners_args[@]}" "${robust_controllers[@]}" --out "$out/robust_tune" > /dev/null
 "$tool" --log-level warn eval --scenario config/scenarios/hover_push_wind.yaml "${robust_controllers[@]}" \
   "${table31_args[@]}" --out "$out/robust31" --no-plots > /dev/null
+# Section 0, "The robust term's amplitude on the tuning side" (block robust_sweep): the same caps and the LQR on
+# tune.yaml's first 200 cases flown 20 s after the last disturbance (config/envelope/tune_check.yaml).
+"$tool" --log-level warn eval "${tune_check_args[@]}" "${robust_controllers[@]}" --controller lqr \
+  --out "$out/robust_sweep" > /dev/null
 # Section 0, "The delay corner" (block corners): every tuned setting at the slow, late, light end
 # of the evaluation envelope's ranges.
 "$tool" --log-level warn eval "${corners_args[@]}" --controller anti_swing --controller anti_swing_linear \
@@ -170,6 +179,7 @@ replace_block cornered31 "$out/cornered31/table.md"
 replace_block robust "$out/robust/envelope.md"
 replace_block robust_tune "$out/robust_tune/envelope.md"
 replace_block robust31 "$out/robust31/table.md"
+replace_block robust_sweep "$out/robust_sweep/envelope.md"
 
 # Outside the markers nothing may change.
 strip() { awk '/^<!-- generated:/ { skip = 1; next } /^<!-- \/generated:/ { skip = 0; next } !skip' "$1"; }
@@ -187,7 +197,7 @@ for png in position_error.png attitude_error.png swing_angles.png; do
     ((short)) || exit 1
   fi
 done
-for block in eval checks envelope table31 bandwidth corners retuned retuned31 cornered cornered31 robust robust_tune robust31; do
+for block in eval checks envelope table31 bandwidth corners retuned retuned31 cornered cornered31 robust robust_tune robust31 robust_sweep; do
   grep -qxF "<!-- generated:$block -->" "$docs_out/results.md" || { echo "reproduce: lost block $block" >&2; exit 1; }
 done
 grep -q '^| anti_swing |' "$docs_out/results.md" || { echo "reproduce: no anti_swing row in the eval table" >&2; exit 1; }
