@@ -322,19 +322,21 @@ bool SwingSensorNode::process(std::int64_t t_ns, const Reading& r) {
   ++stats_.readings;
   const auto b = swing::counts_to_body(r.counts, cfg_.calibration, range_);
   if (b.check != swing::CountCheck::kOk) {
+    const auto range = [this] {
+      return fmt::format("[{}, {}] x [{}, {}]", range_.min[0], range_.max[0], range_.min[1], range_.max[1]);
+    };
     std::string why;
     switch (b.check) {
       case swing::CountCheck::kOutOfRange:
         ++stats_.out_of_range;
-        why = fmt::format("outside the range [{}, {}] x [{}, {}] (disconnected or shorted pot?)", range_.min[0],
-                          range_.max[0], range_.min[1], range_.max[1]);
+        why = fmt::format("outside the range {} (disconnected or shorted pot?)", range());
         break;
       case swing::CountCheck::kAtRail:
         ++stats_.at_rail;
         why = fmt::format(
-            "at an end of the range [{}, {}] x [{}, {}]: the pot is at the end of its travel, the swing is at "
-            "least that large (or the wiper lost contact)",
-            range_.min[0], range_.max[0], range_.min[1], range_.max[1]);
+            "at an end of the range {}: the pot is at the end of its travel, the swing is at least that large (or "
+            "the wiper lost contact)",
+            range());
         break;
       default:
         ++stats_.too_large;
