@@ -14,6 +14,10 @@
 #     anti_swing_linear: all 200 cases, the 24 cases of tune_corners.yaml, Table 3.1), with two
 #     points between them (checks/as_rho0_1, as_rho0_5), and the same sweep and the LQR on the
 #     tuning envelope measured as the evaluation envelope is (config/envelope/tune_check.yaml);
+#   - section 0, "Linear margins" (blocks margins, zyaw): `antiswing margins` of the shipped
+#     anti_swing's linear part and of checks/as_searched over the corners of eval.yaml (without
+#     and with two control periods of hops), of margins_nominal.yaml and at two cases as points;
+#     the two settings on all 200 evaluation cases and on tune_check.yaml;
 #   - docs/img/recording_*.png (docs/recording.md): `antiswing plot` on an eval flight's MCAP.
 # Only the text between the marker comments `<!-- generated:NAME -->` and
 # `<!-- /generated:NAME -->` is rewritten; the rest of docs/results.md is prose and tables
@@ -39,7 +43,7 @@ while [[ $# -gt 0 ]]; do
     --short) short=1 ;;
     --bin) bin="$2"; shift ;;
     --out) out="$2"; shift ;;
-    -h | --help) sed -n '2,28p' "$0"; exit 0 ;;
+    -h | --help) sed -n '2,33p' "$0"; exit 0 ;;
     *) echo "reproduce: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -58,7 +62,11 @@ envelope_all_args=(--envelope config/envelope/eval.yaml --cases 200 --jobs "$job
 corners_args=(--envelope config/envelope/corners.yaml --cases 8 --jobs "$jobs")
 tune_corners_args=(--envelope config/envelope/tune_corners.yaml --cases 24 --jobs "$jobs")
 tune_check_args=(--envelope config/envelope/tune_check.yaml --cases 200 --jobs "$jobs")
+margins_args=(--cable-points 4)
+margins_nominal_args=(--cable-points 7)
 if ((short)); then
+  margins_args=(--cable-points 1)
+  margins_nominal_args=(--cable-points 1)
   eval_args=(--seeds 2 --duration 4)
   checks_args=(--seeds 1 --duration 3)
   table31_args=(--seeds 1 --duration 4)
@@ -132,6 +140,46 @@ robust_controllers=(--controller anti_swing --controller checks/as_rho0_5 --cont
 "$tool" --log-level warn eval "${corners_args[@]}" --controller anti_swing --controller anti_swing_linear \
   --controller adaptive_baseline --controller pid --controller lqr --out "$out/corners" > /dev/null
 
+# Section 0, "Linear margins" (block margins): the linear part of anti_swing and of the gains shipped
+# until 2026-12-22 (checks/as_searched) over the corners of eval.yaml, of margins_nominal.yaml and at
+# two evaluation cases as points; (block zyaw) the two on the evaluation and the tuning cases.
+margins_run() {  # [-1 | -t] ARGS...: the command as shown, then its output from the law's table
+  local from='/^| axis |/,$p'  # -t: from the loop table on; -1: the loop table only
+  if [[ "$1" == -1 ]]; then from='/^| loop | corners/,/^$/p'; shift; elif [[ "$1" == -t ]]; then from='/^| loop | corners/,$p'; shift; fi
+  echo '```'
+  echo "antiswing margins $*"
+  echo '```'
+  echo
+  "$tool" --log-level warn margins "$@" | sed -n "$from"
+  echo
+}
+{
+  margins_run --controller anti_swing "${margins_args[@]}"
+  margins_run -t --controller anti_swing --hops 2 "${margins_args[@]}"
+  margins_run --controller checks/as_searched "${margins_args[@]}"
+  margins_run -t --controller checks/as_searched --hops 2 "${margins_args[@]}"
+  margins_run -t --controller anti_swing --envelope config/envelope/margins_nominal.yaml "${margins_nominal_args[@]}"
+  for c in 7 48; do
+    for h in 0 1; do
+      margins_run -1 --controller anti_swing --envelope "config/envelope/margins_case$c.yaml" --cable-points 1 --hops "$h"
+      margins_run -1 --controller checks/as_searched --envelope "config/envelope/margins_case$c.yaml" --cable-points 1 --hops "$h"
+    done
+  done
+} > "$out/margins.md"
+"$tool" --log-level warn eval "${envelope_all_args[@]}" --controller anti_swing --controller anti_swing_linear \
+  --controller checks/as_searched --out "$out/zyaw_eval" > /dev/null
+"$tool" --log-level warn eval "${tune_check_args[@]}" --controller anti_swing --controller checks/as_searched \
+  --out "$out/zyaw_tune" > /dev/null
+{
+  echo "Evaluation cases (\`antiswing eval --envelope config/envelope/eval.yaml --cases 200 --controller anti_swing --controller anti_swing_linear --controller checks/as_searched\`):"
+  echo
+  cat "$out/zyaw_eval/envelope.md"
+  echo
+  echo "Tuning cases (\`antiswing eval --envelope config/envelope/tune_check.yaml --cases 200 --controller anti_swing --controller checks/as_searched\`):"
+  echo
+  cat "$out/zyaw_tune/envelope.md"
+} > "$out/zyaw.md"
+
 docs_out=docs
 if ((short)); then
   docs_out="$out/docs"
@@ -180,6 +228,8 @@ replace_block robust "$out/robust/envelope.md"
 replace_block robust_tune "$out/robust_tune/envelope.md"
 replace_block robust31 "$out/robust31/table.md"
 replace_block robust_sweep "$out/robust_sweep/envelope.md"
+replace_block margins "$out/margins.md"
+replace_block zyaw "$out/zyaw.md"
 
 # Outside the markers nothing may change.
 strip() { awk '/^<!-- generated:/ { skip = 1; next } /^<!-- \/generated:/ { skip = 0; next } !skip' "$1"; }
@@ -197,7 +247,7 @@ for png in position_error.png attitude_error.png swing_angles.png; do
     ((short)) || exit 1
   fi
 done
-for block in eval checks envelope table31 bandwidth corners retuned retuned31 cornered cornered31 robust robust_tune robust31 robust_sweep; do
+for block in eval checks envelope table31 bandwidth corners retuned retuned31 cornered cornered31 robust robust_tune robust31 robust_sweep margins zyaw; do
   grep -qxF "<!-- generated:$block -->" "$docs_out/results.md" || { echo "reproduce: lost block $block" >&2; exit 1; }
 done
 grep -q '^| anti_swing |' "$docs_out/results.md" || { echo "reproduce: no anti_swing row in the eval table" >&2; exit 1; }

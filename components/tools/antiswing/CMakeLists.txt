@@ -14,6 +14,7 @@ add_library(antiswing_eval STATIC
   src/report.cpp
   src/cmaes.cpp
   src/envelope.cpp
+  src/margins.cpp
   src/parallel.cpp)
 add_library(antiswing::eval ALIAS antiswing_eval)
 target_include_directories(antiswing_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -40,6 +41,7 @@ endif()
 
 antiswing_add_gtest(antiswing_search_envelope_test SOURCES test/search_envelope_test.cpp
   LIBS antiswing::eval antiswing::config LABELS unit)
+antiswing_add_gtest(antiswing_margins_test SOURCES test/margins_test.cpp LIBS antiswing::eval LABELS unit)
 # The report pipeline of docs/results.md in its short form (2 seeds, 4 s; docs/ untouched):
 # a change that breaks deploy/reproduce.sh or the eval's outputs fails here.
 add_test(NAME reproduce_short

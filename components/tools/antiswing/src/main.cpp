@@ -5,6 +5,7 @@
 ///   antiswing [--root DIR] tune --controller NAME --scenario S --budget N --seeds K --out FILE
 ///   antiswing [--root DIR] tune --controller NAME --envelope E --search cmaes --cases N --budget B --out FILE
 ///             [--jobs J]
+///   antiswing [--root DIR] margins --controller NAME [--envelope E] [--hops H] [--cable-points N]
 ///   antiswing config-docs
 ///   antiswing record|info|plot|repair|view ...   (runs antiswing-record, docs/recording.md)
 ///   antiswing launch GRAPH ... | restart NAME --run-dir DIR   (runs antiswing-launch, docs/graph.md)
@@ -39,6 +40,7 @@
 #include "antiswing/tools/cost.hpp"
 #include "antiswing/tools/envelope.hpp"
 #include "antiswing/tools/eval.hpp"
+#include "antiswing/tools/margins.hpp"
 #include "antiswing/tools/parallel.hpp"
 #include "antiswing/tools/report.hpp"
 #include "antiswing/tools/tune.hpp"
@@ -302,6 +304,46 @@ int tune_command(const fs::path& root, const TuneArgs& a) {
   return runtime::kExitOk;
 }
 
+struct MarginArgs {
+  std::string controller;
+  std::string config_dir = "config/controller";
+  std::string envelope = "config/envelope/eval.yaml";
+  tools::MarginOptions opt;
+};
+
+/// `antiswing margins`: the linear part of an anti_swing setting over the envelope's corners
+/// (docs/eval.md, "Linear margins").
+int margins_command(const fs::path& root, const MarginArgs& a) {
+  const fs::path file = root / a.config_dir / (a.controller + ".yaml");
+  const auto cfg = config::load_file<control::ControllerConfig>(file);
+  if (cfg.type != control::ControllerType::kAntiSwing)
+    throw config::ConfigError(fmt::format("{}: type: {}: margins linearises anti_swing settings only", file.string(),
+                                          control::to_string(cfg.type)));
+  tools::LinearisedAntiSwing law;
+  try {
+    law = tools::linearise(cfg.anti_swing);
+  } catch (const std::invalid_argument& e) {
+    throw config::ConfigError(fmt::format("{}: anti_swing.attitude_loop: {}", file.string(), e.what()));
+  }
+  const auto env = config::load_file<tools::EnvelopeConfig>(root / a.envelope);
+  const auto nominal = config::load_file<sim::VehicleParams>(root / env.vehicle);
+  const auto rows = tools::envelope_margins(law, env, nominal, a.opt);
+  std::cout << fmt::format(
+      "Linear part of '{}' (robust term and adaptation off) over the corners of envelope '{}', {} control "
+      "period(s) of hops added to the command path\n\n",
+      a.controller, env.name, a.opt.hops);
+  std::cout << "| axis | kp (N/m) | kd (N s/m) | k_swing (N/rad) | k_swing_rate (N s/rad) | tilt (rad/N) | "
+               "torque kp (N m/rad) | torque kd (N m s/rad) |\n|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [name, l] : {std::pair{"x", law.x}, std::pair{"y", law.y}})
+    std::cout << fmt::format("| {} | {:.4g} | {:.4g} | {:.4g} | {:.4g} | {:.4g} | {:.4g} | {:.4g} |\n", name, l.kp,
+                             l.kd, l.k_swing, l.k_swing_rate, l.tilt_per_newton, l.torque_kp, l.torque_kd);
+  std::cout << fmt::format(
+      "\nvertical: kp {:.4g} N/m, kd {:.4g} N s/m; yaw: kp {:.4g} N m/rad, kd {:.4g} N m s/rad\n\n", law.z.kp, law.z.kd,
+      law.yaw.kp, law.yaw.kd);
+  std::cout << tools::margins_table(rows, env.ranges.rates_hz, tools::margin_cables(env, a.opt));
+  return runtime::kExitOk;
+}
+
 int config_docs_command() {
   auto section = [](const char* title, const char* file, auto tag) {
     using T = decltype(tag);
@@ -445,6 +487,20 @@ int main(int argc, char** argv) {
                    "with --envelope: fly this many cases of an evaluation at once (the same search for any number)")
       ->check(CLI::Range(1, 256));
 
+  auto* margins = app.add_subcommand(
+      "margins", "linear stability of an anti_swing setting's linear part over an envelope's corners");
+  MarginArgs margs;
+  margins->add_option("--controller", margs.controller, "anti_swing setting (config/controller/<name>.yaml)")
+      ->required();
+  margins->add_option("--config-dir", margs.config_dir, "directory of the controller YAML files");
+  margins->add_option("--envelope", margs.envelope, "envelope YAML whose ranges give the corners");
+  margins
+      ->add_option("--hops", margs.opt.hops,
+                   "control periods added to the command path for the graph's hops (default 0)")
+      ->check(CLI::Range(0, 100));
+  margins->add_option("--cable-points", margs.opt.cable_points, "cable lengths over the range (default 4)")
+      ->check(CLI::Range(1, 100));
+
   auto* docs = app.add_subcommand("config-docs", "print the key tables of every config struct");
   return runtime::run_main("antiswing", app, argc, argv, [&] {
     if (eval->parsed()) {
@@ -465,6 +521,7 @@ int main(int argc, char** argv) {
       }
       return tune_command(root, targs);
     }
+    if (margins->parsed()) return margins_command(root, margs);
     if (docs->parsed()) return config_docs_command();
     return runtime::kExitOk;
   });

@@ -243,6 +243,25 @@ TEST(ControllerSettings, NoGammaIsAntiSwingWithOneKeyChanged) {
   EXPECT_EQ(wa.str(), wb.str());
 }
 
+TEST_F(TempDir, MarginsPrintsEveryLoopAndRefusesSettingsItCannotLinearise) {
+  int rc =
+      run_tool(root_arg() + " margins --controller anti_swing_linear --envelope config/envelope/margins_nominal.yaml",
+               dir_ / "out.txt", dir_ / "err.txt");
+  ASSERT_EQ(rc, 0) << slurp(dir_ / "err.txt");
+  const std::string out = slurp(dir_ / "out.txt");
+  for (const char* row :
+       {"| x |", "| y |", "| lateral x |", "| lateral y |", "| vertical |", "| yaw |", "| 120 Hz | 250 Hz | 1000 Hz |"})
+    EXPECT_NE(out.find(row), std::string::npos) << row << "\n" << out;
+  // the printed law (attitude rows, no inner PD) and another law: one line, exit 2
+  rc = run_tool(root_arg() + " margins --controller anti_swing_thesis", dir_ / "out.txt", dir_ / "err.txt");
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(slurp(dir_ / "err.txt").find("anti_swing_thesis.yaml: anti_swing.attitude_loop"), std::string::npos)
+      << slurp(dir_ / "err.txt");
+  rc = run_tool(root_arg() + " margins --controller pid", dir_ / "out.txt", dir_ / "err.txt");
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(slurp(dir_ / "err.txt").find("pid.yaml: type: pid"), std::string::npos) << slurp(dir_ / "err.txt");
+}
+
 TEST_F(TempDir, TuningAntiSwingWritesTheAblationAsABaseFile) {
   const int rc = run_tool(root_arg() + " tune --controller anti_swing --budget 1 --seeds 1 --out '" +
                               (dir_ / "anti_swing.yaml").string() + "'",

@@ -1,0 +1,103 @@
+#pragma once
+/// Linear stability margins of an anti_swing setting over the corners of an envelope
+/// (`antiswing margins`, docs/eval.md "Linear margins").
+///
+/// The law's linear part (anti_swing_linear: robust term and adaptation off; attitude_loop =
+/// inner_pd) is linearised at hover from the controller's own code (AntiSwingController::
+/// evaluate, force_to_attitude, attitude_pd, by central differences), closed around a linear
+/// plant at the control rate, and judged by the largest growth rate of the closed loop,
+/// ln|z| / T over its eigenvalues z (1/s; < 0: every mode decays). Three decoupled loops at hover:
+///   lateral (x with pitch, y with roll): (M + m) x'' + m L alpha'' - (M + m) g a = 0,
+///     x'' + L alpha'' + g alpha = 0 (the cable's pendulum; no payload: no alpha), J a'' = tau;
+///   vertical: (M + m) z'' = u1;  yaw: J_zz psi'' = tau_psi;
+/// each torque or thrust behind the first-order rotor lag, the law's inputs late by their
+/// latency (the estimator refers its state to the newest IMU sample, so position, velocity and
+/// attitude are as late as the IMU; the swing as the pot), its output late by the command path.
+/// Delays are whole control periods (rounded). The plant's drag, the rotor saturation and the
+/// estimator's filtering are not modelled: a growing corner is a finding, a decaying one is no
+/// proof that the nonlinear flight holds.
+#include <string>
+#include <vector>
+
+#include "antiswing/control/anti_swing.hpp"
+#include "antiswing/tools/envelope.hpp"
+
+namespace antiswing::tools {
+
+/// One lateral axis of the linearised law: F = -kp e - kd e' + k_swing alpha + k_swing_rate alpha'
+/// (N), tilt set-point a_d = tilt_per_newton F (rad), torque = torque_kp (a_d - a) - torque_kd a'.
+struct LateralLaw {
+  double kp = 0.0;               ///< N/m
+  double kd = 0.0;               ///< N s/m
+  double k_swing = 0.0;          ///< N/rad
+  double k_swing_rate = 0.0;     ///< N s/rad
+  double tilt_per_newton = 0.0;  ///< rad/N
+  double torque_kp = 0.0;        ///< N m/rad
+  double torque_kd = 0.0;        ///< N m s/rad
+};
+
+/// A single-axis loop: u = -kp e - kd e' (N or N m).
+struct AxisLaw {
+  double kp = 0.0;
+  double kd = 0.0;
+};
+
+struct LinearisedAntiSwing {
+  LateralLaw x, y;  ///< y: in the frame a = -phi, in which it reads as x does
+  AxisLaw z, yaw;
+};
+
+/// @throws std::invalid_argument unless p.attitude_loop is inner_pd.
+LinearisedAntiSwing linearise(const control::AntiSwingParams& p);
+
+/// Plant and timing of one corner.
+struct LoopPoint {
+  double rate_hz = 250.0;
+  double vehicle_mass = 1.5;     ///< kg
+  double payload_mass = 0.0;     ///< kg, 0: no payload (no swing)
+  double cable_length = 0.6;     ///< m
+  double inertia = 0.0125;       ///< kg m^2 about the loop's axis
+  double rotor_tau = 0.03;       ///< s
+  double state_latency = 0.0;    ///< s: position, velocity, attitude, rates
+  double swing_latency = 0.0;    ///< s
+  double command_latency = 0.0;  ///< s, the whole command path
+};
+
+struct Growth {
+  double rate = 0.0;       ///< largest ln|z| / T, 1/s
+  double frequency = 0.0;  ///< arg z / T of that eigenvalue, rad/s
+};
+
+Growth lateral_growth(const LateralLaw& law, const LoopPoint& p);
+/// mass (vertical, kg) or inertia (yaw, kg m^2) in p.vehicle_mass + p.payload_mass or p.inertia:
+/// `moment` is the plant's mass or inertia.
+Growth axis_growth(const AxisLaw& law, double moment, const LoopPoint& p);
+
+struct MarginRow {
+  std::string loop;  ///< lateral x, lateral y, vertical, yaw
+  int corners = 0;
+  int growing = 0;                     ///< corners with growth > 0
+  Growth worst;                        ///< over all corners
+  LoopPoint worst_point;               ///< where
+  std::vector<double> worst_by_rate;   ///< per rates_hz entry, 1/s
+  std::vector<double> worst_by_cable;  ///< lateral loops: per cable of MarginRow::cables, payload attached, 1/s
+};
+
+struct MarginOptions {
+  int hops = 0;          ///< control periods added to the command path (the graph's hops)
+  int cable_points = 4;  ///< cable lengths from the range's start to its end
+};
+
+/// Every loop over the corners of `env`'s ranges around `nominal`: payload none, at its
+/// minimum and maximum; cable_points cables; every other range at both ends; every rate.
+std::vector<MarginRow> envelope_margins(const LinearisedAntiSwing& law, const EnvelopeConfig& env,
+                                        const sim::VehicleParams& nominal, const MarginOptions& opt);
+
+/// The cable lengths of envelope_margins: opt.cable_points from the range's start to its end.
+std::vector<double> margin_cables(const EnvelopeConfig& env, const MarginOptions& opt);
+
+/// Markdown tables of the rows (by rate; the lateral loops by cable).
+std::string margins_table(const std::vector<MarginRow>& rows, const std::vector<double>& rates_hz,
+                          const std::vector<double>& cables);
+
+}  // namespace antiswing::tools

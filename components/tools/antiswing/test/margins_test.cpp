@@ -1,0 +1,157 @@
+// Unit tests of the linear margins (antiswing margins): the linearisation against the law's
+// printed form, worked by hand, and the loop models against closed-form results.
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include "antiswing/tools/margins.hpp"
+
+namespace antiswing::tools {
+namespace {
+
+constexpr double kG = 9.80665;
+
+control::AntiSwingParams params() {
+  control::AntiSwingParams p;
+  p.upsilon_a = {2.0, 3.0, 4.0, 1.0, 1.0, 1.0};
+  p.gamma_a = {5.0, 6.0, 7.0, 1.0, 1.0, 1.0};
+  p.lambda = {1.5, 2.5, 3.5, 1.0, 1.0, 1.0};
+  p.b_hat = {1.2, 1.8, 2.4, 0.02, 0.02, 0.04};
+  p.b_hat_reading = control::BHatReading::kNominalInertia;
+  p.upsilon_u = {0.03, 0.05};
+  p.gamma_u = {-0.02, 0.04};
+  p.swing_scale = 10.0;
+  p.swing_sign = -1.0;
+  p.gravity_ff_mass = 1.7;
+  p.mass_min = 1.0;
+  p.mass_max = 3.0;
+  p.attitude_loop = control::AttitudeLoop::kInnerPd;
+  p.attitude.kp = {40.0, 50.0, 20.0};
+  p.attitude.kd = {9.0, 11.0, 8.0};
+  p.attitude.inertia = {0.01, 0.02, 0.03};
+  return p;
+}
+
+TEST(Margins, TheLinearisationIsTheLawsLinearPartAsPrinted) {
+  // Row i of (2.6)-(2.8) with the nominal_inertia reading (gain g_i = b_i / Upsilon_i):
+  //   r = Y e' + G e + Yu s alpha' + Gu s alpha,  S_r = G e' + Gu s alpha',  tau = g (-lambda r - S_r)
+  // so  kp = g lambda G,  kd = g (lambda Y + G),  k_swing = -g lambda Gu s,
+  //     k_swing_rate = -g (lambda Yu + Gu) s   (s = swing_sign swing_scale = -10).
+  // x: g = 1.2/2 = 0.6: kp = 0.6*1.5*5 = 4.5, kd = 0.6*(3 + 5) = 4.8,
+  //    k_swing = -0.6*1.5*(-0.02)*(-10) = -0.18, k_swing_rate = -0.6*(0.045 - 0.02)*(-10) = 0.15.
+  // y: g = 1.8/3 = 0.6: kp = 0.6*2.5*6 = 9, kd = 0.6*(7.5 + 6) = 8.1,
+  //    k_swing = -0.6*2.5*0.04*(-10) = 0.6, k_swing_rate = -0.6*(0.125 + 0.04)*(-10) = 0.99.
+  // z: g = 2.4/4 = 0.6: kp = 0.6*3.5*7 = 14.7, kd = 0.6*(14 + 7) = 12.6.
+  // Cascade at hover: theta_d = atan2(F_x, m_ff g), so d theta_d / d F_x = 1/(1.7 g); the same for
+  // -phi_d and F_y. Inner PD at hover: torque = J (kp e - kd eta'): pitch J_yy, roll J_xx, yaw J_zz.
+  const LinearisedAntiSwing l = linearise(params());
+  EXPECT_NEAR(l.x.kp, 4.5, 1e-6);
+  EXPECT_NEAR(l.x.kd, 4.8, 1e-6);
+  EXPECT_NEAR(l.x.k_swing, -0.18, 1e-6);
+  EXPECT_NEAR(l.x.k_swing_rate, 0.15, 1e-6);
+  EXPECT_NEAR(l.y.kp, 9.0, 1e-6);
+  EXPECT_NEAR(l.y.kd, 8.1, 1e-6);
+  EXPECT_NEAR(l.y.k_swing, 0.6, 1e-6);
+  EXPECT_NEAR(l.y.k_swing_rate, 0.99, 1e-6);
+  EXPECT_NEAR(l.x.tilt_per_newton, 1.0 / (1.7 * kG), 1e-6);
+  EXPECT_NEAR(l.y.tilt_per_newton, 1.0 / (1.7 * kG), 1e-6);
+  EXPECT_NEAR(l.x.torque_kp, 0.02 * 50.0, 1e-6);
+  EXPECT_NEAR(l.x.torque_kd, 0.02 * 11.0, 1e-6);
+  EXPECT_NEAR(l.y.torque_kp, 0.01 * 40.0, 1e-6);
+  EXPECT_NEAR(l.y.torque_kd, 0.01 * 9.0, 1e-6);
+  EXPECT_NEAR(l.z.kp, 14.7, 1e-6);
+  EXPECT_NEAR(l.z.kd, 12.6, 1e-6);
+  EXPECT_NEAR(l.yaw.kp, 0.03 * 20.0, 1e-6);
+  EXPECT_NEAR(l.yaw.kd, 0.03 * 8.0, 1e-6);
+
+  auto rows = params();
+  rows.attitude_loop = control::AttitudeLoop::kThesisRows;
+  EXPECT_THROW(linearise(rows), std::invalid_argument);
+}
+
+LoopPoint fast_point() {
+  LoopPoint p;
+  p.rate_hz = 1000.0;
+  p.rotor_tau = 1e-4;
+  return p;
+}
+
+TEST(Margins, APdOnAMassWithoutDelayDecaysAtItsContinuousRate) {
+  // 2 e'' + 2 e' + 8 e = 0: s = -0.5 +- j sqrt(4 - 0.25) = -0.5 +- 1.9365j.
+  const Growth g = axis_growth(AxisLaw{8.0, 2.0}, 2.0, fast_point());
+  EXPECT_NEAR(g.rate, -0.5, 0.01);
+  EXPECT_NEAR(g.frequency, std::sqrt(3.75), 0.02);
+}
+
+TEST(Margins, ADelayedRateLoopLosesStabilityAtItsAnalyticDelayLimit) {
+  // v' = -10 v(t - d) is stable iff 10 d < pi/2 (d < 0.157 s); it crosses at 10 rad/s. The
+  // position is a free integrator (kp = 0): growth 0 while the rate loop is stable.
+  LoopPoint p = fast_point();
+  p.state_latency = 0.14;
+  EXPECT_LT(axis_growth(AxisLaw{0.0, 10.0}, 1.0, p).rate, 1e-6);
+  p.state_latency = 0.175;
+  const Growth g = axis_growth(AxisLaw{0.0, 10.0}, 1.0, p);
+  EXPECT_GT(g.rate, 0.05);
+  EXPECT_NEAR(g.frequency, 9.0, 1.5);
+  // The command path counts as the measurement path does.
+  p.state_latency = 0.0;
+  p.command_latency = 0.175;
+  EXPECT_NEAR(axis_growth(AxisLaw{0.0, 10.0}, 1.0, p).rate, g.rate, 0.05);
+}
+
+TEST(Margins, FeedingTheSwingRateForwardDampsThePendulumAndBackwardPumpsIt) {
+  // A stiff attitude loop without position feedback: the vehicle translates freely (growth 0
+  // from its integrators), and F = c alpha' moves it after the payload. The pendulum row
+  // L alpha'' = -g alpha - x'' with x'' ~ F / m gains damping for c > 0 and loses it for c < 0.
+  LoopPoint p = fast_point();
+  p.payload_mass = 0.3;
+  p.cable_length = 0.5;
+  LateralLaw law;
+  law.tilt_per_newton = 1.0 / (1.8 * kG);
+  law.torque_kp = 0.0125 * 400.0;
+  law.torque_kd = 0.0125 * 40.0;
+  law.k_swing_rate = 0.5;
+  EXPECT_LT(lateral_growth(law, p).rate, 1e-6);
+  law.k_swing_rate = -0.5;
+  const Growth g = lateral_growth(law, p);
+  EXPECT_GT(g.rate, 0.05);
+  // the pendulum of a free vehicle: sqrt(g (M + m) / (M L)) = sqrt(9.81 * 1.8 / 0.75) = 4.85 rad/s
+  EXPECT_NEAR(g.frequency, std::sqrt(kG * 1.8 / (1.5 * 0.5)), 0.3);
+}
+
+TEST(Margins, TheEnvelopeCornersCoverEveryLoopAndRate) {
+  EnvelopeConfig env;
+  env.ranges.rates_hz = {120.0, 500.0};
+  sim::VehicleParams nominal;
+  MarginOptions opt;
+  opt.cable_points = 2;
+  const auto rows = envelope_margins(linearise(params()), env, nominal, opt);
+  ASSERT_EQ(rows.size(), 4U);
+  // per rate: 2 masses x 2 inertias x 2 rotors x 2 IMU x 2 command x 2 extra = 64 corners;
+  // lateral: no payload once, each of 2 payloads x 2 cables x 2 swing latencies: 9 per corner
+  EXPECT_EQ(rows[0].corners, 2 * 64 * 9);
+  EXPECT_EQ(rows[2].corners, 2 * 64 * 2);
+  EXPECT_EQ(rows[3].corners, 2 * 64);
+  for (const auto& r : rows) {
+    ASSERT_EQ(r.worst_by_rate.size(), 2U);
+    EXPECT_TRUE(std::isfinite(r.worst.rate)) << r.loop;
+    EXPECT_DOUBLE_EQ(std::max(r.worst_by_rate[0], r.worst_by_rate[1]), r.worst.rate) << r.loop;
+  }
+  ASSERT_EQ(rows[0].worst_by_cable.size(), 2U);
+  EXPECT_TRUE(rows[2].worst_by_cable.empty());
+  EXPECT_LE(std::max(rows[0].worst_by_cable[0], rows[0].worst_by_cable[1]), rows[0].worst.rate);
+  // more delay never helps these loops at their worst corner
+  opt.hops = 2;
+  const auto late = envelope_margins(linearise(params()), env, nominal, opt);
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    EXPECT_GE(late[i].worst.rate, rows[i].worst.rate - 1e-9) << rows[i].loop;
+  const std::string t = margins_table(rows, env.ranges.rates_hz, margin_cables(env, opt));
+  EXPECT_NE(t.find("| 0.30 m | 1.20 m |"), std::string::npos) << t;
+  EXPECT_NE(t.find("| lateral x |"), std::string::npos) << t;
+  EXPECT_NE(t.find("| 120 Hz | 500 Hz |"), std::string::npos) << t;
+}
+
+}  // namespace
+}  // namespace antiswing::tools
