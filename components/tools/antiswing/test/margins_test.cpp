@@ -1,11 +1,14 @@
 // Unit tests of the linear margins (antiswing margins): the linearisation against the law's
 // printed form, worked by hand, and the loop models against closed-form results.
 #include <cmath>
-#include <numbers>
+#include <filesystem>
 #include <stdexcept>
+#include <string>
 
 #include <gtest/gtest.h>
 
+#include "antiswing/config/yaml_loader.hpp"
+#include "antiswing/control/factory.hpp"
 #include "antiswing/tools/margins.hpp"
 
 namespace antiswing::tools {
@@ -151,6 +154,28 @@ TEST(Margins, TheEnvelopeCornersCoverEveryLoopAndRate) {
   EXPECT_NE(t.find("| 0.30 m | 1.20 m |"), std::string::npos) << t;
   EXPECT_NE(t.find("| lateral x |"), std::string::npos) << t;
   EXPECT_NE(t.find("| 120 Hz | 500 Hz |"), std::string::npos) << t;
+}
+
+TEST(Margins, TheShippedVerticalAndYawLoopsDecayAtEveryCornerOfTheEvaluationEnvelope) {
+  // docs/results.md, "Linear margins": the searched vertical row and yaw PD (kept as
+  // checks/as_searched) grew at corners of eval.yaml's own ranges; the shipped ones decay at
+  // every corner, also with two control periods of the graph's hops.
+  const std::filesystem::path root(ANTISWING_SOURCE_DIR);
+  const auto env = config::load_file<EnvelopeConfig>(root / "config/envelope/eval.yaml");
+  const auto nominal = config::load_file<sim::VehicleParams>(root / env.vehicle);
+  MarginOptions opt;
+  opt.cable_points = 1;
+  opt.hops = 2;
+  const auto load = [&](const std::string& name) {
+    return linearise(
+        config::load_file<control::ControllerConfig>(root / "config/controller" / (name + ".yaml")).anti_swing);
+  };
+  const auto shipped = envelope_margins(load("anti_swing"), env, nominal, opt);
+  EXPECT_EQ(shipped[2].growing, 0) << "vertical, worst " << shipped[2].worst.rate;
+  EXPECT_EQ(shipped[3].growing, 0) << "yaw, worst " << shipped[3].worst.rate;
+  const auto searched = envelope_margins(load("checks/as_searched"), env, nominal, opt);
+  EXPECT_GT(searched[2].growing, 0);
+  EXPECT_GT(searched[3].growing, 0);
 }
 
 }  // namespace
