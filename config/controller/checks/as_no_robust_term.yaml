@@ -2,14 +2,15 @@
 # amplitude capped at 1e-6 (Delta_tau ~ 0), everything else as shipped: kappa_hat and gamma still adapt (they enter only rho), and the
 # mass adaptation of (2.8') stays on, so this is anti_swing_linear plus the adaptive gravity term.
 # derived from config/controller/anti_swing.yaml by: sed -e 's/^  rho_max: .*/  rho_max: 0.000001/'
+# Vertical and yaw gains (lambda[2], gamma_a[2]; attitude kp[2], kd[2]) set from the linear margins on 2026-12-22, not searched: `antiswing margins` (docs/eval.md) showed the searched z row (kp 87 N/m) and yaw (60/15) growing at corners of the evaluation envelope's own ranges (120 Hz, 50 ms rotors, 15 ms IMU, 26.7 ms command); now z kp 40 N/m, kd 15.5 N s/m (critically damped), yaw 20/8: every corner decays, also with two control periods of hops. docs/results.md, 'Linear margins'.
 type: anti_swing
 rate_hz: 250
 anti_swing:
   upsilon_a: [2.556051244, 2.556051244, 2.07384917, 2.886056723, 2.886056723, 2]
-  gamma_a: [3.351406397, 3.351406397, 15.81716474, 31.27035744, 31.27035744, 12.63603402]
+  gamma_a: [3.351406397, 3.351406397, 10.70931106, 31.27035744, 31.27035744, 12.63603402]
   upsilon_u: [0.008707449428, 0.008707449428]
   gamma_u: [-0.01132958132, -0.01132958132]
-  lambda: [1.693610947, 1.693610947, 7.625588903, 0.7857722224, 0.7857722224, 5.905137647]
+  lambda: [1.693610947, 1.693610947, 5.163977795, 0.7857722224, 0.7857722224, 5.905137647]
   b_hat: [1.5, 1.5, 1.5, 0.02, 0.02, 0.04]
   b_hat_reading: nominal_inertia
   E: 0.3
@@ -35,8 +36,8 @@ anti_swing:
   robust_adaptive: true
   attitude_loop: inner_pd
   attitude:
-    kp: [50.26360579, 50.26360579, 60]
-    kd: [11.76809232, 11.76809232, 15]
+    kp: [50.26360579, 50.26360579, 20]
+    kd: [11.76809232, 11.76809232, 8]
     inertia: [0.0125, 0.0125, 0.023]
   cascade:
     max_tilt_deg: 35
