@@ -17,7 +17,7 @@
 #   - section 0, "Linear margins" (blocks margins, zyaw): `antiswing margins` of the shipped
 #     anti_swing's linear part and of checks/as_searched over the corners of eval.yaml (without
 #     and with two control periods of hops), of margins_nominal.yaml and at two cases as points;
-#     the two settings on all 200 evaluation cases and on tune_check.yaml;
+#     checks/as_searched on all 200 evaluation cases and on tune_check.yaml;
 #   - docs/img/recording_*.png (docs/recording.md): `antiswing plot` on an eval flight's MCAP.
 # Only the text between the marker comments `<!-- generated:NAME -->` and
 # `<!-- /generated:NAME -->` is rewritten; the rest of docs/results.md is prose and tables
@@ -142,7 +142,8 @@ robust_controllers=(--controller anti_swing --controller checks/as_rho0_5 --cont
 
 # Section 0, "Linear margins" (block margins): the linear part of anti_swing and of the gains shipped
 # until 2026-12-22 (checks/as_searched) over the corners of eval.yaml, of margins_nominal.yaml and at
-# two evaluation cases as points; (block zyaw) the two on the evaluation and the tuning cases.
+# two evaluation cases as points; (block zyaw) checks/as_searched on the evaluation and the tuning cases
+# (anti_swing's rows on the same cases are those of the blocks envelope and robust_sweep).
 margins_run() {  # [-1 | -t] ARGS...: the command as shown, then its output from the law's table
   local from='/^| axis |/,$p'  # -t: from the loop table on; -1: the loop table only
   if [[ "$1" == -1 ]]; then from='/^| loop | corners/,/^$/p'; shift; elif [[ "$1" == -t ]]; then from='/^| loop | corners/,$p'; shift; fi
@@ -166,16 +167,14 @@ margins_run() {  # [-1 | -t] ARGS...: the command as shown, then its output from
     done
   done
 } > "$out/margins.md"
-"$tool" --log-level warn eval "${envelope_all_args[@]}" --controller anti_swing --controller anti_swing_linear \
-  --controller checks/as_searched --out "$out/zyaw_eval" > /dev/null
-"$tool" --log-level warn eval "${tune_check_args[@]}" --controller anti_swing --controller checks/as_searched \
-  --out "$out/zyaw_tune" > /dev/null
+"$tool" --log-level warn eval "${envelope_all_args[@]}" --controller checks/as_searched --out "$out/zyaw_eval" > /dev/null
+"$tool" --log-level warn eval "${tune_check_args[@]}" --controller checks/as_searched --out "$out/zyaw_tune" > /dev/null
 {
-  echo "Evaluation cases (\`antiswing eval --envelope config/envelope/eval.yaml --cases 200 --controller anti_swing --controller anti_swing_linear --controller checks/as_searched\`):"
+  echo "Evaluation cases (\`antiswing eval --envelope config/envelope/eval.yaml --cases 200 --controller checks/as_searched\`; anti_swing: block envelope):"
   echo
   cat "$out/zyaw_eval/envelope.md"
   echo
-  echo "Tuning cases (\`antiswing eval --envelope config/envelope/tune_check.yaml --cases 200 --controller anti_swing --controller checks/as_searched\`):"
+  echo "Tuning cases (\`antiswing eval --envelope config/envelope/tune_check.yaml --cases 200 --controller checks/as_searched\`; anti_swing: block robust_sweep):"
   echo
   cat "$out/zyaw_tune/envelope.md"
 } > "$out/zyaw.md"

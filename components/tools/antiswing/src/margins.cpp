@@ -198,7 +198,9 @@ std::vector<MarginRow> envelope_margins(const LinearisedAntiSwing& law, const En
   std::vector<double> payloads = ends(r.payload_mass);
   payloads.insert(payloads.begin(), 0.0);
   const std::vector<double> extra = ends({std::floor(r.extra_periods[0]), std::floor(r.extra_periods[1])});
-  const std::vector<double> swing_latencies = ends(r.swing_latency);
+  const std::vector<double> swing_latencies = ends(r.swing_latency), mass_scales = ends(r.vehicle_mass_scale),
+                            inertia_scales = ends(r.inertia_scale), rotor_taus = ends(r.rotor_time_constant),
+                            imu_latencies = ends(r.imu_latency), command_latencies = ends(r.command_latency);
   std::vector<MarginRow> rows(4);
   rows[0].loop = "lateral x";
   rows[1].loop = "lateral y";
@@ -221,11 +223,11 @@ std::vector<MarginRow> envelope_margins(const LinearisedAntiSwing& law, const En
   };
   for (std::size_t ri = 0; ri < r.rates_hz.size(); ++ri) {
     const double rate = r.rates_hz[ri];
-    for (const double ms : ends(r.vehicle_mass_scale))
-      for (const double js : ends(r.inertia_scale))
-        for (const double tau : ends(r.rotor_time_constant))
-          for (const double imu : ends(r.imu_latency))
-            for (const double cmd : ends(r.command_latency))
+    for (const double ms : mass_scales)
+      for (const double js : inertia_scales)
+        for (const double tau : rotor_taus)
+          for (const double imu : imu_latencies)
+            for (const double cmd : command_latencies)
               for (const double ex : extra) {
                 LoopPoint p;
                 p.rate_hz = rate;
@@ -236,15 +238,13 @@ std::vector<MarginRow> envelope_margins(const LinearisedAntiSwing& law, const En
                 for (const double mL : payloads) {
                   p.payload_mass = mL;
                   p.inertia = nominal.inertia[2] * js;
-                  if (mL == payloads.front() || mL == payloads.back()) {  // the vertical loop: the total mass only
-                    p.cable_length = cables.front();
+                  if (mL == payloads.front() || mL == payloads.back())  // the vertical loop: the total mass only
                     note(rows[2], ri, axis_growth(law.z, p.vehicle_mass + mL, p), p);
-                  }
                   if (mL == 0.0) note(rows[3], ri, axis_growth(law.yaw, p.inertia, p), p);
                   for (std::size_t ci = 0; ci < (mL > 0.0 ? cables.size() : 1); ++ci) {
                     p.cable_length = cables[ci];
-                    for (const double sw : mL > 0.0 ? swing_latencies : std::vector<double>{swing_latencies.front()}) {
-                      p.swing_latency = sw;
+                    for (std::size_t si = 0; si < (mL > 0.0 ? swing_latencies.size() : 1); ++si) {
+                      p.swing_latency = swing_latencies[si];
                       for (int a = 0; a < 2; ++a) {
                         p.inertia = nominal.inertia[a == 0 ? 1 : 0] * js;
                         auto& row = rows[static_cast<std::size_t>(a)];
