@@ -18,6 +18,9 @@
 #     anti_swing's linear part and of checks/as_searched over the corners of eval.yaml (without
 #     and with two control periods of hops), of margins_nominal.yaml and at two cases as points;
 #     checks/as_searched on all 200 evaluation cases and on tune_check.yaml;
+#   - section 0, "Swing schedule" (block schedule): margins by cable of anti_swing (its swing gains
+#     read at the estimated cable length) and of checks/as_fixed_swing (the fixed pair), over
+#     eval.yaml and margins_nominal.yaml; checks/as_fixed_swing on the 200 evaluation and tuning cases;
 #   - docs/img/recording_*.png (docs/recording.md): `antiswing plot` on an eval flight's MCAP.
 # Only the text between the marker comments `<!-- generated:NAME -->` and
 # `<!-- /generated:NAME -->` is rewritten; the rest of docs/results.md is prose and tables
@@ -64,9 +67,11 @@ tune_corners_args=(--envelope config/envelope/tune_corners.yaml --cases 24 --job
 tune_check_args=(--envelope config/envelope/tune_check.yaml --cases 200 --jobs "$jobs")
 margins_args=(--cable-points 4)
 margins_nominal_args=(--cable-points 7)
+schedule_margins_args=(--cable-points 7)
 if ((short)); then
   margins_args=(--cable-points 1)
   margins_nominal_args=(--cable-points 1)
+  schedule_margins_args=(--cable-points 1)
   eval_args=(--seeds 2 --duration 4)
   checks_args=(--seeds 1 --duration 3)
   table31_args=(--seeds 1 --duration 4)
@@ -179,6 +184,28 @@ margins_run() {  # [-1 | -t] ARGS...: the command as shown, then its output from
   cat "$out/zyaw_tune/envelope.md"
 } > "$out/zyaw.md"
 
+# Section 0, "Swing schedule" (block schedule): the shipped anti_swing, whose swing gains are read at
+# the online cable-length estimate (2.6'''), against checks/as_fixed_swing (the same law with the
+# fixed pair, shipped until 2026-12-22): margins by cable (the estimate held at each cable) over
+# eval.yaml and margins_nominal.yaml, and both on the evaluation and the tuning cases (anti_swing's
+# rows there are the blocks envelope and robust_sweep).
+"$tool" --log-level warn eval "${envelope_all_args[@]}" --controller checks/as_fixed_swing --out "$out/schedule_eval" > /dev/null
+"$tool" --log-level warn eval "${tune_check_args[@]}" --controller checks/as_fixed_swing --out "$out/schedule_tune" > /dev/null
+{
+  for e in eval margins_nominal; do
+    for c in anti_swing checks/as_fixed_swing; do
+      margins_run -t --controller "$c" --envelope "config/envelope/$e.yaml" "${schedule_margins_args[@]}"
+    done
+  done
+  echo "Evaluation cases (\`antiswing eval --envelope config/envelope/eval.yaml --cases 200 --controller checks/as_fixed_swing\`; anti_swing: block envelope):"
+  echo
+  cat "$out/schedule_eval/envelope.md"
+  echo
+  echo "Tuning cases (\`antiswing eval --envelope config/envelope/tune_check.yaml --cases 200 --controller checks/as_fixed_swing\`; anti_swing: block robust_sweep):"
+  echo
+  cat "$out/schedule_tune/envelope.md"
+} > "$out/schedule.md"
+
 docs_out=docs
 if ((short)); then
   docs_out="$out/docs"
@@ -229,6 +256,7 @@ replace_block robust31 "$out/robust31/table.md"
 replace_block robust_sweep "$out/robust_sweep/envelope.md"
 replace_block margins "$out/margins.md"
 replace_block zyaw "$out/zyaw.md"
+replace_block schedule "$out/schedule.md"
 
 # Outside the markers nothing may change.
 strip() { awk '/^<!-- generated:/ { skip = 1; next } /^<!-- \/generated:/ { skip = 0; next } !skip' "$1"; }
@@ -246,7 +274,7 @@ for png in position_error.png attitude_error.png swing_angles.png; do
     ((short)) || exit 1
   fi
 done
-for block in eval checks envelope table31 bandwidth corners retuned retuned31 cornered cornered31 robust robust_tune robust31 robust_sweep margins zyaw; do
+for block in eval checks envelope table31 bandwidth corners retuned retuned31 cornered cornered31 robust robust_tune robust31 robust_sweep margins zyaw schedule; do
   grep -qxF "<!-- generated:$block -->" "$docs_out/results.md" || { echo "reproduce: lost block $block" >&2; exit 1; }
 done
 grep -q '^| anti_swing |' "$docs_out/results.md" || { echo "reproduce: no anti_swing row in the eval table" >&2; exit 1; }

@@ -4,6 +4,7 @@
 # case cost (envelope.cpp case_cost): ||rms pos||/0.05 m + ||rms att||/5 deg + ||rms swing||/2.5 deg + min(settling, 8 s)/1 s + 4 if settling > 3 s (not settled: 8 s; no payload: 0) + max tilt/30 deg + altitude loss/0.1 m + effort/50 rad/s; diverged 200..300
 # Searched on the code before the controller node's rest until arming (rest_until_armed, 2026-12-15): the same command on today's code gives config/controller/checks/rt_<name>.yaml instead; docs/results.md, "The searches re-run", says why these are still the shipped gains.
 # Vertical and yaw gains (lambda[2], gamma_a[2]; attitude kp[2], kd[2]) set from the linear margins on 2026-12-22, not searched: `antiswing margins` (docs/eval.md) showed the searched z row (kp 87 N/m) and yaw (60/15) growing at corners of the evaluation envelope's own ranges (120 Hz, 50 ms rotors, 15 ms IMU, 26.7 ms command); now z kp 40 N/m, kd 15.5 N s/m (critically damped), yaw 20/8: every corner decays, also with two control periods of hops. docs/results.md, 'Linear margins'.
+# Swing schedule (swing_schedule, eq. 2.6''', 2026-12-22): upsilon_u and gamma_u read at the online cable-length estimate, one pair per cable from the linear margins (`antiswing margins` at that cable: the slowest lateral mode at the nominal delays of config/envelope/margins_nominal.yaml as fast as it goes while every corner of eval.yaml's ranges still decays); the fixed upsilon_u, gamma_u above are no longer read. docs/controller.md, docs/results.md 'Swing schedule'.
 type: anti_swing
 rate_hz: 250
 anti_swing:
@@ -36,6 +37,14 @@ anti_swing:
   mass_max: 3
   robust_adaptive: true
   attitude_loop: inner_pd
+  swing_schedule:
+    cable: [0.3, 0.6, 0.9, 1.2]
+    upsilon_u: [0.0189, 0.02535, 0.01065, 0.00045]
+    gamma_u: [-0.0379, -0.0309, 0.0007, 0.0283]
+    estimate:
+      nominal: 0.6
+      min: 0.2
+      max: 2
   attitude:
     kp: [50.26360579, 50.26360579, 20]
     kd: [11.76809232, 11.76809232, 8]

@@ -22,7 +22,7 @@
 #define AS_FIELDS_VehicleState(F) F(timestamp_sample) F(timestamp) F(q) F(qd) F(pose_valid) F(swing_valid) F(valid) F(q_std) F(qd_std)
 #define AS_FIELDS_Setpoint(F) F(timestamp_sample) F(timestamp) F(p_WB) F(psi)
 #define AS_FIELDS_ControlWrench(F) F(timestamp_sample) F(timestamp) F(u1) F(tau_B) F(controller_id)
-#define AS_FIELDS_ControllerStatus(F) F(timestamp_sample) F(timestamp) F(rho) F(kappa_hat) F(gamma) F(r_norm) F(xi_norm) F(saturated) F(rejected_inputs) F(mode) F(stale) F(controller_id)
+#define AS_FIELDS_ControllerStatus(F) F(timestamp_sample) F(timestamp) F(rho) F(kappa_hat) F(gamma) F(r_norm) F(xi_norm) F(cable_length) F(saturated) F(rejected_inputs) F(mode) F(stale) F(controller_id)
 #define AS_FIELDS_MotorCommand(F) F(timestamp_sample) F(timestamp) F(omega) F(armed)
 #define AS_FIELDS_SafetyStatus(F) F(timestamp_sample) F(timestamp) F(state) F(previous_state) F(violated_rules) F(cause_rules) F(worst_rule) F(worst_value) F(worst_limit) F(transitions) F(non_finite_samples) F(reason)
 #define AS_FIELDS_ComponentStatus(F) F(timestamp_sample) F(timestamp) F(name) F(rate_hz) F(period_mean_s) F(period_max_s) F(period_jitter_s) F(iterations) F(overruns) F(rejected_inputs) F(health)

@@ -1,6 +1,7 @@
 add_library(antiswing_controller_core STATIC
   src/cascade.cpp
   src/anti_swing.cpp
+  src/cable_estimate.cpp
   src/attitude_pd.cpp
   src/adaptive_baseline.cpp
   src/pid.cpp
@@ -13,7 +14,7 @@ target_link_libraries(antiswing_controller_core PUBLIC antiswing::math antiswing
 antiswing_target_defaults(antiswing_controller_core)
 
 antiswing_add_gtest(antiswing_controller_core_test
-  SOURCES test/anti_swing_test.cpp test/cascade_test.cpp test/baselines_test.cpp test/lqr_test.cpp
+  SOURCES test/anti_swing_test.cpp test/cable_estimate_test.cpp test/cascade_test.cpp test/baselines_test.cpp test/lqr_test.cpp
   test/flight_rules_test.cpp
   LIBS antiswing::controller_core)
 

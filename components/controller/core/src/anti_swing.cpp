@@ -100,11 +100,15 @@ void visit_config(config::Visitor& v, AntiSwingParams& c) {
                  "thesis_rows: attitude torques from the attitude rows of (2.6)-(2.8) (printed law); inner_pd: the "
                  "translational rows are the outer loop over the inner attitude PD 'attitude' (2.8'')");
   field(v, "attitude", c.attitude, "inner attitude PD, used when attitude_loop = inner_pd");
+  field(v, "swing_schedule", c.swing_schedule,
+        "(2.6'''): upsilon_u, gamma_u over the cable length, read at its online estimate; empty: fixed gains");
   field(v, "cascade", c.cascade, "tau_p -> u1, roll/pitch set-points");
   field(v, "unused", c.unused, "gains listed in 3.0.2 that chapter 2 does not use");
 }
 
-AntiSwingController::AntiSwingController(std::string name, const AntiSwingParams& p) : name_(std::move(name)), p_(p) {
+AntiSwingController::AntiSwingController(std::string name, const AntiSwingParams& p)
+    : name_(std::move(name)), p_(p), cable_(p.swing_schedule.estimate) {
+  check_schedule(p.swing_schedule);
   if (!(p.E >= 0.0 && p.E < 1.0)) throw std::invalid_argument("anti_swing: E must be in [0, 1)");
   if (std::abs(p.swing_sign) != 1.0) throw std::invalid_argument("anti_swing: swing_sign must be +1 or -1");
   Ya_ = to_vec(p.upsilon_a);
@@ -124,12 +128,30 @@ void AntiSwingController::reset() {
   gamma_ = p_.use_gamma ? p_.gamma0 : 0.0;
   m_hat_ = p_.gravity_ff_mass;
   phi_d_ = theta_d_ = 0.0;
+  cable_.reset();
+  apply_schedule();
   const auto rejected = status_.rejected_inputs;
   status_ = ControllerStatus{};
   status_.rejected_inputs = rejected;
   status_.kappa_hat = kappa_hat_;
   status_.gamma = gamma_;
   status_.gravity_estimate = m_hat_ * math::kGravity;
+  status_.cable_length = cable_length_status();
+}
+
+void AntiSwingController::apply_schedule() {
+  upsilon_u_ = p_.upsilon_u;
+  gamma_u_ = p_.gamma_u;
+  if (p_.swing_schedule.cable.empty()) return;
+  const auto [yu, gu] = scheduled_swing_gains(p_.swing_schedule, cable_.estimate());
+  upsilon_u_ = {yu, yu};
+  gamma_u_ = {gu, gu};
+}
+
+void AntiSwingController::assume_cable_length(double length) {
+  cable_.assume(length);
+  apply_schedule();
+  status_.cable_length = cable_length_status();
 }
 
 AntiSwingTerms AntiSwingController::evaluate(const State8& x, const Vector6d& qa_desired) const {
@@ -143,9 +165,9 @@ AntiSwingTerms AntiSwingController::evaluate(const State8& x, const Vector6d& qa
   // Upsilon_u, Gamma_u: 6x2 with entries only at (x, alpha_x) and (y, alpha_y).
   Vector6d Yu_ud = Vector6d::Zero(), Gu_u = Vector6d::Zero(), Gu_ud = Vector6d::Zero();
   for (int i = 0; i < 2; ++i) {
-    Yu_ud(i) = p_.upsilon_u[static_cast<std::size_t>(i)] * ud(i);
-    Gu_u(i) = p_.gamma_u[static_cast<std::size_t>(i)] * u(i);
-    Gu_ud(i) = p_.gamma_u[static_cast<std::size_t>(i)] * ud(i);
+    Yu_ud(i) = upsilon_u_[static_cast<std::size_t>(i)] * ud(i);
+    Gu_u(i) = gamma_u_[static_cast<std::size_t>(i)] * u(i);
+    Gu_ud(i) = gamma_u_[static_cast<std::size_t>(i)] * ud(i);
   }
   t.r = Ya_.cwiseProduct(t.ed_a) + Ga_.cwiseProduct(t.e_a) + Yu_ud + Gu_u;  // (2.6)
   t.S_r = Ga_.cwiseProduct(t.ed_a) + Gu_ud;                                 // after (2.7)
@@ -190,6 +212,10 @@ std::optional<Wrench> AntiSwingController::update(const State8& x, const Setpoin
   if (!inputs_finite(x, sp, dt)) {
     ++status_.rejected_inputs;
     return std::nullopt;
+  }
+  if (!p_.swing_schedule.cable.empty()) {  // (2.6'''): the estimate sees this state before the law
+    cable_.update(x.q.tail<2>(), x.qd.tail<2>(), x.qd.head<3>(), dt);
+    apply_schedule();
   }
   const double phi = x.q(idx::kPhi), theta = x.q(idx::kTheta), psi = x.q(idx::kPsi);
   const Matrix3d R = math::R_WB(phi, theta, psi);
@@ -255,6 +281,7 @@ std::optional<Wrench> AntiSwingController::update(const State8& x, const Setpoin
   status_.kappa_hat = kappa_hat_;
   status_.gamma = gamma_;
   status_.gravity_estimate = m_hat_ * math::kGravity;
+  status_.cable_length = cable_length_status();
   status_.rho = t.rho;
   status_.r_norm = rn;
   status_.xi_norm = xn;

@@ -20,6 +20,10 @@ void visit_config(config::Visitor& v, ControllerConfig& c) {
   field(v, "lqr", c.lqr, "full-state discrete LQR on the wrench, used when type = lqr");
 }
 
+void check_config(const ControllerConfig& c) {
+  check_schedule(c.anti_swing.swing_schedule, "anti_swing.swing_schedule");
+}
+
 std::string to_string(ControllerType t) { return std::string(config::name_of(t, kControllerTypeNames)); }
 
 std::unique_ptr<Controller> make_controller(const std::string& name, const ControllerConfig& cfg) {

@@ -80,7 +80,7 @@ bool plausible(const Wrench& w, const OutputLimits& l) {
 bool finite(const ControllerStatus& s) {
   return std::isfinite(s.rho) && std::isfinite(s.gamma) && std::isfinite(s.r_norm) && std::isfinite(s.xi_norm) &&
          std::all_of(s.kappa_hat.begin(), s.kappa_hat.end(), [](double k) { return std::isfinite(k); }) &&
-         std::isfinite(s.gravity_estimate) && s.attitude_desired.allFinite();
+         std::isfinite(s.gravity_estimate) && std::isfinite(s.cable_length) && s.attitude_desired.allFinite();
 }
 
 FlightRules::FlightRules(const FlightRulesParams& p) : params_(p) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 
 #include <gtest/gtest.h>
 
@@ -28,11 +29,15 @@ struct HoverResult {
   double kappa_mid = 0.0;          // at t = 30 s
   double gravity_end = 0.0;        // N
   double max_tilt_deg_late = 0.0;  // deg, last 30 s
+  double cable_length_end = 0.0;   // m, the anti-swing status's cable length at the end
 };
 
-HoverResult fly(const std::string& setting, const sim::Scenario& sc, std::uint64_t seed) {
-  const auto vehicle = config::load_file<sim::VehicleParams>(repo_file(sc.vehicle));
-  const auto cfg = config::load_file<ControllerConfig>(repo_file("config/controller/" + setting + ".yaml"));
+using Edit = std::function<void(ControllerConfig&, sim::VehicleParams&)>;
+
+HoverResult fly(const std::string& setting, const sim::Scenario& sc, std::uint64_t seed, const Edit& edit = {}) {
+  auto vehicle = config::load_file<sim::VehicleParams>(repo_file(sc.vehicle));
+  auto cfg = config::load_file<ControllerConfig>(repo_file("config/controller/" + setting + ".yaml"));
+  if (edit) edit(cfg, vehicle);
   sim::Simulation simulation(vehicle, sc, seed);
   auto ctrl = make_controller(setting, cfg);
   mixer::MixerParams mp;
@@ -62,6 +67,7 @@ HoverResult fly(const std::string& setting, const sim::Scenario& sc, std::uint64
       r.kappa_end = km;
       if (std::abs(simulation.time() - 30.0) < 0.5 * dt_c) r.kappa_mid = km;
       r.gravity_end = st.gravity_estimate;
+      r.cable_length_end = st.cable_length;
     }
     simulation.step(omega);
     const State8& x = simulation.truth();
@@ -147,6 +153,28 @@ TEST_P(HoverSixtySeconds, AfterUnclaspWhileSwingingGainsStayBoundedAndPositionHe
       // The gravity term adapted down toward the vehicle alone (1.5 kg), away from 1.7 kg.
       EXPECT_LT(r.gravity_end, 1.62 * 9.80665) << GetParam();
     }
+  }
+}
+
+// The cable-length estimate of the swing schedule (2.6''') in closed loop with the plant: the
+// shipped anti_swing (its schedule and estimate as shipped), one push on a 0.3 m and on a 1.2 m
+// cable (the estimate starts at the nominal 0.6 m), and the estimate ends within 10 % of the truth.
+TEST(CableEstimateInClosedLoop, APushRevealsTheCableLength) {
+  for (double L : {0.3, 1.2}) {
+    sim::Scenario sc = base(true);
+    sc.duration = 12.0;
+    sim::TimelineEvent push;
+    push.kind = sim::EventKind::kPush;
+    push.t = 1.0;
+    push.duration = 0.2;
+    push.force = {1.5, 0.5, 0.0};
+    sc.events.push_back(push);
+    const HoverResult r = fly("anti_swing", sc, 1, [L](ControllerConfig& c, sim::VehicleParams& v) {
+      ASSERT_FALSE(c.anti_swing.swing_schedule.cable.empty());
+      v.cable_length = L;
+    });
+    ASSERT_FALSE(r.diverged) << L;
+    EXPECT_NEAR(r.cable_length_end, L, 0.1 * L) << "L " << L;
   }
 }
 

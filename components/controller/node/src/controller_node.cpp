@@ -310,6 +310,7 @@ void ControllerNode::publish_status(std::int64_t t_ns, std::uint64_t timestamp_s
   s.gamma(c.gamma);
   s.r_norm(c.r_norm);
   s.xi_norm(c.xi_norm);
+  s.cable_length(c.cable_length);
   s.saturated(sat_.any());
   s.rejected_inputs(static_cast<std::uint32_t>(std::min<std::uint64_t>(stats_.rejected_inputs(), 0xffffffffULL)));
   s.mode(static_cast<std::uint8_t>(rules_.mode()));

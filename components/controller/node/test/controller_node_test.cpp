@@ -143,6 +143,29 @@ TEST(ControllerNodeReal, PublishesAWrenchAndStatusForAValidState) {
   EXPECT_EQ(node.controller().status().steps, 1u);
 }
 
+// control/status carries the cable length the swing schedule (2.6''') is read at: its nominal
+// until a swing reveals the cable; 0 for a setting without a schedule.
+TEST(ControllerNodeReal, StatusCarriesTheCableLengthOfTheSwingSchedule) {
+  for (const bool scheduled : {false, true}) {
+    auto gains = anti_swing_gains();
+    auto& s = gains.anti_swing.swing_schedule;
+    s = {};
+    if (scheduled) {
+      s.cable = {0.3, 1.2};
+      s.upsilon_u = {0.02, 0.01};
+      s.gamma_u = {-0.03, 0.01};
+      s.estimate.nominal = 0.8;
+    }
+    bus::FakeBus bus;
+    ControllerNode node(bus, ControllerNodeConfig{}, gains);
+    bus.inject(topics::kVehicleState, state(3 * kMs));
+    node.step(4 * kMs);
+    const auto st = bus.last_published(topics::kControlStatus);
+    ASSERT_TRUE(st.has_value());
+    EXPECT_DOUBLE_EQ(st->cable_length(), scheduled ? 0.8 : 0.0);
+  }
+}
+
 TEST(ControllerNodeReal, SetpointAboveRaisesThrustAndSetpointAheadTiltsForward) {
   bus::FakeBus bus;
   ControllerNode node(bus, ControllerNodeConfig{}, anti_swing_gains());
@@ -540,7 +563,7 @@ void expect_all_finite(const Run& r) {
   }
   for (const auto& s : r.statuses) {
     EXPECT_TRUE(std::isfinite(s.rho()) && std::isfinite(s.gamma()) && std::isfinite(s.r_norm()) &&
-                std::isfinite(s.xi_norm()));
+                std::isfinite(s.xi_norm()) && std::isfinite(s.cable_length()));
     for (double k : s.kappa_hat()) EXPECT_TRUE(std::isfinite(k));
   }
 }

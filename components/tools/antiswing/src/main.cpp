@@ -320,6 +320,7 @@ int margins_command(const fs::path& root, const MarginArgs& a) {
     throw config::ConfigError(fmt::format("{}: type: {}: margins linearises anti_swing settings only", file.string(),
                                           control::to_string(cfg.type)));
   tools::LinearisedAntiSwing law;
+  const bool scheduled = !cfg.anti_swing.swing_schedule.cable.empty();
   try {
     law = tools::linearise(cfg.anti_swing);
   } catch (const std::invalid_argument& e) {
@@ -327,20 +328,27 @@ int margins_command(const fs::path& root, const MarginArgs& a) {
   }
   const auto env = config::load_file<tools::EnvelopeConfig>(root / a.envelope);
   const auto nominal = config::load_file<sim::VehicleParams>(root / env.vehicle);
-  const auto rows = tools::envelope_margins(law, env, nominal, a.opt);
+  const std::vector<double> cables = tools::margin_cables(env, a.opt);
+  const auto law_at = [&](double L) { return scheduled ? tools::linearise(cfg.anti_swing, L) : law; };
+  const auto rows = tools::envelope_margins(law_at, env, nominal, a.opt);
   std::cout << fmt::format(
       "Linear part of '{}' (robust term and adaptation off) over the corners of envelope '{}', {} control "
       "period(s) of hops added to the command path\n\n",
       a.controller, env.name, a.opt.hops);
   std::cout << "| axis | kp (N/m) | kd (N s/m) | k_swing (N/rad) | k_swing_rate (N s/rad) | tilt (rad/N) | "
                "torque kp (N m/rad) | torque kd (N m s/rad) |\n|---|---|---|---|---|---|---|---|\n";
-  for (const auto& [name, l] : {std::pair{"x", law.x}, std::pair{"y", law.y}})
-    std::cout << fmt::format("| {} | {:.4g} | {:.4g} | {:.4g} | {:.4g} | {:.4g} | {:.4g} | {:.4g} |\n", name, l.kp,
-                             l.kd, l.k_swing, l.k_swing_rate, l.tilt_per_newton, l.torque_kp, l.torque_kd);
+  // A swing schedule: the lateral rows at each cable (the estimate held there).
+  for (const double L : scheduled ? cables : std::vector<double>{0.0}) {
+    const tools::LinearisedAntiSwing at = law_at(L);
+    const std::string where = scheduled ? fmt::format(" at L {:.2f} m", L) : "";
+    for (const auto& [name, l] : {std::pair{"x", at.x}, std::pair{"y", at.y}})
+      std::cout << fmt::format("| {}{} | {:.4g} | {:.4g} | {:.4g} | {:.4g} | {:.4g} | {:.4g} | {:.4g} |\n", name, where,
+                               l.kp, l.kd, l.k_swing, l.k_swing_rate, l.tilt_per_newton, l.torque_kp, l.torque_kd);
+  }
   std::cout << fmt::format(
       "\nvertical: kp {:.4g} N/m, kd {:.4g} N s/m; yaw: kp {:.4g} N m/rad, kd {:.4g} N m s/rad\n\n", law.z.kp, law.z.kd,
       law.yaw.kp, law.yaw.kd);
-  std::cout << tools::margins_table(rows, env.ranges.rates_hz, tools::margin_cables(env, a.opt));
+  std::cout << tools::margins_table(rows, env.ranges.rates_hz, cables);
   return runtime::kExitOk;
 }
 

@@ -73,12 +73,13 @@ void check_point(const LoopPoint& p) {
 
 }  // namespace
 
-LinearisedAntiSwing linearise(const control::AntiSwingParams& params) {
+LinearisedAntiSwing linearise(const control::AntiSwingParams& params, double cable_length) {
   if (params.attitude_loop != control::AttitudeLoop::kInnerPd)
     throw std::invalid_argument("margins: only an anti_swing setting with attitude_loop: inner_pd is linearised");
   control::AntiSwingParams p = params;
   p.robust_adaptive = false;  // the linear part: Delta_tau = 0, no adaptation
-  const control::AntiSwingController law("margins", p);
+  control::AntiSwingController law("margins", p);
+  if (cable_length > 0.0) law.assume_cable_length(cable_length);
   const auto tau = [&](int row, int coord, bool rate, double h) {
     State8 x;
     (rate ? x.qd : x.q)(coord) = h;
@@ -192,9 +193,18 @@ std::vector<double> margin_cables(const EnvelopeConfig& env, const MarginOptions
 
 std::vector<MarginRow> envelope_margins(const LinearisedAntiSwing& law, const EnvelopeConfig& env,
                                         const sim::VehicleParams& nominal, const MarginOptions& opt) {
+  return envelope_margins([&law](double) { return law; }, env, nominal, opt);
+}
+
+std::vector<MarginRow> envelope_margins(const LawAtCable& law_at, const EnvelopeConfig& env,
+                                        const sim::VehicleParams& nominal, const MarginOptions& opt) {
   if (opt.hops < 0 || opt.cable_points < 1) throw std::invalid_argument("margins: hops >= 0, cable_points >= 1");
   const auto& r = env.ranges;
   const std::vector<double> cables = margin_cables(env, opt);
+  std::vector<LinearisedAntiSwing> laws;
+  laws.reserve(cables.size());
+  for (const double c : cables) laws.push_back(law_at(c));
+  const LinearisedAntiSwing& law = laws.front();
   std::vector<double> payloads = ends(r.payload_mass);
   payloads.insert(payloads.begin(), 0.0);
   const std::vector<double> extra = ends({std::floor(r.extra_periods[0]), std::floor(r.extra_periods[1])});
@@ -248,7 +258,7 @@ std::vector<MarginRow> envelope_margins(const LinearisedAntiSwing& law, const En
                       for (int a = 0; a < 2; ++a) {
                         p.inertia = nominal.inertia[a == 0 ? 1 : 0] * js;
                         auto& row = rows[static_cast<std::size_t>(a)];
-                        const Growth g = lateral_growth(a == 0 ? law.x : law.y, p);
+                        const Growth g = lateral_growth(a == 0 ? laws[ci].x : laws[ci].y, p);
                         note(row, ri, g, p);
                         if (mL > 0.0) row.worst_by_cable[ci] = std::max(row.worst_by_cable[ci], g.rate);
                       }

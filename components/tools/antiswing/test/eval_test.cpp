@@ -249,9 +249,19 @@ TEST_F(TempDir, MarginsPrintsEveryLoopAndRefusesSettingsItCannotLinearise) {
                dir_ / "out.txt", dir_ / "err.txt");
   ASSERT_EQ(rc, 0) << slurp(dir_ / "err.txt");
   const std::string out = slurp(dir_ / "out.txt");
-  for (const char* row :
-       {"| x |", "| y |", "| lateral x |", "| lateral y |", "| vertical |", "| yaw |", "| 120 Hz | 250 Hz | 1000 Hz |"})
+  for (const char* row : {"| lateral x |", "| lateral y |", "| vertical |", "| yaw |", "| 120 Hz | 250 Hz | 1000 Hz |"})
     EXPECT_NE(out.find(row), std::string::npos) << row << "\n" << out;
+  // anti_swing_linear has a swing schedule: its lateral rows once per cable (4 by default)
+  for (const char* row : {"| x at L 0.30 m |", "| y at L 0.30 m |", "| x at L 1.20 m |", "| y at L 1.20 m |"})
+    EXPECT_NE(out.find(row), std::string::npos) << row << "\n" << out;
+  // a setting without one: x and y once
+  rc = run_tool(
+      root_arg() + " margins --controller checks/as_fixed_swing --envelope config/envelope/margins_nominal.yaml",
+      dir_ / "out.txt", dir_ / "err.txt");
+  ASSERT_EQ(rc, 0) << slurp(dir_ / "err.txt");
+  const std::string fixed = slurp(dir_ / "out.txt");
+  EXPECT_NE(fixed.find("| x |"), std::string::npos) << fixed;
+  EXPECT_EQ(fixed.find("| x at L"), std::string::npos) << fixed;
   // the printed law (attitude rows, no inner PD) and another law: one line, exit 2
   rc = run_tool(root_arg() + " margins --controller anti_swing_thesis", dir_ / "out.txt", dir_ / "err.txt");
   EXPECT_EQ(rc, 2);

@@ -178,5 +178,26 @@ TEST(Margins, TheShippedVerticalAndYawLoopsDecayAtEveryCornerOfTheEvaluationEnve
   EXPECT_GT(searched[3].growing, 0);
 }
 
+TEST(Margins, TheShippedSwingScheduleDecaysAtEveryLateralCornerWhereTheFixedPairGrows) {
+  // docs/results.md, "Swing schedule": with the estimate held at each cable (7 from 0.3 to
+  // 1.2 m, so the interpolated points count too) the shipped schedule's lateral loop decays at
+  // every corner of eval.yaml; the same law with its fixed pair (the table removed) grows at the
+  // 0.3 m corners.
+  const std::filesystem::path root(ANTISWING_SOURCE_DIR);
+  const auto env = config::load_file<EnvelopeConfig>(root / "config/envelope/eval.yaml");
+  const auto nominal = config::load_file<sim::VehicleParams>(root / env.vehicle);
+  auto p = config::load_file<control::ControllerConfig>(root / "config/controller/anti_swing.yaml").anti_swing;
+  ASSERT_FALSE(p.swing_schedule.cable.empty());
+  MarginOptions opt;
+  opt.cable_points = 7;
+  const auto scheduled = envelope_margins([&](double L) { return linearise(p, L); }, env, nominal, opt);
+  EXPECT_EQ(scheduled[0].growing, 0) << "lateral x, worst " << scheduled[0].worst.rate;
+  EXPECT_EQ(scheduled[1].growing, 0) << "lateral y, worst " << scheduled[1].worst.rate;
+  p.swing_schedule = {};
+  const auto fixed = envelope_margins(linearise(p), env, nominal, opt);
+  EXPECT_GT(fixed[0].growing, 0);
+  EXPECT_GT(fixed[0].worst_by_cable.front(), 0.0);
+}
+
 }  // namespace
 }  // namespace antiswing::tools

@@ -56,6 +56,11 @@
 ///   robust_adaptive = false: Delta_tau = 0 and no adaptation (the anti_swing_linear ablation).
 ///   Gamma_u of either sign (2.6'): the printed law has Gamma_u = 2.5 Upsilon_u > 0; a negative
 ///     Gamma_u is allowed (config range), phase lead of the swing terms (docs/controller.md).
+///   swing_schedule (2.6'''): Upsilon_u and Gamma_u read from a table over the cable length at
+///     the online estimate of cable_estimate.hpp (the fixed upsilon_u, gamma_u when the table
+///     is empty). Reason: the linear margins (docs/eval.md) show that no fixed pair damps the
+///     swing on both a 0.3 m and a 1.2 m cable; the estimate is projected onto its bounds, so the
+///     gains stay inside the table's range whatever the input.
 ///   attitude_loop = inner_pd (eq. 2.8''): the law's translational rows (x, y, z of r, S_r,
 ///     Delta_tau, v, with the swing terms and the adaptation) are the outer loop; the cascade
 ///     turns tau_p into u1 and phi^d, theta^d, and the attitude is tracked by the inner
@@ -69,6 +74,7 @@
 
 #include "antiswing/config/schema.hpp"
 #include "antiswing/control/attitude_pd.hpp"
+#include "antiswing/control/cable_estimate.hpp"
 #include "antiswing/control/cascade.hpp"
 #include "antiswing/control/controller.hpp"
 
@@ -124,6 +130,7 @@ struct AntiSwingParams {
   bool robust_adaptive = true;       ///< false: Delta_tau = 0, no adaptation (anti_swing_linear)
   AttitudeLoop attitude_loop = AttitudeLoop::kThesisRows;  ///< inner_pd: (2.8'') outer loop over attitude
   AttitudePdParams attitude;                               ///< the inner loop of attitude_loop = inner_pd
+  SwingScheduleParams swing_schedule;  ///< (2.6'''): upsilon_u, gamma_u read at the estimated cable length
   CascadeParams cascade;
   UnusedThesisGains unused;
 };
@@ -161,6 +168,13 @@ class AntiSwingController final : public Controller {
   [[nodiscard]] double gamma() const { return gamma_; }
   /// m_hat of (2.8'), kg.
   [[nodiscard]] double mass_estimate() const { return m_hat_; }
+  /// The cable length the swing schedule is read at, m (the nominal one without a schedule).
+  [[nodiscard]] double cable_length_estimate() const { return cable_.estimate(); }
+  /// Holds the schedule at `length` (a converged estimate: tests, the linear margins).
+  void assume_cable_length(double length);
+  /// The swing gains in use (fixed, or scheduled) of the x and y rows.
+  [[nodiscard]] const std::array<double, 2>& upsilon_u() const { return upsilon_u_; }
+  [[nodiscard]] const std::array<double, 2>& gamma_u() const { return gamma_u_; }
 
  private:
   std::string name_;
@@ -170,7 +184,12 @@ class AntiSwingController final : public Controller {
   double gamma_ = 0.0;
   double m_hat_ = 0.0;                  // kg, gravity term of (2.8')
   double phi_d_ = 0.0, theta_d_ = 0.0;  // rad, cascade output of the last step
+  CableLengthEstimator cable_;
+  std::array<double, 2> upsilon_u_{}, gamma_u_{};  // in use: fixed, or scheduled on cable_
   ControllerStatus status_;
+
+  void apply_schedule();
+  [[nodiscard]] double cable_length_status() const { return p_.swing_schedule.cable.empty() ? 0.0 : cable_.estimate(); }
 };
 
 }  // namespace antiswing::control

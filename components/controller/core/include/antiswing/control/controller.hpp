@@ -37,6 +37,7 @@ struct ControllerStatus {
   double r_norm = 0.0;                             ///< anti-swing: ||r|| (2.6)
   double xi_norm = 0.0;                            ///< anti-swing: ||xi||
   double gravity_estimate = 0.0;                   ///< adaptive baseline: estimate of (M_q + m_L) g, N
+  double cable_length = 0.0;                       ///< anti-swing: cable length of the swing schedule, m (0: none)
 };
 
 class Controller {

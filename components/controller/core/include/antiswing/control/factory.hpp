@@ -40,6 +40,9 @@ struct ControllerConfig {
   LqrParams lqr;
 };
 void visit_config(config::Visitor& v, ControllerConfig& c);
+/// Cross-key rules (run by config::load_file): the anti_swing swing schedule's table and bounds.
+/// @throws config::RuleViolation naming the key.
+void check_config(const ControllerConfig& c);
 
 /// Builds the controller of cfg.type; `name` is what status/name() report.
 /// @throws std::invalid_argument on invalid gains.

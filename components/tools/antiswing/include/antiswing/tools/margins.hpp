@@ -16,6 +16,7 @@
 /// Delays are whole control periods (rounded). The plant's drag, the rotor saturation and the
 /// estimator's filtering are not modelled: a growing corner is a finding, a decaying one is no
 /// proof that the nonlinear flight holds.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -48,7 +49,9 @@ struct LinearisedAntiSwing {
 };
 
 /// @throws std::invalid_argument unless p.attitude_loop is inner_pd.
-LinearisedAntiSwing linearise(const control::AntiSwingParams& p);
+/// With a swing schedule (2.6''') the law is linearised with its cable-length estimate held at
+/// `cable_length` (a converged estimate; > 0), else at the schedule's nominal length.
+LinearisedAntiSwing linearise(const control::AntiSwingParams& p, double cable_length = 0.0);
 
 /// Plant and timing of one corner.
 struct LoopPoint {
@@ -91,6 +94,11 @@ struct MarginOptions {
 /// Every loop over the corners of `env`'s ranges around `nominal`: payload none, at its
 /// minimum and maximum; cable_points cables; every other range at both ends; every rate.
 std::vector<MarginRow> envelope_margins(const LinearisedAntiSwing& law, const EnvelopeConfig& env,
+                                        const sim::VehicleParams& nominal, const MarginOptions& opt);
+/// The same for a law that depends on the cable (a swing schedule): `law_at(L)` is called once per
+/// cable of margin_cables; the vertical and yaw loops are the first cable's.
+using LawAtCable = std::function<LinearisedAntiSwing(double cable_length)>;
+std::vector<MarginRow> envelope_margins(const LawAtCable& law_at, const EnvelopeConfig& env,
                                         const sim::VehicleParams& nominal, const MarginOptions& opt);
 
 /// The cable lengths of envelope_margins: opt.cable_points from the range's start to its end.
