@@ -130,6 +130,23 @@ TEST(GraphFlight, AdaptiveGainsBoundedOver60s) {
   }
 }
 
+TEST(GraphFlight, TheCableLengthEstimateFindsTheCableFromTheEstimatedState) {
+  // The swing schedule's estimate (2.6''') in the composed graph: the law sees the estimator's
+  // state and the pot's filtered swing, not the truth. hover_push_wind (one push on the payload,
+  // wind) on a 0.3 m and a 1.2 m cable, the estimate starting at the nominal 0.6 m: it ends
+  // within 10 % of the cable flown (measured: 0.283 and 1.145 m, 5 % low).
+  for (const double L : {0.3, 1.2}) {
+    sim::VehicleParams v = vehicle();
+    v.cable_length = L;
+    GraphFlight f(v, scenario(), "anti_swing", controller("anti_swing.yaml"), 1, 0.0, in_repo());
+    while (!f.done()) {
+      f.step();
+      ASSERT_EQ(divergence_reason(f.truth()), "") << "L " << L << ", t = " << f.time();
+    }
+    EXPECT_NEAR(f.controller_status().cable_length, L, 0.1 * L) << "L " << L;
+  }
+}
+
 TEST(GraphFlight, EvalEnvelopeCase42ChainedMocapBurstsAreFlownThroughValid) {
   // The reproduction of one draw of config/envelope/eval.yaml: case 42 (seed 42), a 60 s hover
   // without payload in 4.5 m/s wind whose mocap loses the body for 0.47 s at 56.4 s (two
