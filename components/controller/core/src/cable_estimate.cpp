@@ -127,6 +127,8 @@ void CableLengthEstimator::close_block(const Vector2d& alpha_rate) {
   for (int i = 0; i < 2; ++i) {
     const double phi = alpha_rate(i) - rate0_(i);
     const double y = -integral_(i);
+    // Huge but finite input (a rogue sample) can overflow the sums: such a block is dropped.
+    if (!std::isfinite(phi * phi) || !std::isfinite(phi * y)) continue;
     if (std::abs(phi) < p_.min_excitation || std::abs(phi) < 1e-9) continue;
     samples_[next_] = {phi, y};
     next_ = (next_ + 1) % static_cast<std::size_t>(p_.blocks);
@@ -153,7 +155,8 @@ void CableLengthEstimator::solve() {
     s_pp += samples_[j].first * samples_[j].first;
     s_py += samples_[j].first * samples_[j].second;
   }
-  estimate_ = std::clamp(s_py / s_pp, p_.min, p_.max);
+  const double length = s_py / s_pp;
+  if (std::isfinite(length)) estimate_ = std::clamp(length, p_.min, p_.max);
 }
 
 }  // namespace antiswing::control

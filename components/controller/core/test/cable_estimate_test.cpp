@@ -163,6 +163,20 @@ TEST(CableEstimate, AGapOrANonFiniteSampleStartsANewBlockAndChangesNothing) {
   EXPECT_DOUBLE_EQ(est.estimate(), 0.6);
 }
 
+// Huge but finite values (1e300 m/s, DBL_MAX rad/s) overflow to infinity inside a block: the
+// block is dropped and the estimate stays finite and where it was.
+TEST(CableEstimate, HugeFiniteInputDropsTheBlockAndTheEstimateStaysFinite) {
+  const CableEstimateParams p;
+  CableLengthEstimator est(p);
+  const double big = std::numeric_limits<double>::max();
+  est.update(Vector2d(0.3, 0.0), Vector2d(0.0, 0.0), Vector3d::Zero(), 0.004);
+  for (int k = 0; k < 70; ++k)
+    est.update(Vector2d(0.3, 0.0), Vector2d(big, -big), Vector3d(1e300, -1e300, 1e300), 0.004);
+  for (int k = 0; k < 70; ++k) est.update(Vector2d(1e300, 0.3), Vector2d(-big, 1.0), Vector3d(-1e300, 0, 0), 0.004);
+  EXPECT_TRUE(std::isfinite(est.estimate()));
+  EXPECT_DOUBLE_EQ(est.estimate(), 0.6);
+}
+
 TEST(CableEstimate, ResetAndAssume) {
   const CableEstimateParams p;
   PendulumRun run;
