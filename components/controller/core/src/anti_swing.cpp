@@ -142,7 +142,7 @@ void AntiSwingController::reset() {
 void AntiSwingController::apply_schedule() {
   upsilon_u_ = p_.upsilon_u;
   gamma_u_ = p_.gamma_u;
-  if (p_.swing_schedule.cable.empty()) return;
+  if (!scheduled()) return;
   const auto [yu, gu] = scheduled_swing_gains(p_.swing_schedule, cable_.estimate());
   upsilon_u_ = {yu, yu};
   gamma_u_ = {gu, gu};
@@ -213,7 +213,7 @@ std::optional<Wrench> AntiSwingController::update(const State8& x, const Setpoin
     ++status_.rejected_inputs;
     return std::nullopt;
   }
-  if (!p_.swing_schedule.cable.empty()) {  // (2.6'''): the estimate sees this state before the law
+  if (scheduled()) {  // (2.6'''): the estimate sees this state before the law
     cable_.update(x.q.tail<2>(), x.qd.tail<2>(), x.qd.head<3>(), dt);
     apply_schedule();
   }

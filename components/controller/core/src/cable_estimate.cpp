@@ -20,7 +20,10 @@ void visit_config(config::Visitor& v, CableEstimateParams& c) {
   field(v, "window", c.window,
         {.unit = "s", .min = 0.005, .max = 5.0, .description = "duration of one regression block"});
   field(v, "blocks", c.blocks,
-        {.unit = "-", .min = 1, .max = 64, .description = "regression samples (used blocks, both axes) kept"});
+        {.unit = "-",
+         .min = 1,
+         .max = static_cast<double>(CableLengthEstimator::kMaxBlocks),
+         .description = "regression samples (used blocks, both axes) kept"});
   field(
       v, "outlier_fraction", c.outlier_fraction,
       {.unit = "-",
@@ -85,8 +88,8 @@ CableLengthEstimator::CableLengthEstimator(const CableEstimateParams& p) : p_(p)
     throw std::invalid_argument("cable estimate: need 0 < min <= nominal <= max");
   if (!(p.window > 0.0 && p.blocks >= 1 && p.blocks <= static_cast<int>(kMaxBlocks) && p.outlier_fraction > 0.0 &&
         p.prior_weight > 0.0 && p.min_excitation >= 0.0))
-    throw std::invalid_argument(
-        "cable estimate: need window > 0, 1 <= blocks <= 64, outlier_fraction > 0, prior_weight > 0");
+    throw std::invalid_argument(fmt::format(
+        "cable estimate: need window > 0, 1 <= blocks <= {}, outlier_fraction > 0, prior_weight > 0", kMaxBlocks));
   reset();
 }
 

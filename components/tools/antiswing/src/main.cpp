@@ -329,8 +329,10 @@ int margins_command(const fs::path& root, const MarginArgs& a) {
   const auto env = config::load_file<tools::EnvelopeConfig>(root / a.envelope);
   const auto nominal = config::load_file<sim::VehicleParams>(root / env.vehicle);
   const std::vector<double> cables = tools::margin_cables(env, a.opt);
-  const auto law_at = [&](double L) { return scheduled ? tools::linearise(cfg.anti_swing, L) : law; };
-  const auto rows = tools::envelope_margins(law_at, env, nominal, a.opt);
+  std::vector<tools::LinearisedAntiSwing> per_cable;  // a swing schedule: linearised at each cable
+  per_cable.reserve(cables.size());
+  for (const double L : cables) per_cable.push_back(scheduled ? tools::linearise(cfg.anti_swing, L) : law);
+  const auto rows = tools::envelope_margins(per_cable, env, nominal, a.opt);
   std::cout << fmt::format(
       "Linear part of '{}' (robust term and adaptation off) over the corners of envelope '{}', {} control "
       "period(s) of hops added to the command path\n\n",
@@ -338,10 +340,9 @@ int margins_command(const fs::path& root, const MarginArgs& a) {
   std::cout << "| axis | kp (N/m) | kd (N s/m) | k_swing (N/rad) | k_swing_rate (N s/rad) | tilt (rad/N) | "
                "torque kp (N m/rad) | torque kd (N m s/rad) |\n|---|---|---|---|---|---|---|---|\n";
   // A swing schedule: the lateral rows at each cable (the estimate held there).
-  for (const double L : scheduled ? cables : std::vector<double>{0.0}) {
-    const tools::LinearisedAntiSwing at = law_at(L);
-    const std::string where = scheduled ? fmt::format(" at L {:.2f} m", L) : "";
-    for (const auto& [name, l] : {std::pair{"x", at.x}, std::pair{"y", at.y}})
+  for (std::size_t i = 0; i < (scheduled ? cables.size() : 1); ++i) {
+    const std::string where = scheduled ? fmt::format(" at L {:.2f} m", cables[i]) : "";
+    for (const auto& [name, l] : {std::pair{"x", per_cable[i].x}, std::pair{"y", per_cable[i].y}})
       std::cout << fmt::format("| {}{} | {:.4g} | {:.4g} | {:.4g} | {:.4g} | {:.4g} | {:.4g} | {:.4g} |\n", name, where,
                                l.kp, l.kd, l.k_swing, l.k_swing_rate, l.tilt_per_newton, l.torque_kp, l.torque_kd);
   }

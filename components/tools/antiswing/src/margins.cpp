@@ -193,17 +193,17 @@ std::vector<double> margin_cables(const EnvelopeConfig& env, const MarginOptions
 
 std::vector<MarginRow> envelope_margins(const LinearisedAntiSwing& law, const EnvelopeConfig& env,
                                         const sim::VehicleParams& nominal, const MarginOptions& opt) {
-  return envelope_margins([&law](double) { return law; }, env, nominal, opt);
+  if (opt.cable_points < 1) throw std::invalid_argument("margins: hops >= 0, cable_points >= 1");
+  return envelope_margins(std::vector<LinearisedAntiSwing>(static_cast<std::size_t>(opt.cable_points), law), env,
+                          nominal, opt);
 }
 
-std::vector<MarginRow> envelope_margins(const LawAtCable& law_at, const EnvelopeConfig& env,
+std::vector<MarginRow> envelope_margins(const std::vector<LinearisedAntiSwing>& laws, const EnvelopeConfig& env,
                                         const sim::VehicleParams& nominal, const MarginOptions& opt) {
   if (opt.hops < 0 || opt.cable_points < 1) throw std::invalid_argument("margins: hops >= 0, cable_points >= 1");
   const auto& r = env.ranges;
   const std::vector<double> cables = margin_cables(env, opt);
-  std::vector<LinearisedAntiSwing> laws;
-  laws.reserve(cables.size());
-  for (const double c : cables) laws.push_back(law_at(c));
+  if (laws.size() != cables.size()) throw std::invalid_argument("margins: one linearised law per cable");
   const LinearisedAntiSwing& law = laws.front();
   std::vector<double> payloads = ends(r.payload_mass);
   payloads.insert(payloads.begin(), 0.0);

@@ -190,7 +190,9 @@ TEST(Margins, TheShippedSwingScheduleDecaysAtEveryLateralCornerWhereTheFixedPair
   ASSERT_FALSE(p.swing_schedule.cable.empty());
   MarginOptions opt;
   opt.cable_points = 7;
-  const auto scheduled = envelope_margins([&](double L) { return linearise(p, L); }, env, nominal, opt);
+  std::vector<LinearisedAntiSwing> per_cable;
+  for (const double L : margin_cables(env, opt)) per_cable.push_back(linearise(p, L));
+  const auto scheduled = envelope_margins(per_cable, env, nominal, opt);
   EXPECT_EQ(scheduled[0].growing, 0) << "lateral x, worst " << scheduled[0].worst.rate;
   EXPECT_EQ(scheduled[1].growing, 0) << "lateral y, worst " << scheduled[1].worst.rate;
   p.swing_schedule = {};

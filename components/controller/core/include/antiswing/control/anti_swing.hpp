@@ -189,7 +189,8 @@ class AntiSwingController final : public Controller {
   ControllerStatus status_;
 
   void apply_schedule();
-  [[nodiscard]] double cable_length_status() const { return p_.swing_schedule.cable.empty() ? 0.0 : cable_.estimate(); }
+  [[nodiscard]] bool scheduled() const { return !p_.swing_schedule.cable.empty(); }
+  [[nodiscard]] double cable_length_status() const { return scheduled() ? cable_.estimate() : 0.0; }
 };
 
 }  // namespace antiswing::control

@@ -46,6 +46,8 @@ void visit_config(config::Visitor& v, CableEstimateParams& c);
 
 class CableLengthEstimator {
  public:
+  static constexpr std::size_t kMaxBlocks = 64;  ///< the largest `blocks`
+
   /// @throws std::invalid_argument on an inconsistent parameter set.
   explicit CableLengthEstimator(const CableEstimateParams& p);
 
@@ -67,7 +69,6 @@ class CableLengthEstimator {
 
   CableEstimateParams p_;
   double estimate_ = 0.0;
-  static constexpr std::size_t kMaxBlocks = 64;
   double centre_ = 0.0;                                          // the prior's centre: nominal, or the assumed length
   std::array<std::pair<double, double>, kMaxBlocks> samples_{};  // (phi, y), a ring
   std::size_t count_ = 0, next_ = 0;

@@ -16,7 +16,6 @@
 /// Delays are whole control periods (rounded). The plant's drag, the rotor saturation and the
 /// estimator's filtering are not modelled: a growing corner is a finding, a decaying one is no
 /// proof that the nonlinear flight holds.
-#include <functional>
 #include <string>
 #include <vector>
 
@@ -95,10 +94,10 @@ struct MarginOptions {
 /// minimum and maximum; cable_points cables; every other range at both ends; every rate.
 std::vector<MarginRow> envelope_margins(const LinearisedAntiSwing& law, const EnvelopeConfig& env,
                                         const sim::VehicleParams& nominal, const MarginOptions& opt);
-/// The same for a law that depends on the cable (a swing schedule): `law_at(L)` is called once per
-/// cable of margin_cables; the vertical and yaw loops are the first cable's.
-using LawAtCable = std::function<LinearisedAntiSwing(double cable_length)>;
-std::vector<MarginRow> envelope_margins(const LawAtCable& law_at, const EnvelopeConfig& env,
+/// The same for a law that depends on the cable (a swing schedule): `per_cable[i]` is the law
+/// linearised at margin_cables(env, opt)[i]; the vertical and yaw loops are the first one's.
+/// @throws std::invalid_argument unless there is one law per cable.
+std::vector<MarginRow> envelope_margins(const std::vector<LinearisedAntiSwing>& per_cable, const EnvelopeConfig& env,
                                         const sim::VehicleParams& nominal, const MarginOptions& opt);
 
 /// The cable lengths of envelope_margins: opt.cable_points from the range's start to its end.
