@@ -12,15 +12,16 @@
 #     the anti_swing searches with corners (config/controller/checks/ct*_anti_swing) likewise;
 #     the robust term at the envelope's edges (checks/as_no_robust_term against anti_swing and
 #     anti_swing_linear: all 200 cases, the 24 cases of tune_corners.yaml, Table 3.1), with two
-#     points between them (checks/as_rho0_1, as_rho0_5), and the same sweep and the LQR on the
+#     larger caps (checks/as_rho0_5, as_rho9_65), and the same sweep and the LQR on the
 #     tuning envelope measured as the evaluation envelope is (config/envelope/tune_check.yaml);
 #   - section 0, "Linear margins" (blocks margins, zyaw): `antiswing margins` of the shipped
 #     anti_swing's linear part and of checks/as_searched over the corners of eval.yaml (without
 #     and with two control periods of hops), of margins_nominal.yaml and at two cases as points;
 #     checks/as_searched on all 200 evaluation cases and on tune_check.yaml;
-#   - section 0, "Swing schedule" (block schedule): margins by cable of anti_swing (its swing gains
-#     read at the estimated cable length) and of checks/as_fixed_swing (the fixed pair), over
-#     eval.yaml and margins_nominal.yaml; checks/as_fixed_swing on the 200 evaluation and tuning cases;
+#   - section 0, "Swing schedule" (block schedule): margins by cable of anti_swing (its swing and
+#     lateral gains read at the estimated cable length), of checks/as_swing_schedule (the swing
+#     gains only) and of checks/as_fixed_swing (the fixed pair), over eval.yaml and
+#     margins_nominal.yaml; the two checks on the 200 evaluation and tuning cases;
 #   - docs/img/recording_*.png (docs/recording.md): `antiswing plot` on an eval flight's MCAP.
 # Only the text between the marker comments `<!-- generated:NAME -->` and
 # `<!-- /generated:NAME -->` is rewritten; the rest of docs/results.md is prose and tables
@@ -129,8 +130,9 @@ cornered_controllers=(--controller anti_swing --controller checks/ct1_anti_swing
 # Section 0, "The robust term at the envelope's edges" (blocks robust, robust_tune, robust31): the shipped
 # anti_swing against the same gains with the robust term's amplitude capped at 1e-6 (checks/as_no_robust_term)
 # and against anti_swing_linear, on all 200 evaluation cases, on the 24 cases of the tuning envelope with corners,
-# and on Table 3.1; with two caps between (checks/as_rho0_1, checks/as_rho0_5).
-robust_controllers=(--controller anti_swing --controller checks/as_rho0_5 --controller checks/as_rho0_1
+# and on Table 3.1; with two larger caps (checks/as_rho0_5, checks/as_rho9_65: the cap shipped until
+# 2026-12-22 noon; anti_swing's is 0.1).
+robust_controllers=(--controller anti_swing --controller checks/as_rho0_5 --controller checks/as_rho9_65
   --controller checks/as_no_robust_term --controller anti_swing_linear)
 "$tool" --log-level warn eval "${envelope_all_args[@]}" "${robust_controllers[@]}" --out "$out/robust" > /dev/null
 "$tool" --log-level warn eval "${tune_corners_args[@]}" "${robust_controllers[@]}" --out "$out/robust_tune" > /dev/null
@@ -184,24 +186,26 @@ margins_run() {  # [-1 | -t] ARGS...: the command as shown, then its output from
   cat "$out/zyaw_tune/envelope.md"
 } > "$out/zyaw.md"
 
-# Section 0, "Swing schedule" (block schedule): the shipped anti_swing, whose swing gains are read at
-# the online cable-length estimate (2.6'''), against checks/as_fixed_swing (the same law with the
-# fixed pair, shipped until 2026-12-22): margins by cable (the estimate held at each cable) over
-# eval.yaml and margins_nominal.yaml, and both on the evaluation and the tuning cases (anti_swing's
-# rows there are the blocks envelope and robust_sweep).
-"$tool" --log-level warn eval "${envelope_all_args[@]}" --controller checks/as_fixed_swing --out "$out/schedule_eval" > /dev/null
-"$tool" --log-level warn eval "${tune_check_args[@]}" --controller checks/as_fixed_swing --out "$out/schedule_tune" > /dev/null
+# Section 0, "Swing schedule" (block schedule): the shipped anti_swing, whose swing and lateral gains
+# are read at the online cable-length estimate (2.6'''), against checks/as_swing_schedule (only the
+# swing gains scheduled, shipped until 2026-12-22 noon) and checks/as_fixed_swing (the fixed pair,
+# shipped until 2026-12-22 morning): margins by cable (the estimate held at each cable) over
+# eval.yaml and margins_nominal.yaml, and the checks on the evaluation and the tuning cases
+# (anti_swing's rows there are the blocks envelope and robust_sweep).
+schedule_controllers=(--controller checks/as_swing_schedule --controller checks/as_fixed_swing)
+"$tool" --log-level warn eval "${envelope_all_args[@]}" "${schedule_controllers[@]}" --out "$out/schedule_eval" > /dev/null
+"$tool" --log-level warn eval "${tune_check_args[@]}" "${schedule_controllers[@]}" --out "$out/schedule_tune" > /dev/null
 {
   for e in eval margins_nominal; do
-    for c in anti_swing checks/as_fixed_swing; do
+    for c in anti_swing checks/as_swing_schedule checks/as_fixed_swing; do
       margins_run -t --controller "$c" --envelope "config/envelope/$e.yaml" "${schedule_margins_args[@]}"
     done
   done
-  echo "Evaluation cases (\`antiswing eval --envelope config/envelope/eval.yaml --cases 200 --controller checks/as_fixed_swing\`; anti_swing: block envelope):"
+  echo "Evaluation cases (\`antiswing eval --envelope config/envelope/eval.yaml --cases 200 --controller checks/as_swing_schedule --controller checks/as_fixed_swing\`; anti_swing: block envelope):"
   echo
   cat "$out/schedule_eval/envelope.md"
   echo
-  echo "Tuning cases (\`antiswing eval --envelope config/envelope/tune_check.yaml --cases 200 --controller checks/as_fixed_swing\`; anti_swing: block robust_sweep):"
+  echo "Tuning cases (\`antiswing eval --envelope config/envelope/tune_check.yaml --cases 200 --controller checks/as_swing_schedule --controller checks/as_fixed_swing\`; anti_swing: block robust_sweep):"
   echo
   cat "$out/schedule_tune/envelope.md"
 } > "$out/schedule.md"

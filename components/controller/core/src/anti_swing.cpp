@@ -101,7 +101,8 @@ void visit_config(config::Visitor& v, AntiSwingParams& c) {
                  "translational rows are the outer loop over the inner attitude PD 'attitude' (2.8'')");
   field(v, "attitude", c.attitude, "inner attitude PD, used when attitude_loop = inner_pd");
   field(v, "swing_schedule", c.swing_schedule,
-        "(2.6'''): upsilon_u, gamma_u over the cable length, read at its online estimate; empty: fixed gains");
+        "(2.6'''): upsilon_u, gamma_u (optionally lambda, gamma_a of x, y) over the cable length, read at its online "
+        "estimate; empty: fixed gains");
   field(v, "cascade", c.cascade, "tau_p -> u1, roll/pitch set-points");
   field(v, "unused", c.unused, "gains listed in 3.0.2 that chapter 2 does not use");
 }
@@ -146,6 +147,13 @@ void AntiSwingController::apply_schedule() {
   const auto [yu, gu] = scheduled_swing_gains(p_.swing_schedule, cable_.estimate());
   upsilon_u_ = {yu, yu};
   gamma_u_ = {gu, gu};
+  const auto& s = p_.swing_schedule;
+  const double L = cable_.estimate();
+  for (int i = 0; i < 2; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    Lambda_(i) = s.lambda.empty() ? p_.lambda[k] : schedule_at(s, s.lambda, L);
+    Ga_(i) = s.gamma_a.empty() ? p_.gamma_a[k] : schedule_at(s, s.gamma_a, L);
+  }
 }
 
 void AntiSwingController::assume_cable_length(double length) {

@@ -50,6 +50,16 @@ void visit_config(config::Visitor& v, SwingScheduleParams& c) {
         {.unit = "m s/rad", .min = 0.0, .max = 1e4, .description = "Upsilon_u at each cable length (both axes)"});
   field(v, "gamma_u", c.gamma_u,
         {.unit = "m/rad", .min = -1e5, .max = 1e5, .description = "Gamma_u at each cable length (both axes)"});
+  field(v, "lambda", c.lambda,
+        {.unit = "1/s",
+         .min = 0.0,
+         .max = 1e4,
+         .description = "Lambda of the x, y rows at each cable length; empty: the law's lambda"});
+  field(v, "gamma_a", c.gamma_a,
+        {.unit = "1/s",
+         .min = 0.0,
+         .max = 1e4,
+         .description = "Gamma_a of the x, y rows at each cable length; empty: the law's gamma_a"});
   field(v, "estimate", c.estimate, "the online estimate of the cable length the schedule is read at");
 }
 
@@ -58,7 +68,7 @@ void check_schedule(const SwingScheduleParams& s, const std::string& key) {
   if (!(e.min <= e.nominal && e.nominal <= e.max))
     throw config::RuleViolation(key + ".estimate.nominal", fmt::format("{}", e.nominal),
                                 fmt::format("a length within [min, max] = [{}, {}] m", e.min, e.max));
-  if (s.cable.empty() && s.upsilon_u.empty() && s.gamma_u.empty()) return;
+  if (s.cable.empty() && s.upsilon_u.empty() && s.gamma_u.empty() && s.lambda.empty() && s.gamma_a.empty()) return;
   const std::size_t n = s.cable.size();
   if (n < 2)
     throw config::RuleViolation(key + ".cable", fmt::format("{} length(s)", n), "at least 2 cable lengths, or none");
@@ -66,21 +76,33 @@ void check_schedule(const SwingScheduleParams& s, const std::string& key) {
     if (values->size() != n)
       throw config::RuleViolation(key + name, fmt::format("{} number(s)", values->size()),
                                   fmt::format("{}, one per cable length", n));
+  for (const auto& [name, values] : {std::pair{".lambda", &s.lambda}, std::pair{".gamma_a", &s.gamma_a}}) {
+    if (!values->empty() && values->size() != n)
+      throw config::RuleViolation(key + name, fmt::format("{} number(s)", values->size()),
+                                  fmt::format("{}, one per cable length, or none", n));
+    for (const double g : *values)
+      if (!(g > 0.0))
+        throw config::RuleViolation(key + name, fmt::format("[{}]", fmt::join(*values, ", ")),
+                                    "gains > 0 (the law's diagonal gains are positive)");
+  }
   for (std::size_t i = 1; i < n; ++i)
     if (!(s.cable[i] > s.cable[i - 1]))
       throw config::RuleViolation(key + ".cable", fmt::format("[{}]", fmt::join(s.cable, ", ")),
                                   "increasing cable lengths");
 }
 
-std::pair<double, double> scheduled_swing_gains(const SwingScheduleParams& s, double length) {
+double schedule_at(const SwingScheduleParams& s, const std::vector<double>& values, double length) {
   const auto& c = s.cable;
-  if (length <= c.front()) return {s.upsilon_u.front(), s.gamma_u.front()};
-  if (length >= c.back()) return {s.upsilon_u.back(), s.gamma_u.back()};
+  if (length <= c.front()) return values.front();
+  if (length >= c.back()) return values.back();
   const auto hi = static_cast<std::size_t>(std::upper_bound(c.begin(), c.end(), length) - c.begin());
   const std::size_t lo = hi - 1;
   const double w = (length - c[lo]) / (c[hi] - c[lo]);
-  return {s.upsilon_u[lo] + w * (s.upsilon_u[hi] - s.upsilon_u[lo]),
-          s.gamma_u[lo] + w * (s.gamma_u[hi] - s.gamma_u[lo])};
+  return values[lo] + w * (values[hi] - values[lo]);
+}
+
+std::pair<double, double> scheduled_swing_gains(const SwingScheduleParams& s, double length) {
+  return {schedule_at(s, s.upsilon_u, length), schedule_at(s, s.gamma_u, length)};
 }
 
 CableLengthEstimator::CableLengthEstimator(const CableEstimateParams& p) : p_(p) {

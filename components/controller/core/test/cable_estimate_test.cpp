@@ -291,5 +291,54 @@ TEST(SwingSchedule, TheLawUsesTheGainsAtTheEstimatedLength) {
   EXPECT_DOUBLE_EQ(fixed.status().cable_length, 0.0);
 }
 
+// With lambda and gamma_a in the table the law's x, y rows use them at the estimate, the z and
+// attitude rows keep the law's own; with only a position error e_x in the state (2.6)-(2.8) give
+// r_x = Gamma_a,x e_x and v_x = -Lambda_x r_x, so v_x / e_x = -Lambda_x Gamma_a,x.
+TEST(SwingSchedule, TheLateralRowsUseTheirScheduledLambdaAndGammaA) {
+  AntiSwingParams p;
+  p.robust_adaptive = false;
+  p.swing_schedule = table();
+  p.swing_schedule.lambda = {2.0, 1.6, 1.0};
+  p.swing_schedule.gamma_a = {2.0, 3.0, 4.0};
+  AntiSwingController law("x", p);
+  EXPECT_DOUBLE_EQ(law.lambda()(0), 1.6);  // nominal 0.6 m
+  law.assume_cable_length(0.45);           // half-way 0.3 .. 0.6
+  EXPECT_DOUBLE_EQ(law.lambda()(1), 1.8);
+  EXPECT_DOUBLE_EQ(law.gamma_a()(0), 2.5);
+  EXPECT_DOUBLE_EQ(law.lambda()(2), p.lambda[2]);
+  EXPECT_DOUBLE_EQ(law.gamma_a()(3), p.gamma_a[3]);
+  State8 s;
+  s.q(idx::kX) = 0.1;
+  const auto t = law.evaluate(s, Vector6d::Zero());
+  EXPECT_DOUBLE_EQ(t.r(idx::kX), 2.5 * 0.1);
+  EXPECT_NEAR(t.v(idx::kX), -1.8 * 2.5 * 0.1, 1e-15);
+  law.assume_cable_length(2.0);  // held at the table's end
+  EXPECT_DOUBLE_EQ(law.lambda()(0), 1.0);
+  EXPECT_DOUBLE_EQ(law.gamma_a()(1), 4.0);
+  // Without these columns the law's own lambda, gamma_a at every length.
+  p.swing_schedule = table();
+  AntiSwingController own("y", p);
+  own.assume_cable_length(0.3);
+  EXPECT_DOUBLE_EQ(own.lambda()(0), p.lambda[0]);
+  EXPECT_DOUBLE_EQ(own.gamma_a()(1), p.gamma_a[1]);
+}
+
+TEST(SwingSchedule, LateralColumnsOfTheWrongSizeOrNotPositiveAreRefused) {
+  auto s = table();
+  s.lambda = {1.0, 1.0};
+  EXPECT_THROW(check_schedule(s), std::invalid_argument);
+  s.lambda = {1.0, 0.0, 1.0};
+  EXPECT_THROW(check_schedule(s), std::invalid_argument);
+  s.lambda = {1.0, 1.0, 1.0};
+  EXPECT_NO_THROW(check_schedule(s));
+  s.gamma_a = {1.0, -1.0, 1.0};
+  try {
+    check_schedule(s, "anti_swing.swing_schedule");
+    ADD_FAILURE() << "accepted gamma_a -1";
+  } catch (const config::RuleViolation& e) {
+    EXPECT_NE(std::string(e.what()).find("gamma_a"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace antiswing::control

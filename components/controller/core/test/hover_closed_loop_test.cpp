@@ -29,6 +29,7 @@ struct HoverResult {
   double kappa_mid = 0.0;          // at t = 30 s
   double gravity_end = 0.0;        // N
   double max_tilt_deg_late = 0.0;  // deg, last 30 s
+  double mean_z_err_late = 0.0;    // m, mean z - z_set over the last 30 s (the gravity offset)
   double cable_length_end = 0.0;   // m, the anti-swing status's cable length at the end
 };
 
@@ -51,6 +52,8 @@ HoverResult fly(const std::string& setting, const sim::Scenario& sc, std::uint64
   State8 late = simulation.truth();  // one control period old
   SaturationFeedback sat;
   HoverResult r;
+  double z_sum = 0.0;
+  int z_n = 0;
   for (int k = 0; !simulation.done(); ++k) {
     if (k % every == 0) {
       if (const auto w = ctrl->update(late, sc.target(), dt_c, sat)) {
@@ -77,10 +80,13 @@ HoverResult fly(const std::string& setting, const sim::Scenario& sc, std::uint64
     }
     if (simulation.time() > sc.duration - 30.0) {
       r.max_pos_err_late = std::max(r.max_pos_err_late, (x.q.head<3>() - sc.target().p_WB).norm());
+      z_sum += x.q(idx::kZ) - sc.target().p_WB.z();
+      ++z_n;
       r.max_tilt_deg_late =
           std::max(r.max_tilt_deg_late, 57.3 * std::max(std::abs(x.q(idx::kPhi)), std::abs(x.q(idx::kTheta))));
     }
   }
+  if (z_n > 0) r.mean_z_err_late = z_sum / z_n;
   return r;
 }
 
@@ -100,7 +106,9 @@ sim::Scenario base(bool payload) {
 // Every shipped setting holds the position within 15 cm over the last 30 s. The linear ablation
 // keeps the nominal 1.7 kg gravity term without adaptation, so without the payload it hangs
 // above the set-point by about (1.7 - m) g / K_z (K_z the z row's stiffness); the test below
-// checks that the adaptation of the gravity term (2.20e) removes most of that offset.
+// checks that the adaptation of the gravity term (2.20e) removes most of that offset: the mean
+// height error over the last 30 s (the lateral error in the wind is the same for both and is not
+// what the gravity term acts on).
 void check_position(const std::string& setting, const HoverResult& r) {
   EXPECT_LT(r.max_pos_err_late, 0.15) << setting;
 }
@@ -110,9 +118,10 @@ TEST(HoverWithoutPayload, TheAdaptiveGravityTermRemovesTheLinearAblationsOffset)
     const HoverResult adaptive = fly("anti_swing", base(false), seed);
     const HoverResult linear = fly("anti_swing_linear", base(false), seed);
     ASSERT_FALSE(adaptive.diverged || linear.diverged) << seed;
-    EXPECT_LT(adaptive.max_pos_err_late, 0.6 * linear.max_pos_err_late)
-        << "seed " << seed << ": anti_swing " << adaptive.max_pos_err_late << " m, anti_swing_linear "
-        << linear.max_pos_err_late << " m";
+    EXPECT_GT(linear.mean_z_err_late, 0.02) << "seed " << seed << ": the linear ablation hangs above the set-point";
+    EXPECT_LT(std::abs(adaptive.mean_z_err_late), 0.3 * linear.mean_z_err_late)
+        << "seed " << seed << ": anti_swing " << adaptive.mean_z_err_late << " m, anti_swing_linear "
+        << linear.mean_z_err_late << " m";
   }
 }
 

@@ -1,13 +1,16 @@
 #include "antiswing/tools/envelope.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
 #include <random>
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "antiswing/math/rotation.hpp"
 #include "antiswing/simulator/sensors.hpp"
@@ -489,6 +492,64 @@ RangeBins range_bins(const std::array<double, 2>& range, int n, const char* labe
 
 }  // namespace
 
+namespace {
+/// Why the misses: settled within kSettleGoal by the swing's peak after the last disturbance (a
+/// property of the flight, so per controller), over the cases with a payload at the end that did
+/// not diverge; and the seeds that did not settle, per bin.
+void swing_peak_tables(std::ostringstream& o, const std::vector<EnvelopeCase>& cases,
+                       const std::vector<std::pair<std::string, std::vector<CaseMetrics>>>& results) {
+  static constexpr std::array<double, 7> kEdges{
+      0.0, 5.0, 10.0, 20.0, 30.0, 45.0, std::numeric_limits<double>::infinity()};
+  static constexpr std::size_t kBins = kEdges.size() - 1;
+  static constexpr std::size_t kSeedsShown = 12;
+  const auto label = [](std::size_t b) {
+    return std::isinf(kEdges[b + 1]) ? fmt::format("{:g} deg and more", kEdges[b])
+                                     : fmt::format("{:g}-{:g} deg", kEdges[b], kEdges[b + 1]);
+  };
+  std::string head = "| controller |", rule = "|---|";
+  for (std::size_t b = 0; b < kBins; ++b) {
+    head += " " + label(b) + " |";
+    rule += "---|";
+  }
+  std::string counts, seeds;
+  for (const auto& [name, ms] : results) {
+    std::array<int, kBins> n{}, ok{};
+    std::array<std::vector<std::uint64_t>, kBins> missed;
+    for (std::size_t i = 0; i < ms.size(); ++i) {
+      const CaseMetrics& m = ms[i];
+      if (m.diverged || !m.has_swing) continue;
+      std::size_t b = 0;
+      while (b + 1 < kBins && m.peak_swing_deg >= kEdges[b + 1]) ++b;
+      ++n[b];
+      if (std::isfinite(m.settling) && m.settling <= kSettleGoal) ++ok[b];
+      else missed[b].push_back(cases[i].seed);
+    }
+    counts += "| " + name + " |";
+    seeds += "| " + name + " |";
+    for (std::size_t b = 0; b < kBins; ++b) {
+      counts += fmt::format(" {}/{} |", ok[b], n[b]);
+      const auto& v = missed[b];
+      const std::size_t shown = std::min(v.size(), kSeedsShown);
+      std::string cell = fmt::format("{}", fmt::join(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(shown), " "));
+      if (v.size() > shown) cell += fmt::format(" +{}", v.size() - shown);
+      seeds += " " + (cell.empty() ? std::string("-") : cell) + " |";
+    }
+    counts += "\n";
+    seeds += "\n";
+  }
+  o << "\nBy the swing's peak after the last disturbance (cases with a payload at the end that did not diverge): "
+       "settled within 3 s / cases:\n\n"
+    << head << "\n"
+    << rule << "\n"
+    << counts;
+  o << "\nThe seeds that did not settle within 3 s, by the same peak (at most " << kSeedsShown
+    << " per cell, +N more):\n\n"
+    << head << "\n"
+    << rule << "\n"
+    << seeds;
+}
+}  // namespace
+
 std::string envelope_report(const EnvelopeConfig& env, const std::vector<EnvelopeCase>& cases,
                             const std::vector<std::pair<std::string, std::vector<CaseMetrics>>>& results) {
   std::ostringstream o;
@@ -599,6 +660,7 @@ std::string envelope_report(const EnvelopeConfig& env, const std::vector<Envelop
     const auto it = std::find(rg.rates_hz.begin(), rg.rates_hz.end(), c.rate_hz);
     return static_cast<int>(it - rg.rates_hz.begin());
   });
+  swing_peak_tables(o, cases, results);
   return o.str();
 }
 

@@ -258,7 +258,13 @@ std::vector<MarginRow> envelope_margins(const std::vector<LinearisedAntiSwing>& 
                       for (int a = 0; a < 2; ++a) {
                         p.inertia = nominal.inertia[a == 0 ? 1 : 0] * js;
                         auto& row = rows[static_cast<std::size_t>(a)];
-                        const Growth g = lateral_growth(a == 0 ? laws[ci].x : laws[ci].y, p);
+                        Growth g = lateral_growth(a == 0 ? laws[ci].x : laws[ci].y, p);
+                        // No payload: the estimate holds wherever the last swing left it, so the
+                        // corner is flown with every cable's law (one corner, the worst of them).
+                        for (std::size_t cj = 1; mL == 0.0 && cj < laws.size(); ++cj) {
+                          const Growth gj = lateral_growth(a == 0 ? laws[cj].x : laws[cj].y, p);
+                          if (gj.rate > g.rate) g = gj;
+                        }
                         note(row, ri, g, p);
                         if (mL > 0.0) row.worst_by_cable[ci] = std::max(row.worst_by_cable[ci], g.rate);
                       }

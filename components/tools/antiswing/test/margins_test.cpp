@@ -156,6 +156,35 @@ TEST(Margins, TheEnvelopeCornersCoverEveryLoopAndRate) {
   EXPECT_NE(t.find("| 120 Hz | 500 Hz |"), std::string::npos) << t;
 }
 
+// A scheduled law's estimate holds where the last swing left it when the payload is gone, so a
+// no-payload corner is flown with every cable's law and counts once, at the worst of them: a
+// per-cable law that only destabilises the bare vehicle (its position gain's sign flipped) makes
+// the no-payload corners grow and adds no corner.
+TEST(Margins, ANoPayloadCornerIsFlownWithEveryCablesLawAndCountsOnce) {
+  EnvelopeConfig env;
+  env.ranges.rates_hz = {250.0};
+  env.ranges.payload_mass = {0.2, 0.2};
+  env.ranges.rotor_time_constant = {0.02, 0.02};  // mild corners, where the law decays everywhere
+  env.ranges.imu_latency = {0.001, 0.001};
+  env.ranges.swing_latency = {0.002, 0.004};
+  env.ranges.command_latency = {0.0, 0.0};
+  env.ranges.extra_periods = {0.0, 0.0};
+  sim::VehicleParams nominal;
+  MarginOptions opt;
+  opt.cable_points = 2;
+  const LinearisedAntiSwing good = linearise(params());
+  const auto base = envelope_margins(std::vector<LinearisedAntiSwing>{good, good}, env, nominal, opt);
+  LinearisedAntiSwing bad = good;
+  bad.x.kp = -good.x.kp;
+  const auto mixed = envelope_margins(std::vector<LinearisedAntiSwing>{good, bad}, env, nominal, opt);
+  EXPECT_EQ(mixed[0].corners, base[0].corners);
+  EXPECT_EQ(base[0].growing, 0);
+  // per corner of the other ranges: no payload once, 1 payload x 2 cables x 2 swing latencies;
+  // the bad law grows at its cable's 2 and at the no-payload one: 3 of 5
+  EXPECT_EQ(5 * mixed[0].growing, 3 * mixed[0].corners);
+  EXPECT_DOUBLE_EQ(mixed[1].worst.rate, base[1].worst.rate);  // y untouched
+}
+
 TEST(Margins, TheShippedVerticalAndYawLoopsDecayAtEveryCornerOfTheEvaluationEnvelope) {
   // docs/results.md, "Linear margins": the searched vertical row and yaw PD (kept as
   // checks/as_searched) grew at corners of eval.yaml's own ranges; the shipped ones decay at

@@ -374,6 +374,43 @@ TEST(Envelope, TheReportBreaksTheCasesDownByCableLengthPayloadAndRate) {
   has("| law | 1/1, 0/0 | 0/2, 1/2 | 0/1, 0/0 |\n");
 }
 
+// The report says where the misses are by the swing's peak after the last disturbance (bins
+// 0-5-10-20-30-45 deg and above), over the cases with a payload at the end that did not diverge,
+// and lists the seeds that did not settle. Worked by hand:
+//   seed 10: peak 3 deg, settled in 1 s          -> 0-5 deg, settled
+//   seed 11: peak 5 deg (a bin's lower edge), 4 s -> 5-10 deg, not settled
+//   seed 12: peak 50 deg, never settled           -> 45 deg and more, not settled
+//   seed 13: peak 60 deg, diverged                -> left out
+//   seed 14: peak 25 deg, no payload at the end   -> left out
+//   seed 15: peak 25 deg, settled in exactly 3 s  -> 20-30 deg, settled
+TEST(Envelope, TheReportSaysWhichSwingPeaksMissTheSettlingGoalAndTheirSeeds) {
+  EnvelopeConfig env;
+  std::vector<EnvelopeCase> cases(6);
+  std::vector<CaseMetrics> ms(6);
+  const double peak[6] = {3.0, 5.0, 50.0, 60.0, 25.0, 25.0}, settle[6] = {1.0, 4.0, NAN, NAN, NAN, 3.0};
+  for (std::size_t i = 0; i < 6; ++i) {
+    cases[i].seed = 10 + i;
+    cases[i].kind = "pushes";
+    cases[i].scenario.duration = 10.0;
+    ms[i].peak_swing_deg = peak[i];
+    ms[i].settling = settle[i];
+  }
+  ms[3].diverged = true;
+  ms[3].t_diverged = 4.0;
+  cases[4].payload_at_end = false;
+  ms[4].has_swing = false;
+  const std::string text = envelope_report(env, cases, {{"law", ms}});
+  const auto count = [&text](const std::string& line) {
+    std::size_t n = 0;
+    for (auto at = text.find(line); at != std::string::npos; at = text.find(line, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("| controller | 0-5 deg | 5-10 deg | 10-20 deg | 20-30 deg | 30-45 deg | 45 deg and more |\n"), 2U)
+      << text;
+  EXPECT_EQ(count("| law | 1/1 | 0/1 | 0/0 | 1/1 | 0/0 | 0/1 |\n"), 1U) << text;
+  EXPECT_EQ(count("| law | - | 11 | - | - | - | 12 |\n"), 1U) << text;
+}
+
 // A diverged case's reason carries the failsafe's reasons, with commas and quotes: the CSV
 // quotes that field (RFC 4180) so that every row keeps the header's columns.
 TEST(Envelope, CsvQuotesAReasonWithCommasAndQuotes) {

@@ -175,11 +175,14 @@ class AntiSwingController final : public Controller {
   /// The swing gains in use (fixed, or scheduled) of the x and y rows.
   [[nodiscard]] const std::array<double, 2>& upsilon_u() const { return upsilon_u_; }
   [[nodiscard]] const std::array<double, 2>& gamma_u() const { return gamma_u_; }
+  /// Lambda and Gamma_a in use (the x, y entries fixed, or scheduled).
+  [[nodiscard]] const Vector6d& lambda() const { return Lambda_; }
+  [[nodiscard]] const Vector6d& gamma_a() const { return Ga_; }
 
  private:
   std::string name_;
   AntiSwingParams p_;
-  Vector6d Ya_, Ga_, Lambda_, gain_;  // gain_: the diagonal map v -> tau
+  Vector6d Ya_, Ga_, Lambda_, gain_;  // gain_: the diagonal map v -> tau; Ga_, Lambda_ in use (x, y scheduled)
   std::array<double, 3> kappa_hat_{};
   double gamma_ = 0.0;
   double m_hat_ = 0.0;                  // kg, gravity term of (2.8')

@@ -80,12 +80,16 @@ class CableLengthEstimator {
   std::uint64_t blocks_used_ = 0;
 };
 
-/// Upsilon_u, Gamma_u as piecewise-linear functions of the cable length (clamped at the
-/// table's ends). Empty `cable`: no schedule (the fixed upsilon_u, gamma_u of the law).
+/// Upsilon_u, Gamma_u (and, when given, the lateral rows' Lambda and Gamma_a) as
+/// piecewise-linear functions of the cable length (clamped at the table's ends). Empty `cable`:
+/// no schedule (the fixed gains of the law). Empty `lambda` / `gamma_a`: the law's own x, y
+/// entries at every length.
 struct SwingScheduleParams {
   std::vector<double> cable;      ///< m, strictly increasing, >= 2 points (or empty)
   std::vector<double> upsilon_u;  ///< m s/rad, one per cable point
   std::vector<double> gamma_u;    ///< m/rad, one per cable point
+  std::vector<double> lambda;     ///< 1/s, Lambda of the x, y rows: one per cable point, or empty
+  std::vector<double> gamma_a;    ///< 1/s, Gamma_a of the x, y rows: one per cable point, or empty
   CableEstimateParams estimate;
 };
 void visit_config(config::Visitor& v, SwingScheduleParams& c);
@@ -96,5 +100,8 @@ void check_schedule(const SwingScheduleParams& s, const std::string& key = "swin
 
 /// The scheduled (upsilon_u, gamma_u) at length L (s.cable not empty).
 std::pair<double, double> scheduled_swing_gains(const SwingScheduleParams& s, double length);
+
+/// One column of the table (one value per s.cable point) read at length L, clamped at the ends.
+double schedule_at(const SwingScheduleParams& s, const std::vector<double>& values, double length);
 
 }  // namespace antiswing::control

@@ -95,7 +95,9 @@ struct MarginOptions {
 std::vector<MarginRow> envelope_margins(const LinearisedAntiSwing& law, const EnvelopeConfig& env,
                                         const sim::VehicleParams& nominal, const MarginOptions& opt);
 /// The same for a law that depends on the cable (a swing schedule): `per_cable[i]` is the law
-/// linearised at margin_cables(env, opt)[i]; the vertical and yaw loops are the first one's.
+/// linearised at margin_cables(env, opt)[i]; the vertical and yaw loops are the first one's. A
+/// lateral corner without a payload is flown with every one of the laws (the estimate holds
+/// where the last swing left it) and counts once, at the worst of them.
 /// @throws std::invalid_argument unless there is one law per cable.
 std::vector<MarginRow> envelope_margins(const std::vector<LinearisedAntiSwing>& per_cable, const EnvelopeConfig& env,
                                         const sim::VehicleParams& nominal, const MarginOptions& opt);

@@ -1,8 +1,9 @@
 # CHECK VARIANT (docs/results.md, 'The robust term's amplitude on the tuning side'): the shipped anti_swing with the robust term's
-# amplitude capped at 0.1 (shipped: 9.65), everything else as shipped; a point of the sweep between checks/as_no_robust_term (1e-6) and anti_swing.
-# derived from config/controller/anti_swing.yaml by: sed -e 's/^  rho_max: .*/  rho_max: 0.1/'
+# amplitude capped at 9.65 (the cap shipped until 2026-12-22 noon; shipped now: 0.1), everything else as shipped; the sweep's largest cap (checks/as_rho0_1 until then).
+# derived from config/controller/anti_swing.yaml by: sed -e 's/^  rho_max: .*/  rho_max: 9.650928908/'
 # Vertical and yaw gains (lambda[2], gamma_a[2]; attitude kp[2], kd[2]) set from the linear margins on 2026-12-22, not searched: `antiswing margins` (docs/eval.md) showed the searched z row (kp 87 N/m) and yaw (60/15) growing at corners of the evaluation envelope's own ranges (120 Hz, 50 ms rotors, 15 ms IMU, 26.7 ms command); now z kp 40 N/m, kd 15.5 N s/m (critically damped), yaw 20/8: every corner decays, also with two control periods of hops. docs/results.md, 'Linear margins'.
 # Swing schedule (swing_schedule, eq. 2.6''', 2026-12-22): upsilon_u and gamma_u read at the online cable-length estimate, one pair per cable from the linear margins (`antiswing margins` at that cable: the slowest lateral mode at the nominal delays of config/envelope/margins_nominal.yaml as fast as it goes while every corner of eval.yaml's ranges still decays); the fixed upsilon_u, gamma_u above are no longer read. docs/controller.md, docs/results.md 'Swing schedule'.
+# Lateral rows on the schedule and the robust cap (2026-12-22 noon): swing_schedule also carries lambda and gamma_a of the x, y rows, each cable's four lateral gains from the linear margins as before (a compass search at that cable from two starts, the faster kept); rho_max 9.65 -> 0.1 by a rule fixed before the evaluation cases were flown (among 9.65, 0.5, 0.1 on tune_check: no divergence, then most settled). docs/results.md 'Lateral rows on the schedule'.
 type: anti_swing
 rate_hz: 250
 anti_swing:
@@ -25,7 +26,7 @@ anti_swing:
   swing_sign: -1
   gravity_ff_mass: 1.7
   kappa_max: 5
-  rho_max: 0.1
+  rho_max: 9.650928908
   freeze_on_saturation: true
   sigma: 0.3666208798
   r_dead_zone: 0
@@ -37,8 +38,10 @@ anti_swing:
   attitude_loop: inner_pd
   swing_schedule:
     cable: [0.3, 0.6, 0.9, 1.2]
-    upsilon_u: [0.0189, 0.02535, 0.01065, 0.00045]
-    gamma_u: [-0.0379, -0.0309, 0.0007, 0.0283]
+    upsilon_u: [0.0189, 0.02423, 0.02265, 0.00495]
+    gamma_u: [-0.0449, -0.03365, -0.0123, 0.0283]
+    lambda: [2.0936, 1.8936, 1.625, 0.9061]
+    gamma_a: [1.9514, 2.0514, 2.25, 4.0514]
     estimate:
       nominal: 0.6
       min: 0.2
