@@ -54,16 +54,20 @@ std::vector<Knob> knobs_for(const ControllerConfig& init, double span) {
     auto gu = [](ControllerConfig& c) { return &c.anti_swing.gamma_u; };
     // attitude_loop = inner_pd: the attitude rows of the law are not used; the inner PD's are the knobs.
     const bool inner = init.anti_swing.attitude_loop == control::AttitudeLoop::kInnerPd;
+    // A swing schedule (2.6''') reads Upsilon_u, Gamma_u (and, with those columns, the x, y entries of
+    // Lambda and Gamma_a) from its table: the fixed values are not read, so they are no knobs.
+    const auto& sched = init.anti_swing.swing_schedule;
+    const bool scheduled = !sched.cable.empty();
     k.push_back(group("upsilon_a.xy", ya, {0, 1}));
     k.push_back(group("upsilon_a.z", ya, {2}));
     if (!inner) k.push_back(group("upsilon_a.roll_pitch", ya, {3, 4}));
-    k.push_back(group("gamma_a.xy", ga, {0, 1}));
+    if (!(scheduled && !sched.gamma_a.empty())) k.push_back(group("gamma_a.xy", ga, {0, 1}));
     k.push_back(group("gamma_a.z", ga, {2}));
     if (!inner) {
       k.push_back(group("gamma_a.roll_pitch", ga, {3, 4}));
       k.push_back(group("gamma_a.yaw", ga, {5}));
     }
-    k.push_back(group("lambda.xy", la, {0, 1}));
+    if (!(scheduled && !sched.lambda.empty())) k.push_back(group("lambda.xy", la, {0, 1}));
     k.push_back(group("lambda.z", la, {2}));
     if (!inner) {
       k.push_back(group("lambda.roll_pitch", la, {3, 4}));
@@ -74,12 +78,14 @@ std::vector<Knob> knobs_for(const ControllerConfig& init, double span) {
       k.push_back(group("attitude.kp.roll_pitch", akp, {0, 1}));
       k.push_back(group("attitude.kd.roll_pitch", akd, {0, 1}));
     }
-    k.push_back(group("upsilon_u", yu, {0, 1}));
-    k.push_back(group("gamma_u", gu, {0, 1}));
-    if (inner) {  // (2.6'): Gamma_u of either sign, a negative one is phase lead for the inner loop's lag
-      k.back().log = false;
-      k.back().lo = -kInnerGammaUSpan;
-      k.back().hi = kInnerGammaUSpan;
+    if (!scheduled) {
+      k.push_back(group("upsilon_u", yu, {0, 1}));
+      k.push_back(group("gamma_u", gu, {0, 1}));
+      if (inner) {  // (2.6'): Gamma_u of either sign, a negative one is phase lead for the inner loop's lag
+        k.back().log = false;
+        k.back().lo = -kInnerGammaUSpan;
+        k.back().hi = kInnerGammaUSpan;
+      }
     }
     auto k0 = [](ControllerConfig& c) { return &c.anti_swing.kappa_hat0; };
     k.push_back(group("kappa_hat0", k0, {0, 1, 2}));

@@ -350,6 +350,32 @@ TEST(Tune, KnobBoundsBracketTheStart) {
   }
 }
 
+// A scheduled start (the shipped anti_swing) reads the swing gains and, with its lateral
+// columns, the x, y rows of lambda and gamma_a from the table: a search over the fixed values
+// would move nothing, so they are no knobs; without the lateral columns lambda.xy, gamma_a.xy
+// are searched again, and without a table all four.
+TEST(Tune, AScheduledStartHasNoKnobsForTheGainsItsTableReplaces) {
+  auto names = [](const std::vector<Knob>& ks) {
+    std::set<std::string> n;
+    for (const Knob& k : ks) n.insert(k.name);
+    return n;
+  };
+  auto init = controller("anti_swing.yaml");
+  ASSERT_FALSE(init.anti_swing.swing_schedule.lambda.empty());
+  const auto full = names(knobs_for(init));
+  for (const char* n : {"upsilon_u", "gamma_u", "lambda.xy", "gamma_a.xy"}) EXPECT_FALSE(full.count(n)) << n;
+  EXPECT_TRUE(full.count("lambda.z"));
+  EXPECT_TRUE(full.count("attitude.kp.roll_pitch"));
+  init.anti_swing.swing_schedule.lambda.clear();
+  init.anti_swing.swing_schedule.gamma_a.clear();
+  const auto swing_only = names(knobs_for(init));
+  EXPECT_TRUE(swing_only.count("lambda.xy") && swing_only.count("gamma_a.xy"));
+  EXPECT_FALSE(swing_only.count("upsilon_u") || swing_only.count("gamma_u"));
+  init.anti_swing.swing_schedule = {};
+  const auto fixed = names(knobs_for(init));
+  EXPECT_TRUE(fixed.count("upsilon_u") && fixed.count("gamma_u"));
+}
+
 TEST(Tune, InnerAttitudeLoopTunesTheInnerPdInsteadOfTheLawsAttitudeRows) {
   auto names = [](const std::vector<Knob>& ks) {
     std::set<std::string> n;

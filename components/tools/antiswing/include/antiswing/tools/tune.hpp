@@ -27,7 +27,10 @@ struct Knob {
 };
 
 /// The knobs of a controller type; the bounds are a factor `span` around the values of
-/// `init` for log knobs. @throws std::invalid_argument for an unknown type.
+/// `init` for log knobs. An anti_swing start with a swing schedule has no knobs for the gains
+/// its table replaces (upsilon_u, gamma_u; lambda.xy, gamma_a.xy when the table has those
+/// columns); the table itself is carried to the output unchanged.
+/// @throws std::invalid_argument for an unknown type.
 std::vector<Knob> knobs_for(const control::ControllerConfig& init, double span = 30.0);
 
 struct TuneOptions {
