@@ -5,7 +5,7 @@
 # Searched on the code before the controller node's rest until arming (rest_until_armed, 2026-12-15): the same command on today's code gives config/controller/checks/rt_<name>.yaml instead; docs/results.md, "The searches re-run", says why these are still the shipped gains.
 # Vertical and yaw gains (lambda[2], gamma_a[2]; attitude kp[2], kd[2]) set from the linear margins on 2026-12-22, not searched: `antiswing margins` (docs/eval.md) showed the searched z row (kp 87 N/m) and yaw (60/15) growing at corners of the evaluation envelope's own ranges (120 Hz, 50 ms rotors, 15 ms IMU, 26.7 ms command); now z kp 40 N/m, kd 15.5 N s/m (critically damped), yaw 20/8: every corner decays, also with two control periods of hops. docs/results.md, 'Linear margins'.
 # Swing schedule (swing_schedule, eq. 2.6''', 2026-12-22): upsilon_u and gamma_u read at the online cable-length estimate, one pair per cable from the linear margins (`antiswing margins` at that cable: the slowest lateral mode at the nominal delays of config/envelope/margins_nominal.yaml as fast as it goes while every corner of eval.yaml's ranges still decays); the fixed upsilon_u, gamma_u above are no longer read. docs/controller.md, docs/results.md 'Swing schedule'.
-# Lateral rows on the schedule and the robust cap (2026-12-22 noon): swing_schedule also carries lambda and gamma_a of the x, y rows, each cable's four lateral gains from the linear margins as before (a compass search at that cable from two starts, the faster kept); rho_max 9.65 -> 0.1 by a rule fixed before the evaluation cases were flown (among 9.65, 0.5, 0.1 on tune_check: no divergence, then most settled). docs/results.md 'Lateral rows on the schedule'.
+# Lateral rows on the schedule and the robust cap (2026-12-22 noon): swing_schedule also carries lambda and gamma_a of the x, y rows, each cable's four lateral gains from the linear margins as before (a compass search at that cable: at 0.3, 0.6, 0.9, 1.2 m from two starts, the faster kept; at 0.45, 0.75, 1.05 m from the gains interpolated between its neighbours, added by a third rule: tune_check 88/141 -> 89/141 settled, 0/200); rho_max 9.65 -> 0.1 by a rule fixed before the evaluation cases were flown (among 9.65, 0.5, 0.1 on tune_check: no divergence, then most settled). docs/results.md 'Lateral rows on the schedule'.
 type: anti_swing
 rate_hz: 250
 anti_swing:
@@ -39,11 +39,11 @@ anti_swing:
   robust_adaptive: false
   attitude_loop: inner_pd
   swing_schedule:
-    cable: [0.3, 0.6, 0.9, 1.2]
-    upsilon_u: [0.0189, 0.02423, 0.02265, 0.00495]
-    gamma_u: [-0.0449, -0.03365, -0.0123, 0.0283]
-    lambda: [2.0936, 1.8936, 1.625, 0.9061]
-    gamma_a: [1.9514, 2.0514, 2.25, 4.0514]
+    cable: [0.3, 0.45, 0.6, 0.75, 0.9, 1.05, 1.2]
+    upsilon_u: [0.0189, 0.02119, 0.02423, 0.02494, 0.02265, 0.01905, 0.00495]
+    gamma_u: [-0.0449, -0.04027, -0.03365, -0.02397, -0.0123, 0.001, 0.0283]
+    lambda: [2.0936, 2.0436, 1.8936, 1.7468, 1.625, 1.5155, 0.9061]
+    gamma_a: [1.9514, 1.9764, 2.0514, 2.1507, 2.25, 2.3507, 4.0514]
     estimate:
       nominal: 0.6
       min: 0.2
