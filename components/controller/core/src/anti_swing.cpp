@@ -144,11 +144,11 @@ void AntiSwingController::apply_schedule() {
   upsilon_u_ = p_.upsilon_u;
   gamma_u_ = p_.gamma_u;
   if (!scheduled()) return;
-  const auto [yu, gu] = scheduled_swing_gains(p_.swing_schedule, cable_.estimate());
-  upsilon_u_ = {yu, yu};
-  gamma_u_ = {gu, gu};
   const auto& s = p_.swing_schedule;
   const double L = cable_.estimate();
+  const auto [yu, gu] = scheduled_swing_gains(s, L);
+  upsilon_u_ = {yu, yu};
+  gamma_u_ = {gu, gu};
   for (int i = 0; i < 2; ++i) {
     const auto k = static_cast<std::size_t>(i);
     Lambda_(i) = s.lambda.empty() ? p_.lambda[k] : schedule_at(s, s.lambda, L);

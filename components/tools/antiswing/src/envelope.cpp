@@ -490,9 +490,6 @@ RangeBins range_bins(const std::array<double, 2>& range, int n, const char* labe
   return b;
 }
 
-}  // namespace
-
-namespace {
 /// Why the misses: settled within kSettleGoal by the swing's peak after the last disturbance (a
 /// property of the flight, so per controller), over the cases with a payload at the end that did
 /// not diverge; and the seeds that did not settle, per bin.
@@ -548,6 +545,7 @@ void swing_peak_tables(std::ostringstream& o, const std::vector<EnvelopeCase>& c
     << rule << "\n"
     << seeds;
 }
+
 }  // namespace
 
 std::string envelope_report(const EnvelopeConfig& env, const std::vector<EnvelopeCase>& cases,

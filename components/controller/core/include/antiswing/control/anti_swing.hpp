@@ -56,9 +56,9 @@
 ///   robust_adaptive = false: Delta_tau = 0 and no adaptation (the anti_swing_linear ablation).
 ///   Gamma_u of either sign (2.6'): the printed law has Gamma_u = 2.5 Upsilon_u > 0; a negative
 ///     Gamma_u is allowed (config range), phase lead of the swing terms (docs/controller.md).
-///   swing_schedule (2.6'''): Upsilon_u and Gamma_u read from a table over the cable length at
-///     the online estimate of cable_estimate.hpp (the fixed upsilon_u, gamma_u when the table
-///     is empty). Reason: the linear margins (docs/eval.md) show that no fixed pair damps the
+///   swing_schedule (2.6'''): Upsilon_u and Gamma_u (and, with the table's lambda, gamma_a
+///     columns, the x, y entries of Lambda and Gamma_a) read from a table over the cable length
+///     at the online estimate of cable_estimate.hpp (the fixed gains when the table is empty). Reason: the linear margins (docs/eval.md) show that no fixed pair damps the
 ///     swing on both a 0.3 m and a 1.2 m cable; the estimate is projected onto its bounds, so the
 ///     gains stay inside the table's range whatever the input.
 ///   attitude_loop = inner_pd (eq. 2.8''): the law's translational rows (x, y, z of r, S_r,
@@ -130,7 +130,7 @@ struct AntiSwingParams {
   bool robust_adaptive = true;       ///< false: Delta_tau = 0, no adaptation (anti_swing_linear)
   AttitudeLoop attitude_loop = AttitudeLoop::kThesisRows;  ///< inner_pd: (2.8'') outer loop over attitude
   AttitudePdParams attitude;                               ///< the inner loop of attitude_loop = inner_pd
-  SwingScheduleParams swing_schedule;  ///< (2.6'''): upsilon_u, gamma_u read at the estimated cable length
+  SwingScheduleParams swing_schedule;  ///< (2.6'''): swing (and lateral) gains read at the estimated cable length
   CascadeParams cascade;
   UnusedThesisGains unused;
 };

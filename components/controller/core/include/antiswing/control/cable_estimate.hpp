@@ -1,6 +1,7 @@
 #pragma once
 /// Online estimate of the cable length L from the swing and the vehicle's velocity, and the
-/// schedule of the swing gains Upsilon_u, Gamma_u on it (eq. 2.6''' of docs/controller.md; a
+/// schedule of the swing gains Upsilon_u, Gamma_u (optionally the lateral rows' Lambda,
+/// Gamma_a) on it (eq. 2.6''' of docs/controller.md; a
 /// product addition, not in the thesis, which does not give L either).
 ///
 /// The pendulum's tangential equation (cable at the centre of mass, rigid, massless; the
