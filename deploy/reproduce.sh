@@ -19,9 +19,10 @@
 #     and with two control periods of hops), of margins_nominal.yaml and at two cases as points;
 #     checks/as_searched on all 200 evaluation cases and on tune_check.yaml;
 #   - section 0, "Swing schedule" (block schedule): margins by cable of anti_swing (its swing and
-#     lateral gains read at the estimated cable length), of checks/as_swing_schedule (the swing
-#     gains only) and of checks/as_fixed_swing (the fixed pair), over eval.yaml and
-#     margins_nominal.yaml; the two checks on the 200 evaluation and tuning cases;
+#     lateral gains read at the estimated cable length), of checks/as_margin_table (the lateral
+#     rows before the schedule search), of checks/as_swing_schedule (the swing gains only) and of
+#     checks/as_fixed_swing (the fixed pair), over eval.yaml and margins_nominal.yaml; the three
+#     checks on the 200 evaluation and tuning cases; the schedule search of the shipped rows;
 #   - docs/img/recording_*.png (docs/recording.md): `antiswing plot` on an eval flight's MCAP.
 # Only the text between the marker comments `<!-- generated:NAME -->` and
 # `<!-- /generated:NAME -->` is rewritten; the rest of docs/results.md is prose and tables
@@ -69,7 +70,11 @@ tune_check_args=(--envelope config/envelope/tune_check.yaml --cases 200 --jobs "
 margins_args=(--cable-points 4)
 margins_nominal_args=(--cable-points 7)
 schedule_margins_args=(--cable-points 7)
+# The shipped table's lateral rows, searched from the table shipped before them (docs/eval.md,
+# "Schedule search"): this run prints the rows anti_swing.yaml carries.
+schedule_search_args=(--controller checks/as_margin_table --kp-min 1.9 --jobs "$jobs")
 if ((short)); then
+  schedule_search_args=(--controller checks/as_margin_table --kp-min 1.9 --cable 0.6 --plants 2 --budget 10)
   margins_args=(--cable-points 1)
   margins_nominal_args=(--cable-points 1)
   schedule_margins_args=(--cable-points 1)
@@ -187,25 +192,34 @@ margins_run() {  # [-1 | -t] ARGS...: the command as shown, then its output from
 } > "$out/zyaw.md"
 
 # Section 0, "Swing schedule" (block schedule): the shipped anti_swing, whose swing and lateral gains
-# are read at the online cable-length estimate (2.6'''), against checks/as_swing_schedule (only the
-# swing gains scheduled, shipped until 2026-12-22 noon) and checks/as_fixed_swing (the fixed pair,
-# shipped until 2026-12-22 morning): margins by cable (the estimate held at each cable) over
-# eval.yaml and margins_nominal.yaml, and the checks on the evaluation and the tuning cases
-# (anti_swing's rows there are the blocks envelope and robust_sweep).
-schedule_controllers=(--controller checks/as_swing_schedule --controller checks/as_fixed_swing)
+# are read at the online cable-length estimate (2.6'''), against checks/as_margin_table (lateral
+# rows from the linear margins, shipped until 2026-12-22 afternoon), checks/as_swing_schedule (only
+# the swing gains scheduled, shipped until 2026-12-22 noon) and checks/as_fixed_swing (the fixed
+# pair, shipped until 2026-12-22 morning): the schedule search that gave the shipped rows, margins
+# by cable (the estimate held at each cable) over eval.yaml and margins_nominal.yaml, and the
+# checks on the evaluation and the tuning cases (anti_swing's rows there are the blocks envelope
+# and robust_sweep).
+schedule_controllers=(--controller checks/as_margin_table --controller checks/as_swing_schedule
+  --controller checks/as_fixed_swing)
 "$tool" --log-level warn eval "${envelope_all_args[@]}" "${schedule_controllers[@]}" --out "$out/schedule_eval" > /dev/null
 "$tool" --log-level warn eval "${tune_check_args[@]}" "${schedule_controllers[@]}" --out "$out/schedule_tune" > /dev/null
 {
+  echo '```'
+  echo "antiswing schedule-search ${schedule_search_args[*]}"
+  echo '```'
+  echo
+  "$tool" --log-level warn schedule-search "${schedule_search_args[@]}"
+  echo
   for e in eval margins_nominal; do
-    for c in anti_swing checks/as_swing_schedule checks/as_fixed_swing; do
+    for c in anti_swing checks/as_margin_table checks/as_swing_schedule checks/as_fixed_swing; do
       margins_run -t --controller "$c" --envelope "config/envelope/$e.yaml" "${schedule_margins_args[@]}"
     done
   done
-  echo "Evaluation cases (\`antiswing eval --envelope config/envelope/eval.yaml --cases 200 --controller checks/as_swing_schedule --controller checks/as_fixed_swing\`; anti_swing: block envelope):"
+  echo "Evaluation cases (\`antiswing eval --envelope config/envelope/eval.yaml --cases 200 --controller checks/as_margin_table --controller checks/as_swing_schedule --controller checks/as_fixed_swing\`; anti_swing: block envelope):"
   echo
   cat "$out/schedule_eval/envelope.md"
   echo
-  echo "Tuning cases (\`antiswing eval --envelope config/envelope/tune_check.yaml --cases 200 --controller checks/as_swing_schedule --controller checks/as_fixed_swing\`; anti_swing: block robust_sweep):"
+  echo "Tuning cases (\`antiswing eval --envelope config/envelope/tune_check.yaml --cases 200 --controller checks/as_margin_table --controller checks/as_swing_schedule --controller checks/as_fixed_swing\`; anti_swing: block robust_sweep):"
   echo
   cat "$out/schedule_tune/envelope.md"
 } > "$out/schedule.md"

@@ -6,6 +6,7 @@
 # Vertical and yaw gains (lambda[2], gamma_a[2]; attitude kp[2], kd[2]) set from the linear margins on 2026-12-22, not searched: `antiswing margins` (docs/eval.md) showed the searched z row (kp 87 N/m) and yaw (60/15) growing at corners of the evaluation envelope's own ranges (120 Hz, 50 ms rotors, 15 ms IMU, 26.7 ms command); now z kp 40 N/m, kd 15.5 N s/m (critically damped), yaw 20/8: every corner decays, also with two control periods of hops. docs/results.md, 'Linear margins'.
 # Swing schedule (swing_schedule, eq. 2.6''', 2026-12-22): upsilon_u and gamma_u read at the online cable-length estimate, one pair per cable from the linear margins (`antiswing margins` at that cable: the slowest lateral mode at the nominal delays of config/envelope/margins_nominal.yaml as fast as it goes while every corner of eval.yaml's ranges still decays); the fixed upsilon_u, gamma_u above are no longer read. docs/controller.md, docs/results.md 'Swing schedule'.
 # Lateral rows on the schedule and the robust cap (2026-12-22 noon): swing_schedule also carries lambda and gamma_a of the x, y rows, each cable's four lateral gains from the linear margins as before (a compass search at that cable: at 0.3, 0.6, 0.9, 1.2 m from two starts, the faster kept; at 0.45, 0.75, 1.05 m from the gains interpolated between its neighbours, added by a third rule: tune_check 88/141 -> 89/141 settled, 0/200); rho_max 9.65 -> 0.1 by a rule fixed before the evaluation cases were flown (among 9.65, 0.5, 0.1 on tune_check: no divergence, then most settled). docs/results.md 'Lateral rows on the schedule'.
+# Rows for the settling (2026-12-22 afternoon): the lateral rows of swing_schedule (lambda, gamma_a, gamma_u, upsilon_u per cable) are now the output of `antiswing schedule-search --controller checks/as_margin_table --kp-min 1.9` (docs/eval.md "Schedule search": the swing's linear settling after a push peaking at 40 deg, mean over 24 plants of tune.yaml + 0.5 x the worst nominal plant, every eval.yaml corner at 120 Hz decaying, kp >= 1.9 N/m), shipped by a rule fixed before it was flown (tune_check: 0/200, settled 89/141 -> 95/141). docs/results.md "Rows for the settling (schedule search)".
 type: anti_swing
 rate_hz: 250
 anti_swing:
@@ -40,10 +41,10 @@ anti_swing:
   attitude_loop: inner_pd
   swing_schedule:
     cable: [0.3, 0.45, 0.6, 0.75, 0.9, 1.05, 1.2]
-    upsilon_u: [0.0189, 0.02119, 0.02423, 0.02494, 0.02265, 0.01905, 0.00495]
-    gamma_u: [-0.0449, -0.04027, -0.03365, -0.02397, -0.0123, 0.001, 0.0283]
-    lambda: [2.0936, 2.0436, 1.8936, 1.7468, 1.625, 1.5155, 0.9061]
-    gamma_a: [1.9514, 1.9764, 2.0514, 2.1507, 2.25, 2.3507, 4.0514]
+    upsilon_u: [0.02914, 0.03081, 0.04025, 0.03707, 0.02791, 0.02213, 0.003941]
+    gamma_u: [-0.06301, -0.0515, -0.04671, -0.02809, -0.008648, 0.008323, 0.04012]
+    lambda: [1.965, 1.888, 1.654, 1.6, 1.5, 1.397, 0.8499]
+    gamma_a: [1.663, 1.725, 1.983, 2.076, 2.165, 2.331, 3.847]
     estimate:
       nominal: 0.6
       min: 0.2

@@ -6,6 +6,7 @@
 ///   antiswing [--root DIR] tune --controller NAME --envelope E --search cmaes --cases N --budget B --out FILE
 ///             [--jobs J]
 ///   antiswing [--root DIR] margins --controller NAME [--envelope E] [--hops H] [--cable-points N]
+///   antiswing [--root DIR] schedule-search --controller NAME [--kp-min N] [--cable L ...] [--jobs J]
 ///   antiswing config-docs
 ///   antiswing record|info|plot|repair|view ...   (runs antiswing-record, docs/recording.md)
 ///   antiswing launch GRAPH ... | restart NAME --run-dir DIR   (runs antiswing-launch, docs/graph.md)
@@ -353,6 +354,72 @@ int margins_command(const fs::path& root, const MarginArgs& a) {
   return runtime::kExitOk;
 }
 
+struct ScheduleSearchArgs {
+  std::string controller;
+  std::string config_dir = "config/controller";
+  std::string tuning = "config/envelope/tune.yaml";
+  std::string nominal = "config/envelope/margins_nominal.yaml";
+  std::string corners = "config/envelope/eval.yaml";
+  std::vector<double> cables;  ///< empty: the setting's schedule's
+  int jobs = 1;
+  tools::RowSearchOptions opt;
+};
+
+/// `antiswing schedule-search`: the lateral row of each cable of an anti_swing setting's swing
+/// schedule for the swing's linear settling after a push (docs/eval.md, "Schedule search").
+int schedule_search_command(const fs::path& root, ScheduleSearchArgs a) {
+  const fs::path file = root / a.config_dir / (a.controller + ".yaml");
+  const auto cfg = config::load_file<control::ControllerConfig>(file);
+  if (cfg.type != control::ControllerType::kAntiSwing ||
+      cfg.anti_swing.attitude_loop != control::AttitudeLoop::kInnerPd)
+    throw config::ConfigError(
+        fmt::format("{}: type: {}: schedule-search needs an anti_swing setting with attitude_loop: inner_pd",
+                    file.string(), control::to_string(cfg.type)));
+  if (a.cables.empty()) a.cables = cfg.anti_swing.swing_schedule.cable;
+  if (a.cables.empty())
+    throw config::ConfigError(fmt::format(
+        "{}: anti_swing.swing_schedule.cable: []: schedule-search needs cables (or --cable)", file.string()));
+  const auto tuning = config::load_file<tools::EnvelopeConfig>(root / a.tuning);
+  const auto nominal = config::load_file<tools::EnvelopeConfig>(root / a.nominal);
+  const auto corners = config::load_file<tools::EnvelopeConfig>(root / a.corners);
+  const auto vehicle = config::load_file<sim::VehicleParams>(root / tuning.vehicle);
+  std::vector<tools::RowSearchResult> res(a.cables.size());
+  tools::parallel_for(static_cast<int>(a.cables.size()), a.jobs, [&](int i) {
+    tools::RowSearchOptions o = a.opt;
+    o.cable = a.cables[static_cast<std::size_t>(i)];
+    res[static_cast<std::size_t>(i)] = tools::search_lateral_row(cfg.anti_swing, tuning, nominal, corners, vehicle, o);
+  });
+  std::cout << fmt::format(
+      "Lateral rows of '{}' for the linear swing settling after a push peaking at {:g} deg: mean over {} plants of "
+      "'{}' (seed {}) + 0.5 x worst nominal plant of '{}', every corner of '{}' at its lowest rate decaying faster "
+      "than {:g}/s, kp >= {:g} N/m; CMA-ES, {} evaluations per cable\n\n",
+      a.controller, a.opt.peak_deg, a.opt.plants, tuning.name, a.opt.rng_seed, nominal.name, corners.name,
+      a.opt.corner_decay, a.opt.kp_min, a.opt.budget);
+  std::cout << "| cable (m) | lambda | gamma_a | gamma_u | upsilon_u | mean settling (s) | worst nominal (s) | "
+               "worst corner (1/s) |\n|---|---|---|---|---|---|---|---|\n";
+  std::string cols[4];
+  for (std::size_t i = 0; i < res.size(); ++i) {
+    const auto& r = res[i];
+    std::cout << fmt::format("| {:.2f} start | {:.4g} | {:.4g} | {:.4g} | {:.4g} | {:.2f} | {:.2f} | {:.3f} |\n",
+                             a.cables[i], r.start.lambda, r.start.gamma_a, r.start.gamma_u, r.start.upsilon_u,
+                             r.start_mean_settling, r.start_nominal_settling, r.start_corner_growth);
+    std::cout << fmt::format("| {:.2f} found | {:.4g} | {:.4g} | {:.4g} | {:.4g} | {:.2f} | {:.2f} | {:.3f} |\n",
+                             a.cables[i], r.best.lambda, r.best.gamma_a, r.best.gamma_u, r.best.upsilon_u,
+                             r.mean_settling, r.nominal_settling, r.corner_growth);
+    const char* sep = i == 0 ? "" : ", ";
+    cols[0] += fmt::format("{}{:.4g}", sep, r.best.upsilon_u);
+    cols[1] += fmt::format("{}{:.4g}", sep, r.best.gamma_u);
+    cols[2] += fmt::format("{}{:.4g}", sep, r.best.lambda);
+    cols[3] += fmt::format("{}{:.4g}", sep, r.best.gamma_a);
+  }
+  std::string cable_col;
+  for (std::size_t i = 0; i < a.cables.size(); ++i) cable_col += fmt::format("{}{:g}", i == 0 ? "" : ", ", a.cables[i]);
+  std::cout << fmt::format(
+      "\nswing_schedule:\n  cable: [{}]\n  upsilon_u: [{}]\n  gamma_u: [{}]\n  lambda: [{}]\n  gamma_a: [{}]\n",
+      cable_col, cols[0], cols[1], cols[2], cols[3]);
+  return runtime::kExitOk;
+}
+
 int config_docs_command() {
   auto section = [](const char* title, const char* file, auto tag) {
     using T = decltype(tag);
@@ -510,6 +577,28 @@ int main(int argc, char** argv) {
   margins->add_option("--cable-points", margs.opt.cable_points, "cable lengths over the range (default 4)")
       ->check(CLI::Range(1, 100));
 
+  auto* ssearch = app.add_subcommand(
+      "schedule-search", "lateral rows of an anti_swing swing schedule for the linear swing settling after a push");
+  ScheduleSearchArgs sargs;
+  ssearch->add_option("--controller", sargs.controller, "anti_swing setting (config/controller/<name>.yaml)")
+      ->required();
+  ssearch->add_option("--config-dir", sargs.config_dir, "directory of the controller YAML files");
+  ssearch->add_option("--tuning", sargs.tuning, "envelope whose ranges the plants are drawn from");
+  ssearch->add_option("--nominal", sargs.nominal, "envelope of the nominal plants (payload min/mid/max, every rate)");
+  ssearch->add_option("--corners", sargs.corners, "envelope whose corners must decay (at its lowest rate)");
+  ssearch->add_option("--cable", sargs.cables, "cable length(s) to search, m (default: the setting's schedule)");
+  ssearch->add_option("--kp-min", sargs.opt.kp_min, "floor of the row's position stiffness kp, N/m")
+      ->check(CLI::Range(0.0, 1e3));
+  ssearch->add_option("--plants", sargs.opt.plants, "plants drawn from --tuning per cable")
+      ->check(CLI::Range(1, 10000));
+  ssearch->add_option("--peak-deg", sargs.opt.peak_deg, "the push's swing peak, deg")->check(CLI::Range(2.5, 90.0));
+  ssearch->add_option("--corner-decay", sargs.opt.corner_decay, "every corner decays faster than this, 1/s")
+      ->check(CLI::Range(0.0, 10.0));
+  ssearch->add_option("--budget", sargs.opt.budget, "cost evaluations per cable")->check(CLI::Range(1, 1000000));
+  ssearch->add_option("--rng-seed", sargs.opt.rng_seed, "seed of the plants' draws and of the search");
+  ssearch->add_option("--jobs", sargs.jobs, "cables searched at once (the same result for any number)")
+      ->check(CLI::Range(1, 256));
+
   auto* docs = app.add_subcommand("config-docs", "print the key tables of every config struct");
   return runtime::run_main("antiswing", app, argc, argv, [&] {
     if (eval->parsed()) {
@@ -531,6 +620,7 @@ int main(int argc, char** argv) {
       return tune_command(root, targs);
     }
     if (margins->parsed()) return margins_command(root, margs);
+    if (ssearch->parsed()) return schedule_search_command(root, sargs);
     if (docs->parsed()) return config_docs_command();
     return runtime::kExitOk;
   });

@@ -4,15 +4,18 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <limits>
+#include <random>
 #include <stdexcept>
 
 #include "antiswing/control/attitude_pd.hpp"
 #include "antiswing/control/cascade.hpp"
 #include "antiswing/control/lqr.hpp"
 #include "antiswing/math/rotation.hpp"
+#include "antiswing/tools/cmaes.hpp"
 
 namespace antiswing::tools {
 namespace {
@@ -26,10 +29,10 @@ double slope(F&& f) {
 }
 
 /// Closed loop of a discrete plant (Ad, Bd: one input), u_k = K y_{k - d_i} per measured
-/// state (K, d: one entry per plant state; d < 0: not measured), applied `dc` ticks late.
-/// Returns the eigenvalue of largest modulus as a growth rate.
-Growth closed_loop_growth(const Eigen::MatrixXd& Ad, const Eigen::MatrixXd& Bd, const Eigen::RowVectorXd& K,
-                          const std::vector<int>& delay, int dc, double T) {
+/// state (K, d: one entry per plant state; d < 0: not measured), applied `dc` ticks late:
+/// the transition matrix over [s_k, s_{k-1} .. s_{k-D}, u_{k-1} .. u_{k-dc}].
+Eigen::MatrixXd closed_loop(const Eigen::MatrixXd& Ad, const Eigen::MatrixXd& Bd, const Eigen::RowVectorXd& K,
+                            const std::vector<int>& delay, int dc) {
   const auto n = static_cast<int>(Ad.rows());
   int D = 0;
   for (const int d : delay) D = std::max(D, d);
@@ -48,6 +51,11 @@ Growth closed_loop_growth(const Eigen::MatrixXd& Ad, const Eigen::MatrixXd& Bd, 
     A.row(u0) = Kc;
     for (int j = 1; j < dc; ++j) A(u0 + j, u0 + j - 1) = 1.0;
   }
+  return A;
+}
+
+/// The eigenvalue of largest modulus of a closed loop (closed_loop) as a growth rate.
+Growth growth_of(const Eigen::MatrixXd& A, double T) {
   const Eigen::EigenSolver<Eigen::MatrixXd> es(A, false);
   Growth g{-std::numeric_limits<double>::infinity(), 0.0};
   for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) {
@@ -119,7 +127,11 @@ LinearisedAntiSwing linearise(const control::AntiSwingParams& params, double cab
   return out;
 }
 
-Growth lateral_growth(const LateralLaw& law, const LoopPoint& p) {
+namespace {
+
+/// The lateral loop of lateral_growth closed (closed_loop); the plant's state is
+/// [x, a, (alpha), x', a', (alpha'), rotor torque], so alpha is state 2 and alpha' state 5.
+Eigen::MatrixXd lateral_loop(const LateralLaw& law, const LoopPoint& p) {
   check_point(p);
   const double g = math::kGravity, T = 1.0 / p.rate_hz;
   const double mL = p.payload_mass, L = p.cable_length, m = p.vehicle_mass + mL;
@@ -162,7 +174,45 @@ Growth lateral_growth(const LateralLaw& law, const LoopPoint& p) {
     K(nq + 2) = s * law.k_swing_rate;
     d[2] = d[nqs + 2] = dw;
   }
-  return closed_loop_growth(Ad, Bd, K, d, ticks(p.command_latency, T), T);
+  return closed_loop(Ad, Bd, K, d, ticks(p.command_latency, T));
+}
+
+}  // namespace
+
+Growth lateral_growth(const LateralLaw& law, const LoopPoint& p) {
+  return growth_of(lateral_loop(law, p), 1.0 / p.rate_hz);
+}
+
+double lateral_push_settling(const LateralLaw& law, const LoopPoint& p, double peak_deg) {
+  if (!(p.payload_mass > 0.0)) throw std::invalid_argument("margins: push settling needs a payload");
+  if (!(peak_deg > 2.0)) throw std::invalid_argument("margins: the push's swing peak must exceed 2 deg");
+  const Eigen::MatrixXd A = lateral_loop(law, p);
+  const double T = 1.0 / p.rate_hz;
+  constexpr int kPlant = 7, kSwing = 2, kSwingRate = 5;
+  // The push: a swing rate alone, in the newest state and in the delayed copies the law reads.
+  Eigen::VectorXd s = Eigen::VectorXd::Zero(A.rows());
+  const int copies = 1 + std::max(ticks(p.state_latency, T), ticks(p.swing_latency, T));
+  for (int l = 0; l < copies; ++l) s(l * kPlant + kSwingRate) = 1.0;
+  // Sampled every `stride` ticks (about 10 ms): the step matrix is A^stride.
+  const int stride = std::max(1, static_cast<int>(std::lround(0.01 / T)));
+  Eigen::MatrixXd As = Eigen::MatrixXd::Identity(A.rows(), A.cols());
+  for (int i = 0; i < stride; ++i) As = As * A;
+  const double Ts = stride * T;
+  const auto n = static_cast<std::size_t>(std::ceil(kPushSettlingHorizon / Ts));
+  std::vector<double> swing(n);
+  double peak = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    s = As * s;
+    swing[k] = std::abs(s(kSwing));
+    peak = std::max(peak, swing[k]);
+  }
+  // Linear: the push that makes the swing peak at peak_deg settles when |alpha| / peak stays
+  // below 2 / peak_deg.
+  const double threshold = peak * 2.0 / peak_deg;
+  double last = 0.0;
+  for (std::size_t k = 0; k < n; ++k)
+    if (swing[k] > threshold) last = static_cast<double>(k + 1) * Ts;
+  return last;
 }
 
 Growth axis_growth(const AxisLaw& law, double moment, const LoopPoint& p) {
@@ -179,7 +229,7 @@ Growth axis_growth(const AxisLaw& law, double moment, const LoopPoint& p) {
   Eigen::RowVectorXd K(3);
   K << -law.kp, -law.kd, 0.0;
   const int ds = ticks(p.state_latency, T);
-  return closed_loop_growth(Ad, Bd, K, {ds, ds, -1}, ticks(p.command_latency, T), T);
+  return growth_of(closed_loop(Ad, Bd, K, {ds, ds, -1}, ticks(p.command_latency, T)), T);
 }
 
 std::vector<double> margin_cables(const EnvelopeConfig& env, const MarginOptions& opt) {
@@ -274,6 +324,143 @@ std::vector<MarginRow> envelope_margins(const std::vector<LinearisedAntiSwing>& 
               }
   }
   return rows;
+}
+
+control::AntiSwingParams with_lateral_row(const control::AntiSwingParams& p, const LateralRow& row) {
+  control::AntiSwingParams q = p;
+  q.swing_schedule.cable.clear();
+  q.swing_schedule.upsilon_u.clear();
+  q.swing_schedule.gamma_u.clear();
+  q.swing_schedule.lambda.clear();
+  q.swing_schedule.gamma_a.clear();
+  for (std::size_t i = 0; i < 2; ++i) {
+    q.lambda[i] = row.lambda;
+    q.gamma_a[i] = row.gamma_a;
+    q.upsilon_u[i] = row.upsilon_u;
+    q.gamma_u[i] = row.gamma_u;
+  }
+  return q;
+}
+
+namespace {
+
+/// The search box of one row (CMA-ES works in [0, 1]^4).
+constexpr std::array<std::array<double, 2>, 4> kRowBox{{{0.2, 6.0}, {0.2, 8.0}, {-0.2, 0.2}, {0.0, 0.15}}};
+
+LateralRow row_of(const std::vector<double>& u) {
+  const auto at = [&](std::size_t i) { return kRowBox[i][0] + (kRowBox[i][1] - kRowBox[i][0]) * u[i]; };
+  return {at(0), at(1), at(2), at(3)};
+}
+
+std::vector<double> unit_of(const LateralRow& r) {
+  const std::array<double, 4> v{r.lambda, r.gamma_a, r.gamma_u, r.upsilon_u};
+  std::vector<double> u(4);
+  for (std::size_t i = 0; i < 4; ++i)
+    u[i] = std::clamp((v[i] - kRowBox[i][0]) / (kRowBox[i][1] - kRowBox[i][0]), 0.0, 1.0);
+  return u;
+}
+
+/// Uniform in [a, b] from a 64-bit generator, the same on every platform.
+double uniform(std::mt19937_64& g, double a, double b) {
+  return a + (b - a) * (static_cast<double>(g() >> 11) * (1.0 / 9007199254740992.0));
+}
+
+}  // namespace
+
+RowSearchResult search_lateral_row(const control::AntiSwingParams& p, const EnvelopeConfig& tuning,
+                                   const EnvelopeConfig& nominal, const EnvelopeConfig& corners,
+                                   const sim::VehicleParams& vehicle, const RowSearchOptions& opt) {
+  if (!(opt.cable > 0.0 && opt.plants >= 1 && opt.budget >= 1 && opt.kp_min >= 0.0))
+    throw std::invalid_argument("schedule-search: cable > 0, plants >= 1, budget >= 1, kp_min >= 0");
+  if (tuning.ranges.rates_hz.empty() || nominal.ranges.rates_hz.empty() || corners.ranges.rates_hz.empty())
+    throw std::invalid_argument("schedule-search: every envelope needs rates_hz");
+  // The plants: drawn from the tuning ranges at this cable (seeded), and the nominal ones.
+  std::mt19937_64 g(opt.rng_seed);
+  std::vector<LoopPoint> plants, nominals;
+  const auto& t = tuning.ranges;
+  for (int i = 0; i < opt.plants; ++i) {
+    LoopPoint q;
+    const auto ri = std::min(static_cast<std::size_t>(uniform(g, 0.0, static_cast<double>(t.rates_hz.size()))),
+                             t.rates_hz.size() - 1);
+    q.rate_hz = t.rates_hz[ri];
+    q.vehicle_mass = vehicle.mass_vehicle * uniform(g, t.vehicle_mass_scale[0], t.vehicle_mass_scale[1]);
+    q.payload_mass = uniform(g, std::max(t.payload_mass[0], 1e-3), std::max(t.payload_mass[1], 1e-3));
+    q.cable_length = opt.cable;
+    q.inertia = vehicle.inertia[1] * uniform(g, t.inertia_scale[0], t.inertia_scale[1]);
+    q.rotor_tau = uniform(g, t.rotor_time_constant[0], t.rotor_time_constant[1]);
+    q.state_latency = uniform(g, t.imu_latency[0], t.imu_latency[1]);
+    q.swing_latency = uniform(g, t.swing_latency[0], t.swing_latency[1]);
+    const double extra = std::floor(uniform(g, t.extra_periods[0], t.extra_periods[1] + 1.0 - 1e-9));
+    q.command_latency = uniform(g, t.command_latency[0], t.command_latency[1]) + extra / q.rate_hz;
+    plants.push_back(q);
+  }
+  const auto& n = nominal.ranges;
+  for (const double rate : n.rates_hz)
+    for (const double mL : {n.payload_mass[0], 0.5 * (n.payload_mass[0] + n.payload_mass[1]), n.payload_mass[1]}) {
+      LoopPoint q;
+      q.rate_hz = rate;
+      q.vehicle_mass = vehicle.mass_vehicle * n.vehicle_mass_scale[0];
+      q.payload_mass = std::max(mL, 1e-3);
+      q.cable_length = opt.cable;
+      q.inertia = vehicle.inertia[1] * n.inertia_scale[0];
+      q.rotor_tau = n.rotor_time_constant[0];
+      q.state_latency = n.imu_latency[0];
+      q.swing_latency = n.swing_latency[0];
+      q.command_latency = n.command_latency[0] + std::floor(n.extra_periods[0]) / rate;
+      nominals.push_back(q);
+    }
+  // The corners: the corner envelope's ranges at this cable and its lowest rate.
+  EnvelopeConfig at_cable = corners;
+  at_cable.ranges.cable_length = {opt.cable, opt.cable};
+  at_cable.ranges.rates_hz = {*std::min_element(corners.ranges.rates_hz.begin(), corners.ranges.rates_hz.end())};
+  MarginOptions one;
+  one.cable_points = 1;
+
+  struct Figures {
+    double cost, mean, nominal, growth;
+  };
+  int evaluations = 0;
+  const auto figures = [&](const LateralRow& row) {
+    ++evaluations;
+    const LateralLaw law = linearise(with_lateral_row(p, row)).x;
+    Figures f{0.0, 0.0, 0.0, 0.0};
+    for (const auto& q : plants)
+      f.mean += lateral_push_settling(law, q, opt.peak_deg) / static_cast<double>(plants.size());
+    for (const auto& q : nominals) f.nominal = std::max(f.nominal, lateral_push_settling(law, q, opt.peak_deg));
+    f.growth = envelope_margins(LinearisedAntiSwing{law, law, {}, {}}, at_cable, vehicle, one).front().worst.rate;
+    f.cost = f.mean + 0.5 * f.nominal + 50.0 * std::max(0.0, f.growth + opt.corner_decay) +
+             50.0 * std::max(0.0, opt.kp_min - law.kp);
+    return f;
+  };
+
+  RowSearchResult res;
+  const auto& s = p.swing_schedule;
+  if (s.cable.empty()) {
+    res.start = {p.lambda[0], p.gamma_a[0], p.gamma_u[0], p.upsilon_u[0]};
+  } else {
+    const auto [yu, gu] = control::scheduled_swing_gains(s, opt.cable);
+    res.start = {s.lambda.empty() ? p.lambda[0] : control::schedule_at(s, s.lambda, opt.cable),
+                 s.gamma_a.empty() ? p.gamma_a[0] : control::schedule_at(s, s.gamma_a, opt.cable), gu, yu};
+  }
+  const Figures f0 = figures(res.start);
+  res.start_cost = f0.cost;
+  res.start_mean_settling = f0.mean;
+  res.start_nominal_settling = f0.nominal;
+  res.start_corner_growth = f0.growth;
+  CmaesOptions co;
+  co.budget = opt.budget;
+  co.sigma0 = 0.05;
+  co.rng_seed = opt.rng_seed;
+  const CmaesResult cr =
+      cmaes_minimize([&](const std::vector<double>& u) { return figures(row_of(u)).cost; }, unit_of(res.start), co);
+  res.best = f0.cost <= cr.best_f ? res.start : row_of(cr.best_x);
+  const Figures fb = figures(res.best);
+  res.best_cost = fb.cost;
+  res.mean_settling = fb.mean;
+  res.nominal_settling = fb.nominal;
+  res.corner_growth = fb.growth;
+  res.evaluations = evaluations;
+  return res;
 }
 
 std::string margins_table(const std::vector<MarginRow>& rows, const std::vector<double>& rates_hz,

@@ -289,6 +289,25 @@ TEST_F(TempDir, MarginsPrintsEveryLoopAndRefusesSettingsItCannotLinearise) {
   EXPECT_NE(slurp(dir_ / "err.txt").find("pid.yaml: type: pid"), std::string::npos) << slurp(dir_ / "err.txt");
 }
 
+TEST_F(TempDir, ScheduleSearchPrintsTheRowsAndRefusesSettingsWithoutASchedule) {
+  int rc =
+      run_tool(root_arg() + " schedule-search --controller anti_swing --cable 0.6 --cable 0.9 --plants 2 --budget 8",
+               dir_ / "out.txt", dir_ / "err.txt");
+  ASSERT_EQ(rc, 0) << slurp(dir_ / "err.txt");
+  const std::string out = slurp(dir_ / "out.txt");
+  for (const char* row : {"| 0.60 start |", "| 0.60 found |", "| 0.90 start |", "| 0.90 found |", "swing_schedule:\n",
+                          "  cable: [0.6, 0.9]\n", "  upsilon_u: [", "  gamma_u: [", "  lambda: [", "  gamma_a: ["})
+    EXPECT_NE(out.find(row), std::string::npos) << row << "\n" << out;
+  // no schedule and no --cable: one line naming the key, exit 2; a setting margins refuses: the same
+  rc = run_tool(root_arg() + " schedule-search --controller checks/as_fixed_swing", dir_ / "out.txt", dir_ / "err.txt");
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(slurp(dir_ / "err.txt").find("as_fixed_swing.yaml: anti_swing.swing_schedule.cable"), std::string::npos)
+      << slurp(dir_ / "err.txt");
+  rc = run_tool(root_arg() + " schedule-search --controller pid --cable 0.6", dir_ / "out.txt", dir_ / "err.txt");
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(slurp(dir_ / "err.txt").find("pid.yaml: type: pid"), std::string::npos) << slurp(dir_ / "err.txt");
+}
+
 TEST_F(TempDir, TuningAntiSwingWritesTheAblationAsABaseFile) {
   const int rc = run_tool(root_arg() + " tune --controller anti_swing --budget 1 --seeds 1 --out '" +
                               (dir_ / "anti_swing.yaml").string() + "'",

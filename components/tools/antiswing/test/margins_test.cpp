@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "antiswing/config/yaml_loader.hpp"
+#include "antiswing/control/cable_estimate.hpp"
 #include "antiswing/control/factory.hpp"
 #include "antiswing/tools/margins.hpp"
 
@@ -228,6 +229,69 @@ TEST(Margins, TheShippedSwingScheduleDecaysAtEveryLateralCornerWhereTheFixedPair
   const auto fixed = envelope_margins(linearise(p), env, nominal, opt);
   EXPECT_GT(fixed[0].growing, 0);
   EXPECT_GT(fixed[0].worst_by_cable.front(), 0.0);
+}
+
+// A pendulum on a vehicle with a fast attitude loop and no position feedback, driven by
+// F = c alpha' only: with a light payload x'' = F / m, so L alpha'' + (c / m) alpha' + g alpha = 0
+// decays at sigma = c / (2 m L). A push peaking at A settles below 2 deg when A e^(-sigma t) does,
+// so pushes of 40 and 10 deg settle ln(4) / sigma apart (up to half a swing period, the spacing of
+// the peaks that cross the threshold).
+TEST(Margins, APushSettlesAtThePendulumsDecayAndAnUndampedOneNever) {
+  LoopPoint p = fast_point();
+  p.payload_mass = 0.01;
+  p.cable_length = 0.5;
+  const double m = p.vehicle_mass + p.payload_mass;
+  LateralLaw law;
+  law.tilt_per_newton = 1.0 / (m * kG);
+  law.torque_kp = 0.0125 * 1e4;  // 100 rad/s
+  law.torque_kd = 0.0125 * 200.0;
+  EXPECT_DOUBLE_EQ(lateral_push_settling(law, p, 40.0), kPushSettlingHorizon);  // c = 0: undamped
+  law.k_swing_rate = 0.5;
+  const double sigma = 0.5 / (2.0 * m * 0.5);
+  const double half_period = M_PI / std::sqrt(kG / 0.5);
+  const double t40 = lateral_push_settling(law, p, 40.0), t10 = lateral_push_settling(law, p, 10.0);
+  EXPECT_NEAR(t40 - t10, std::log(4.0) / sigma, half_period);
+  EXPECT_NEAR(t40, std::log(40.0 / 2.0) / sigma, half_period);
+  p.payload_mass = 0.0;
+  EXPECT_THROW(lateral_push_settling(law, p, 40.0), std::invalid_argument);
+  p.payload_mass = 0.01;
+  EXPECT_THROW(lateral_push_settling(law, p, 2.0), std::invalid_argument);
+}
+
+// antiswing schedule-search at one cable from the table shipped before it, on a small budget:
+// the row it returns costs less than its start, keeps the position stiffness floor (without
+// the floor it softens the position loop, see the second search), leaves every corner decaying,
+// and is the same for the same seed.
+TEST(Margins, TheScheduleSearchImprovesItsStartKeepsTheFloorAndIsTheSameForASeed) {
+  const std::filesystem::path root(ANTISWING_SOURCE_DIR);
+  const auto load_env = [&](const char* f) { return config::load_file<EnvelopeConfig>(root / "config/envelope" / f); };
+  const auto tuning = load_env("tune.yaml"), nominal = load_env("margins_nominal.yaml"),
+             corners = load_env("eval.yaml");
+  const auto vehicle = config::load_file<sim::VehicleParams>(root / tuning.vehicle);
+  const auto p =
+      config::load_file<control::ControllerConfig>(root / "config/controller/checks/as_margin_table.yaml").anti_swing;
+  RowSearchOptions opt;
+  opt.cable = 0.6;
+  opt.plants = 3;
+  opt.budget = 60;
+  const double kp_start = linearise(p, 0.6).x.kp;
+  opt.kp_min = 0.9 * kp_start;
+  const RowSearchResult a = search_lateral_row(p, tuning, nominal, corners, vehicle, opt);
+  EXPECT_LT(a.best_cost, a.start_cost);
+  // no penalty is active at the row found: its cost is the settling figures alone
+  EXPECT_NEAR(a.best_cost, a.mean_settling + 0.5 * a.nominal_settling, 1e-9);
+  EXPECT_GE(linearise(with_lateral_row(p, a.best)).x.kp, opt.kp_min - 1e-3);
+  EXPECT_LT(a.corner_growth, -opt.corner_decay);
+  // the start is the schedule read at the cable
+  EXPECT_NEAR(a.start.lambda, control::schedule_at(p.swing_schedule, p.swing_schedule.lambda, 0.6), 1e-12);
+  const RowSearchResult b = search_lateral_row(p, tuning, nominal, corners, vehicle, opt);
+  EXPECT_DOUBLE_EQ(a.best.lambda, b.best.lambda);
+  EXPECT_DOUBLE_EQ(a.best.gamma_a, b.best.gamma_a);
+  EXPECT_DOUBLE_EQ(a.best.gamma_u, b.best.gamma_u);
+  EXPECT_DOUBLE_EQ(a.best.upsilon_u, b.best.upsilon_u);
+  opt.kp_min = 0.0;
+  const RowSearchResult soft = search_lateral_row(p, tuning, nominal, corners, vehicle, opt);
+  EXPECT_LT(linearise(with_lateral_row(p, soft.best)).x.kp, 0.9 * kp_start - 0.05);
 }
 
 }  // namespace

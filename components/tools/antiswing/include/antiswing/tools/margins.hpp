@@ -16,6 +16,7 @@
 /// Delays are whole control periods (rounded). The plant's drag, the rotor saturation and the
 /// estimator's filtering are not modelled: a growing corner is a finding, a decaying one is no
 /// proof that the nonlinear flight holds.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -71,6 +72,16 @@ struct Growth {
 };
 
 Growth lateral_growth(const LateralLaw& law, const LoopPoint& p);
+
+/// Horizon of lateral_push_settling, s.
+inline constexpr double kPushSettlingHorizon = 12.0;
+
+/// The envelope's settling metric on the linear lateral loop of lateral_growth: the loop started
+/// by a push on the payload (a swing rate alone, also in the delayed samples the law reads),
+/// scaled so that the swing peaks at `peak_deg`; returns the time until |alpha| stays below
+/// 2 deg, s (kPushSettlingHorizon if it never does within it).
+/// @throws std::invalid_argument without a payload or with peak_deg <= 2.
+double lateral_push_settling(const LateralLaw& law, const LoopPoint& p, double peak_deg);
 /// mass (vertical, kg) or inertia (yaw, kg m^2) in p.vehicle_mass + p.payload_mass or p.inertia:
 /// `moment` is the plant's mass or inertia.
 Growth axis_growth(const AxisLaw& law, double moment, const LoopPoint& p);
@@ -104,6 +115,51 @@ std::vector<MarginRow> envelope_margins(const std::vector<LinearisedAntiSwing>& 
 
 /// The cable lengths of envelope_margins: opt.cable_points from the range's start to its end.
 std::vector<double> margin_cables(const EnvelopeConfig& env, const MarginOptions& opt);
+
+/// The four gains of one cable's lateral rows (x and y alike): Lambda and Gamma_a of the x, y
+/// rows, Gamma_u, Upsilon_u (the swing_schedule columns of eq. 2.6''').
+struct LateralRow {
+  double lambda = 0.0;     ///< 1/s
+  double gamma_a = 0.0;    ///< -
+  double gamma_u = 0.0;    ///< m/rad
+  double upsilon_u = 0.0;  ///< m s/rad
+};
+
+/// `antiswing schedule-search`: one cable's lateral row for the swing's linear settling.
+struct RowSearchOptions {
+  double cable = 0.6;          ///< m
+  double kp_min = 0.0;         ///< N/m: floor of the row's position stiffness (LateralLaw::kp)
+  int plants = 24;             ///< drawn from the tuning envelope's ranges at this cable
+  std::uint64_t rng_seed = 1;  ///< the plants' draws and the search's
+  double peak_deg = 40.0;      ///< the push's swing peak (lateral_push_settling)
+  double corner_decay = 0.05;  ///< every corner must decay faster than this, 1/s
+  int budget = 450;            ///< cost evaluations (CMA-ES with restarts)
+};
+
+struct RowSearchResult {
+  LateralRow start, best;
+  double start_cost = 0.0, best_cost = 0.0;
+  double mean_settling = 0.0;     ///< s, over the drawn plants (best row)
+  double nominal_settling = 0.0;  ///< s, the worst of the nominal plants (best row)
+  double corner_growth = 0.0;     ///< 1/s, the worst corner (best row)
+  double start_mean_settling = 0.0, start_nominal_settling = 0.0, start_corner_growth = 0.0;
+  int evaluations = 0;
+};
+
+/// The row at `opt.cable` that minimises mean + 0.5 worst-nominal lateral_push_settling, the mean
+/// over `opt.plants` plants drawn from `tuning`'s ranges (payload, vehicle mass and inertia, rotor
+/// lag, IMU, swing and command latency, extra periods, rate), the nominal plants `nominal`'s
+/// (payload at its minimum, middle and maximum, the ranges' starts for the rest, every rate),
+/// subject to every corner of `corners`' ranges at its lowest rate (envelope_margins at this
+/// cable) decaying faster than opt.corner_decay and to kp >= opt.kp_min (penalties). Starts from
+/// p's row at the cable (its schedule read there, else its fixed x gains). The law is linearised
+/// by linearise(), so the gains are the controller's own. Deterministic for a seed.
+RowSearchResult search_lateral_row(const control::AntiSwingParams& p, const EnvelopeConfig& tuning,
+                                   const EnvelopeConfig& nominal, const EnvelopeConfig& corners,
+                                   const sim::VehicleParams& vehicle, const RowSearchOptions& opt);
+
+/// p with the fixed lateral gains of `row` (x and y) and no swing schedule.
+control::AntiSwingParams with_lateral_row(const control::AntiSwingParams& p, const LateralRow& row);
 
 /// Markdown tables of the rows (by rate; the lateral loops by cable).
 std::string margins_table(const std::vector<MarginRow>& rows, const std::vector<double>& rates_hz,
