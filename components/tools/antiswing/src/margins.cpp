@@ -215,6 +215,18 @@ double lateral_push_settling(const LateralLaw& law, const LoopPoint& p, double p
   return last;
 }
 
+double lateral_swing_share(const LateralLaw& law, const LoopPoint& p) {
+  if (!(p.payload_mass > 0.0)) return 0.0;
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(lateral_loop(law, p), true);
+  Eigen::Index worst = 0;
+  for (Eigen::Index i = 1; i < es.eigenvalues().size(); ++i)
+    if (std::abs(es.eigenvalues()(i)) > std::abs(es.eigenvalues()(worst))) worst = i;
+  constexpr int kX = 0, kSwing = 2;
+  const auto v = es.eigenvectors().col(worst);
+  const double x = std::abs(v(kX)), s = std::abs(v(kSwing)) * p.cable_length;
+  return x + s > 0.0 ? s / (x + s) : 0.0;
+}
+
 Growth axis_growth(const AxisLaw& law, double moment, const LoopPoint& p) {
   check_point(p);
   if (!(moment > 0.0)) throw std::invalid_argument("margins: a loop's mass or inertia must be > 0");
@@ -272,6 +284,9 @@ std::vector<MarginRow> envelope_margins(const std::vector<LinearisedAntiSwing>& 
   }
   for (int a = 0; a < 2; ++a)
     rows[static_cast<std::size_t>(a)].worst_by_cable.assign(cables.size(), -std::numeric_limits<double>::infinity());
+  std::array<const LateralLaw*, 2> worst_law{&law.x, &law.y};  // the law at each lateral row's worst corner
+  std::array<std::vector<LoopPoint>, 2> cable_worst;           // each lateral row's worst corner per cable
+  for (auto& c : cable_worst) c.resize(cables.size());
   const auto note = [](MarginRow& row, std::size_t rate_index, const Growth& g, const LoopPoint& p) {
     ++row.corners;
     if (g.rate > 0.0) ++row.growing;
@@ -308,20 +323,34 @@ std::vector<MarginRow> envelope_margins(const std::vector<LinearisedAntiSwing>& 
                       for (int a = 0; a < 2; ++a) {
                         p.inertia = nominal.inertia[a == 0 ? 1 : 0] * js;
                         auto& row = rows[static_cast<std::size_t>(a)];
-                        Growth g = lateral_growth(a == 0 ? laws[ci].x : laws[ci].y, p);
+                        const LateralLaw* at = a == 0 ? &laws[ci].x : &laws[ci].y;
+                        Growth g = lateral_growth(*at, p);
                         // No payload: the estimate holds wherever the last swing left it, so the
                         // corner is flown with every cable's law (one corner, the worst of them).
                         for (std::size_t cj = 1; mL == 0.0 && cj < laws.size(); ++cj) {
-                          const Growth gj = lateral_growth(a == 0 ? laws[cj].x : laws[cj].y, p);
-                          if (gj.rate > g.rate) g = gj;
+                          const LateralLaw* other = a == 0 ? &laws[cj].x : &laws[cj].y;
+                          const Growth gj = lateral_growth(*other, p);
+                          if (gj.rate > g.rate) {
+                            g = gj;
+                            at = other;
+                          }
                         }
+                        if (g.rate > row.worst.rate) worst_law[static_cast<std::size_t>(a)] = at;
                         note(row, ri, g, p);
-                        if (mL > 0.0) row.worst_by_cable[ci] = std::max(row.worst_by_cable[ci], g.rate);
+                        if (mL > 0.0 && g.rate > row.worst_by_cable[ci]) {
+                          row.worst_by_cable[ci] = g.rate;
+                          cable_worst[static_cast<std::size_t>(a)][ci] = p;
+                        }
                       }
                     }
                   }
                 }
               }
+  }
+  for (std::size_t a = 0; a < 2; ++a) {
+    rows[a].worst.swing_share = lateral_swing_share(*worst_law[a], rows[a].worst_point);
+    for (std::size_t ci = 0; ci < cables.size(); ++ci)
+      rows[a].share_by_cable.push_back(lateral_swing_share(a == 0 ? laws[ci].x : laws[ci].y, cable_worst[a][ci]));
   }
   return rows;
 }
@@ -466,7 +495,8 @@ RowSearchResult search_lateral_row(const control::AntiSwingParams& p, const Enve
 std::string margins_table(const std::vector<MarginRow>& rows, const std::vector<double>& rates_hz,
                           const std::vector<double>& cables) {
   std::string s =
-      "| loop | corners growing | worst growth (1/s) | at (rad/s) | worst corner |\n|---|---|---|---|---|\n";
+      "| loop | corners growing | worst growth (1/s) | at (rad/s) | swing share | worst corner |\n"
+      "|---|---|---|---|---|---|\n";
   for (const auto& r : rows) {
     const auto& p = r.worst_point;
     std::string at = fmt::format("{:.0f} Hz", p.rate_hz);
@@ -483,8 +513,9 @@ std::string margins_table(const std::vector<MarginRow>& rows, const std::vector<
     if (r.loop.starts_with("lateral") && p.payload_mass > 0.0)
       at += fmt::format(", swing {:.1f} ms", p.swing_latency * 1e3);
     at += fmt::format(", command {:.1f} ms", p.command_latency * 1e3);
-    s += fmt::format("| {} | {}/{} | {:.3f} | {:.1f} | {} |\n", r.loop, r.growing, r.corners, r.worst.rate,
-                     r.worst.frequency, at);
+    const std::string share = r.loop.starts_with("lateral") ? fmt::format("{:.2f}", r.worst.swing_share) : "-";
+    s += fmt::format("| {} | {}/{} | {:.3f} | {:.1f} | {} | {} |\n", r.loop, r.growing, r.corners, r.worst.rate,
+                     r.worst.frequency, share, at);
   }
   // A table of growth rates, one column per value (its header `fmt_column` of the value), one row
   // per loop with values (`of` gives a row's; empty: no row).
@@ -507,6 +538,12 @@ std::string margins_table(const std::vector<MarginRow>& rows, const std::vector<
        [](const MarginRow& r) -> const std::vector<double>& { return r.worst_by_rate; });
   grid("Lateral loops, worst growth (1/s) by cable length (payload attached):", cables, "{:.2f} m",
        [](const MarginRow& r) -> const std::vector<double>& { return r.worst_by_cable; });
+  for (const auto& r : rows) {  // the same table: the swing share of each of those modes
+    if (r.share_by_cable.empty()) continue;
+    s += "| " + r.loop + ", swing share |";
+    for (const double v : r.share_by_cable) s += fmt::format(" {:.2f} |", v);
+    s += "\n";
+  }
   return s;
 }
 

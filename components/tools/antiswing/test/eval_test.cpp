@@ -266,7 +266,8 @@ TEST_F(TempDir, MarginsPrintsEveryLoopAndRefusesSettingsItCannotLinearise) {
                dir_ / "out.txt", dir_ / "err.txt");
   ASSERT_EQ(rc, 0) << slurp(dir_ / "err.txt");
   const std::string out = slurp(dir_ / "out.txt");
-  for (const char* row : {"| lateral x |", "| lateral y |", "| vertical |", "| yaw |", "| 120 Hz | 250 Hz | 1000 Hz |"})
+  for (const char* row : {"| lateral x |", "| lateral y |", "| vertical |", "| yaw |", "| 120 Hz | 250 Hz | 1000 Hz |",
+                          "| swing share |", "| lateral x, swing share |"})
     EXPECT_NE(out.find(row), std::string::npos) << row << "\n" << out;
   // anti_swing_linear has a swing schedule: its lateral rows once per cable (4 by default)
   for (const char* row : {"| x at L 0.30 m |", "| y at L 0.30 m |", "| x at L 1.20 m |", "| y at L 1.20 m |"})

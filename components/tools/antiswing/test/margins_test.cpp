@@ -125,6 +125,44 @@ TEST(Margins, FeedingTheSwingRateForwardDampsThePendulumAndBackwardPumpsIt) {
   EXPECT_NEAR(g.frequency, std::sqrt(kG * 1.8 / (1.5 * 0.5)), 0.3);
 }
 
+// The swing share tells the two kinds of slow lateral mode apart: a pendulum pumped by a
+// backward swing-rate feedback is the swing's (share near 1), and a soft position loop under a
+// damped pendulum is the vehicle's (share near 0). envelope_margins reports it at the worst corner.
+TEST(Margins, TheSwingShareTellsASwingModeFromAPositionMode) {
+  LoopPoint p = fast_point();
+  p.payload_mass = 0.3;
+  p.cable_length = 0.5;
+  LateralLaw law;
+  law.tilt_per_newton = 1.0 / (1.8 * kG);
+  law.torque_kp = 0.0125 * 400.0;
+  law.torque_kd = 0.0125 * 40.0;
+  law.k_swing_rate = -0.5;  // pumps the pendulum: the growing mode is the swing
+  EXPECT_GT(lateral_swing_share(law, p), 0.5);
+  law.k_swing_rate = 0.5;  // damps it; a soft position loop (real pole near kp / kd) is the slowest
+  law.kp = 0.05;
+  law.kd = 1.0;
+  EXPECT_LT(lateral_swing_share(law, p), 0.2);
+  p.payload_mass = 0.0;
+  EXPECT_DOUBLE_EQ(lateral_swing_share(law, p), 0.0);
+
+  EnvelopeConfig env;
+  env.ranges.rates_hz = {250.0};
+  sim::VehicleParams nominal;
+  MarginOptions opt;
+  opt.cable_points = 2;
+  const LinearisedAntiSwing lin = linearise(params());
+  const auto rows = envelope_margins(lin, env, nominal, opt);
+  EXPECT_DOUBLE_EQ(rows[0].worst.swing_share, lateral_swing_share(lin.x, rows[0].worst_point));
+  EXPECT_DOUBLE_EQ(rows[1].worst.swing_share, lateral_swing_share(lin.y, rows[1].worst_point));
+  EXPECT_DOUBLE_EQ(rows[2].worst.swing_share, 0.0);
+  ASSERT_EQ(rows[0].share_by_cable.size(), 2U);  // per cable, at that cable's worst corner
+  for (const double v : rows[0].share_by_cable) {
+    EXPECT_GT(v, 0.0);
+    EXPECT_LE(v, 1.0);
+  }
+  EXPECT_TRUE(rows[2].share_by_cable.empty());
+}
+
 TEST(Margins, TheEnvelopeCornersCoverEveryLoopAndRate) {
   EnvelopeConfig env;
   env.ranges.rates_hz = {120.0, 500.0};

@@ -69,9 +69,17 @@ struct LoopPoint {
 struct Growth {
   double rate = 0.0;       ///< largest ln|z| / T, 1/s
   double frequency = 0.0;  ///< arg z / T of that eigenvalue, rad/s
+  /// Lateral loops in envelope_margins' rows: lateral_swing_share of that mode (0 otherwise).
+  double swing_share = 0.0;
 };
 
 Growth lateral_growth(const LateralLaw& law, const LoopPoint& p);
+
+/// How much of the lateral loop's slowest mode (the eigenvalue of largest modulus) the swing
+/// carries: |L alpha| / (|x| + |L alpha|) of its eigenvector, the payload's motion about the
+/// vehicle against the vehicle's own (1: the swing alone, 0: the position alone; 0 without a
+/// payload).
+double lateral_swing_share(const LateralLaw& law, const LoopPoint& p);
 
 /// Horizon of lateral_push_settling, s.
 inline constexpr double kPushSettlingHorizon = 12.0;
@@ -94,6 +102,7 @@ struct MarginRow {
   LoopPoint worst_point;               ///< where
   std::vector<double> worst_by_rate;   ///< per rates_hz entry, 1/s
   std::vector<double> worst_by_cable;  ///< lateral loops: per cable of MarginRow::cables, payload attached, 1/s
+  std::vector<double> share_by_cable;  ///< lateral loops: lateral_swing_share of each cable's worst corner
 };
 
 struct MarginOptions {
