@@ -222,7 +222,7 @@ double lateral_swing_share(const LateralLaw& law, const LoopPoint& p) {
   for (Eigen::Index i = 1; i < es.eigenvalues().size(); ++i)
     if (std::abs(es.eigenvalues()(i)) > std::abs(es.eigenvalues()(worst))) worst = i;
   constexpr int kX = 0, kSwing = 2;
-  const auto v = es.eigenvectors().col(worst);
+  const Eigen::VectorXcd v = es.eigenvectors().col(worst);  // a copy: eigenvectors() is a temporary
   const double x = std::abs(v(kX)), s = std::abs(v(kSwing)) * p.cable_length;
   return x + s > 0.0 ? s / (x + s) : 0.0;
 }
