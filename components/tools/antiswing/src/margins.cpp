@@ -129,8 +129,12 @@ LinearisedAntiSwing linearise(const control::AntiSwingParams& params, double cab
 
 namespace {
 
-/// The lateral loop of lateral_growth closed (closed_loop); the plant's state is
-/// [x, a, (alpha), x', a', (alpha'), rotor torque], so alpha is state 2 and alpha' state 5.
+/// The lateral plant's state with a payload, [x, a, alpha, x', a', alpha', rotor torque]:
+/// its size and the indices read by lateral_push_settling and lateral_swing_share.
+constexpr int kLateralStates = 7, kLateralX = 0, kLateralSwing = 2, kLateralSwingRate = 5;
+
+/// The lateral loop of lateral_growth closed (closed_loop); the plant's state as above (without
+/// a payload, no alpha and alpha').
 Eigen::MatrixXd lateral_loop(const LateralLaw& law, const LoopPoint& p) {
   check_point(p);
   const double g = math::kGravity, T = 1.0 / p.rate_hz;
@@ -188,11 +192,10 @@ double lateral_push_settling(const LateralLaw& law, const LoopPoint& p, double p
   if (!(peak_deg > 2.0)) throw std::invalid_argument("margins: the push's swing peak must exceed 2 deg");
   const Eigen::MatrixXd A = lateral_loop(law, p);
   const double T = 1.0 / p.rate_hz;
-  constexpr int kPlant = 7, kSwing = 2, kSwingRate = 5;
   // The push: a swing rate alone, in the newest state and in the delayed copies the law reads.
   Eigen::VectorXd s = Eigen::VectorXd::Zero(A.rows());
   const int copies = 1 + std::max(ticks(p.state_latency, T), ticks(p.swing_latency, T));
-  for (int l = 0; l < copies; ++l) s(l * kPlant + kSwingRate) = 1.0;
+  for (int l = 0; l < copies; ++l) s(l * kLateralStates + kLateralSwingRate) = 1.0;
   // Sampled every `stride` ticks (about 10 ms): the step matrix is A^stride.
   const int stride = std::max(1, static_cast<int>(std::lround(0.01 / T)));
   Eigen::MatrixXd As = Eigen::MatrixXd::Identity(A.rows(), A.cols());
@@ -203,7 +206,7 @@ double lateral_push_settling(const LateralLaw& law, const LoopPoint& p, double p
   double peak = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
     s = As * s;
-    swing[k] = std::abs(s(kSwing));
+    swing[k] = std::abs(s(kLateralSwing));
     peak = std::max(peak, swing[k]);
   }
   // Linear: the push that makes the swing peak at peak_deg settles when |alpha| / peak stays
@@ -221,9 +224,8 @@ double lateral_swing_share(const LateralLaw& law, const LoopPoint& p) {
   Eigen::Index worst = 0;
   for (Eigen::Index i = 1; i < es.eigenvalues().size(); ++i)
     if (std::abs(es.eigenvalues()(i)) > std::abs(es.eigenvalues()(worst))) worst = i;
-  constexpr int kX = 0, kSwing = 2;
   const Eigen::VectorXcd v = es.eigenvectors().col(worst);  // a copy: eigenvectors() is a temporary
-  const double x = std::abs(v(kX)), s = std::abs(v(kSwing)) * p.cable_length;
+  const double x = std::abs(v(kLateralX)), s = std::abs(v(kLateralSwing)) * p.cable_length;
   return x + s > 0.0 ? s / (x + s) : 0.0;
 }
 
@@ -463,13 +465,10 @@ RowSearchResult search_lateral_row(const control::AntiSwingParams& p, const Enve
   };
 
   RowSearchResult res;
-  const auto& s = p.swing_schedule;
-  if (s.cable.empty()) {
-    res.start = {p.lambda[0], p.gamma_a[0], p.gamma_u[0], p.upsilon_u[0]};
-  } else {
-    const auto [yu, gu] = control::scheduled_swing_gains(s, opt.cable);
-    res.start = {s.lambda.empty() ? p.lambda[0] : control::schedule_at(s, s.lambda, opt.cable),
-                 s.gamma_a.empty() ? p.gamma_a[0] : control::schedule_at(s, s.gamma_a, opt.cable), gu, yu};
+  {  // the start: the x row the controller itself uses at this cable (its schedule read there)
+    control::AntiSwingController at("schedule-search", p);
+    if (!p.swing_schedule.cable.empty()) at.assume_cable_length(opt.cable);
+    res.start = {at.lambda()(0), at.gamma_a()(0), at.gamma_u()[0], at.upsilon_u()[0]};
   }
   const Figures f0 = figures(res.start);
   res.start_cost = f0.cost;

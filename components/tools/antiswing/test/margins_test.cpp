@@ -105,17 +105,30 @@ TEST(Margins, ADelayedRateLoopLosesStabilityAtItsAnalyticDelayLimit) {
   EXPECT_NEAR(axis_growth(AxisLaw{0.0, 10.0}, 1.0, p).rate, g.rate, 0.05);
 }
 
-TEST(Margins, FeedingTheSwingRateForwardDampsThePendulumAndBackwardPumpsIt) {
-  // A stiff attitude loop without position feedback: the vehicle translates freely (growth 0
-  // from its integrators), and F = c alpha' moves it after the payload. The pendulum row
-  // L alpha'' = -g alpha - x'' with x'' ~ F / m gains damping for c > 0 and loses it for c < 0.
+/// A 0.3 kg payload on 0.5 m under the fast point's vehicle (1.5 kg, 1.8 kg in all).
+LoopPoint pendulum_point() {
   LoopPoint p = fast_point();
   p.payload_mass = 0.3;
   p.cable_length = 0.5;
+  return p;
+}
+
+/// A stiff attitude loop (20 rad/s, critically damped) and no other feedback: tilt per newton
+/// of the whole 1.8 kg.
+LateralLaw stiff_attitude_law() {
   LateralLaw law;
   law.tilt_per_newton = 1.0 / (1.8 * kG);
   law.torque_kp = 0.0125 * 400.0;
   law.torque_kd = 0.0125 * 40.0;
+  return law;
+}
+
+TEST(Margins, FeedingTheSwingRateForwardDampsThePendulumAndBackwardPumpsIt) {
+  // A stiff attitude loop without position feedback: the vehicle translates freely (growth 0
+  // from its integrators), and F = c alpha' moves it after the payload. The pendulum row
+  // L alpha'' = -g alpha - x'' with x'' ~ F / m gains damping for c > 0 and loses it for c < 0.
+  LoopPoint p = pendulum_point();
+  LateralLaw law = stiff_attitude_law();
   law.k_swing_rate = 0.5;
   EXPECT_LT(lateral_growth(law, p).rate, 1e-6);
   law.k_swing_rate = -0.5;
@@ -129,13 +142,8 @@ TEST(Margins, FeedingTheSwingRateForwardDampsThePendulumAndBackwardPumpsIt) {
 // backward swing-rate feedback is the swing's (share near 1), and a soft position loop under a
 // damped pendulum is the vehicle's (share near 0). envelope_margins reports it at the worst corner.
 TEST(Margins, TheSwingShareTellsASwingModeFromAPositionMode) {
-  LoopPoint p = fast_point();
-  p.payload_mass = 0.3;
-  p.cable_length = 0.5;
-  LateralLaw law;
-  law.tilt_per_newton = 1.0 / (1.8 * kG);
-  law.torque_kp = 0.0125 * 400.0;
-  law.torque_kd = 0.0125 * 40.0;
+  LoopPoint p = pendulum_point();
+  LateralLaw law = stiff_attitude_law();
   law.k_swing_rate = -0.5;  // pumps the pendulum: the growing mode is the swing
   EXPECT_GT(lateral_swing_share(law, p), 0.5);
   law.k_swing_rate = 0.5;  // damps it; a soft position loop (real pole near kp / kd) is the slowest
