@@ -20,6 +20,18 @@ namespace bus = antiswing::bus;
 namespace rt = antiswing::runtime;
 using namespace std::chrono_literals;
 
+namespace {
+/// A writer of `topic` that keeps its last `depth` samples. The product's status and command
+/// writers keep one (the latest value wins), so a reliable sample lost on a loaded loopback and
+/// replaced by the next before the writer's heartbeat asks for it cannot be resent. The tests
+/// count every sample, so this publisher keeps all it writes until they are acknowledged.
+template <class T>
+bus::Publisher<T> writer_keeping(bus::CycloneParticipant& dp, bus::CycloneTopic<T> topic, int depth) {
+  topic.info.qos.depth = depth;
+  return dp.publisher(topic);
+}
+}  // namespace
+
 int main(int argc, char** argv) {
   rt::CommonArgs args;
   CLI::App app{"antiswing recording test publisher"};
@@ -48,9 +60,10 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
-    auto state = dp.publisher(bus::cyclone_topics::kVehicleState);
-    auto setpoint = dp.publisher(bus::cyclone_topics::kSetpoint);
-    auto safety = dp.publisher(bus::cyclone_topics::kSafetyStatus);
+    const int depth = count + 1;
+    auto state = writer_keeping(dp, bus::cyclone_topics::kVehicleState, depth);
+    auto setpoint = writer_keeping(dp, bus::cyclone_topics::kSetpoint, depth);
+    auto safety = writer_keeping(dp, bus::cyclone_topics::kSafetyStatus, depth);
     if (readers > 0 && !(state.wait_for_readers(readers, 20s) && setpoint.wait_for_readers(readers, 20s) &&
                          safety.wait_for_readers(readers, 20s))) {
       std::fprintf(stderr, "recording-test-publisher: no reader matched\n");

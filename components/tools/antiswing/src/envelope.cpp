@@ -6,6 +6,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -293,6 +294,20 @@ EnvelopeCase draw_case(const EnvelopeConfig& env, const sim::VehicleParams& nomi
   return c;
 }
 
+namespace {
+/// Mean of a (t, swing) history over its last 1 s before T (zero if it has none there).
+Vector2d final_mean(const std::vector<std::pair<double, Vector2d>>& h, double T) {
+  Vector2d ref = Vector2d::Zero();
+  int n = 0;
+  for (const auto& [t, a] : h)
+    if (t >= T - 1.0) {
+      ref += a;
+      ++n;
+    }
+  return n > 0 ? Vector2d(ref / n) : ref;
+}
+}  // namespace
+
 CaseMetrics run_case(const EnvelopeCase& c, const std::string& name, const control::ControllerConfig& cfg,
                      const RunOptions& run, std::vector<TraceRow>* trace) {
   CaseMetrics m;
@@ -307,8 +322,12 @@ CaseMetrics run_case(const EnvelopeCase& c, const std::string& name, const contr
   for (const auto& e : c.scenario.events)
     if (is_disturbance(e)) t_last_start = std::max(t_last_start, e.t);
   const double T = c.scenario.duration;
-  // Swing history after the last disturbance, for settling against the final mean.
-  std::vector<std::pair<double, Vector2d>> swing;
+  // Swing history after the last disturbance, for settling against the final mean, and the
+  // case's wind floor beside it.
+  std::vector<std::pair<double, Vector2d>> swing, floor_h;
+  std::optional<WindFloor> wind_floor;
+  if (c.payload_at_end) wind_floor.emplace(c.vehicle.mass_payload, c.vehicle.cable_length, c.vehicle.drag_quad_payload);
+  double t_prev = 0.0;
   std::array<double, 3> s_pos{}, s_att{};
   std::array<double, 2> s_sw{};
   double s_eff = 0.0;
@@ -346,6 +365,11 @@ CaseMetrics run_case(const EnvelopeCase& c, const std::string& name, const contr
     m.max_pos_err = std::max(m.max_pos_err, e.e_p.norm());
     if (t >= t_last_start) m.peak_swing_deg = std::max(m.peak_swing_deg, e.swing.norm() * math::kRadToDeg);
     if (t >= c.t_last_end) swing.emplace_back(t, e.swing);
+    if (wind_floor) {
+      const Vector2d f = wind_floor->step(t - t_prev, loop.wind_W());
+      if (t >= c.t_last_end) floor_h.emplace_back(t, f);
+    }
+    t_prev = t;
     const auto st = loop.controller_status();
     for (double k : st.kappa_hat) m.max_kappa = std::max(m.max_kappa, k);
     if (trace != nullptr && t >= next_trace - 1e-9) {
@@ -362,21 +386,21 @@ CaseMetrics run_case(const EnvelopeCase& c, const std::string& name, const contr
   m.effort = std::sqrt(s_eff / N);
   m.has_swing = c.payload_at_end;
   if (!m.diverged && m.has_swing && !swing.empty()) {
-    Vector2d ref = Vector2d::Zero();
-    int nr = 0;
-    for (const auto& [t, a] : swing)
-      if (t >= T - 1.0) {
-        ref += a;
-        ++nr;
-      }
-    if (nr > 0) ref /= nr;
+    const Vector2d ref = final_mean(swing, T);
     double last_above = c.t_last_end;
     for (const auto& [t, a] : swing)
       if ((a - ref).norm() * math::kRadToDeg > kSettleDeg) last_above = t;
     if (last_above < T - 1.0) m.settling = last_above - c.t_last_end;
+    const Vector2d floor_ref = final_mean(floor_h, T);
+    m.wind_floor_deg = 0.0;
+    for (const auto& [t, f] : floor_h)
+      if (t >= c.t_last_end + kSettleGoal)
+        m.wind_floor_deg = std::max(m.wind_floor_deg, (f - floor_ref).norm() * math::kRadToDeg);
   }
   return m;
 }
+
+bool wind_bound(const CaseMetrics& m) { return m.wind_floor_deg > kSettleDeg; }
 
 namespace {
 /// Effort scale of the case cost, rad/s RMS rotor-speed deviation: a limit cycle of the
@@ -390,7 +414,6 @@ constexpr double kEffortScale = 50.0;
 /// hover_push_wind flights settled).
 constexpr double kSettleCap = 8.0;      ///< s, also the value of "not settled"
 constexpr double kSettleScale = 1.0;    ///< s
-constexpr double kSettleGoal = 3.0;     ///< s
 constexpr double kSettleMissed = 4.0;   ///< cost units
 constexpr double kSwingRmsScale = 2.5;  ///< deg
 }  // namespace
@@ -546,6 +569,40 @@ void swing_peak_tables(std::ostringstream& o, const std::vector<EnvelopeCase>& c
     << seeds;
 }
 
+/// The misses the air explains: per controller, settled within kSettleGoal / cases among the
+/// wind-bound cases (wind_bound) and among the others, over the cases with a payload at the end
+/// that did not diverge, and the seeds of the others that did not settle.
+void wind_floor_table(std::ostringstream& o, const std::vector<EnvelopeCase>& cases,
+                      const std::vector<std::pair<std::string, std::vector<CaseMetrics>>>& results) {
+  static constexpr std::size_t kSeedsShown = 24;
+  o << "\nWind-bound cases: the air alone moves a payload hung from a point held still, its swing critically "
+       "damped, more than 2 deg from its final mean after 3 s (the wind floor, docs/eval.md); cases with a payload "
+       "at the end that did not diverge, settled within 3 s / cases:\n\n"
+       "| controller | wind-bound | not wind-bound | not wind-bound, not settled (seeds) |\n|---|---|---|---|\n";
+  for (const auto& [name, ms] : results) {
+    int nw = 0, okw = 0, nr = 0, okr = 0;
+    std::vector<std::uint64_t> missed;
+    for (std::size_t i = 0; i < ms.size(); ++i) {
+      const CaseMetrics& m = ms[i];
+      if (m.diverged || !m.has_swing) continue;
+      const bool ok = std::isfinite(m.settling) && m.settling <= kSettleGoal;
+      if (wind_bound(m)) {
+        ++nw;
+        okw += ok ? 1 : 0;
+      } else {
+        ++nr;
+        okr += ok ? 1 : 0;
+        if (!ok) missed.push_back(cases[i].seed);
+      }
+    }
+    const std::size_t shown = std::min(missed.size(), kSeedsShown);
+    std::string cell =
+        fmt::format("{}", fmt::join(missed.begin(), missed.begin() + static_cast<std::ptrdiff_t>(shown), " "));
+    if (missed.size() > shown) cell += fmt::format(" +{}", missed.size() - shown);
+    o << fmt::format("| {} | {}/{} | {}/{} | {} |\n", name, okw, nw, okr, nr, cell.empty() ? "-" : cell);
+  }
+}
+
 }  // namespace
 
 std::string envelope_report(const EnvelopeConfig& env, const std::vector<EnvelopeCase>& cases,
@@ -659,6 +716,7 @@ std::string envelope_report(const EnvelopeConfig& env, const std::vector<Envelop
     return static_cast<int>(it - rg.rates_hz.begin());
   });
   swing_peak_tables(o, cases, results);
+  wind_floor_table(o, cases, results);
   return o.str();
 }
 
@@ -677,21 +735,22 @@ std::string envelope_csv(const std::vector<EnvelopeCase>& cases,
   std::ostringstream o;
   o << "controller,seed,kind,rate_hz,payload_kg,payload_at_start,cable_m,vehicle_kg,rotor_tau_s,imu_lat_s,swing_lat_s,"
        "mocap_lat_s,cmd_lat_s,diverged,t_diverged,reason,max_tilt_deg,altitude_loss_m,peak_swing_deg,settling_s,"
-       "rms_x,rms_y,rms_z,rms_phi,rms_theta,rms_psi,rms_ax,rms_ay,effort,max_kappa,cost\n";
+       "rms_x,rms_y,rms_z,rms_phi,rms_theta,rms_psi,rms_ax,rms_ay,effort,max_kappa,cost,wind_floor_deg\n";
   for (const auto& [name, ms] : results)
     for (std::size_t i = 0; i < ms.size(); ++i) {
       const auto& c = cases[i];
       const auto& m = ms[i];
       o << fmt::format(
           "{},{},{},{},{:.3f},{},{:.3f},{:.3f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{},{},{:.2f},{:.4f},{:.2f},{},"
-          "{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.2f},{:.4g},{:.3f}\n",
+          "{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.2f},{:.4g},{:.3f},{}\n",
           name, c.seed, c.kind, c.rate_hz, c.vehicle.mass_payload, c.scenario.payload_attached, c.vehicle.cable_length,
           c.vehicle.mass_vehicle, c.vehicle.rotor_time_constant, c.scenario.sensors.imu.latency,
           c.scenario.sensors.swing.latency, c.scenario.sensors.mocap.latency, c.scenario.command_latency, m.diverged,
           std::isfinite(m.t_diverged) ? fmt::format("{:.3f}", m.t_diverged) : "", csv_field(m.reason), m.max_tilt_deg,
           m.altitude_loss, m.peak_swing_deg, std::isfinite(m.settling) ? fmt::format("{:.3f}", m.settling) : "",
           m.rms_pos[0], m.rms_pos[1], m.rms_pos[2], m.rms_att_deg[0], m.rms_att_deg[1], m.rms_att_deg[2],
-          m.rms_swing_deg[0], m.rms_swing_deg[1], m.effort, m.max_kappa, case_cost(m, c));
+          m.rms_swing_deg[0], m.rms_swing_deg[1], m.effort, m.max_kappa, case_cost(m, c),
+          std::isfinite(m.wind_floor_deg) ? fmt::format("{:.2f}", m.wind_floor_deg) : "");
     }
   return o.str();
 }

@@ -202,6 +202,7 @@ bool GraphFlight::done() const { return !not_armed_.empty() || graph_->simulator
 double GraphFlight::time() const { return graph_->simulator()->simulation().scenario_time(); }
 const State8& GraphFlight::truth() const { return graph_->simulator()->simulation().truth(); }
 Vector4d GraphFlight::rotor_speeds() const { return graph_->simulator()->simulation().plant().rotor_speeds(); }
+Vector3d GraphFlight::wind_W() const { return graph_->simulator()->simulation().disturbance().wind_W; }
 control::ControllerStatus GraphFlight::controller_status() const {
   auto* c = graph_->controller();
   return c != nullptr ? c->controller().status() : control::ControllerStatus{};

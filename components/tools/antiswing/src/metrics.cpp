@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "antiswing/math/rotation.hpp"
 
@@ -117,6 +118,35 @@ Metrics MetricsAccumulator::finish(double duration, std::uint64_t rejected_state
     m.settling_time = std::max(0.0, last_above_ - t_push_end_);
   }
   return m;
+}
+
+WindFloor::WindFloor(double payload_mass, double cable_length, double drag_quad)
+    : mass_(payload_mass), omega_(0.0), drag_(drag_quad) {
+  if (!(payload_mass > 0.0 && cable_length > 0.0 && drag_quad >= 0.0))
+    throw std::invalid_argument("WindFloor: payload mass > 0, cable length > 0, drag >= 0");
+  omega_ = std::sqrt(math::kGravity / cable_length);
+}
+
+Vector2d WindFloor::equilibrium(const Vector3d& wind_W) const {
+  // The cable pulls along the payload's offset; at rest it balances gravity and the drag of the
+  // air moving past it, so the offset points along F = m g (0, 0, -1) + k |w| w.
+  const Vector3d f = Vector3d(0.0, 0.0, -mass_ * math::kGravity) + drag_ * wind_W.norm() * wind_W;
+  const Vector3d d = f.normalized();
+  return {std::atan2(d.x(), -d.z()), std::asin(std::clamp(d.y(), -1.0, 1.0))};
+}
+
+Vector2d WindFloor::step(double dt, const Vector3d& wind_W) {
+  const Vector2d eq = equilibrium(wind_W);
+  if (!started_) {
+    started_ = true;
+    y_ = eq;
+    yd_.setZero();
+    return y_;
+  }
+  // y'' = w0^2 (eq - y) - 2 w0 y' (critically damped), semi-implicit Euler (w0 dt << 1).
+  yd_ += dt * (omega_ * omega_ * (eq - y_) - 2.0 * omega_ * yd_);
+  y_ += dt * yd_;
+  return y_;
 }
 
 }  // namespace antiswing::tools

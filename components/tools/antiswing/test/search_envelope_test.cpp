@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "antiswing/config/yaml_loader.hpp"
@@ -409,6 +410,107 @@ TEST(Envelope, TheReportSaysWhichSwingPeaksMissTheSettlingGoalAndTheirSeeds) {
       << text;
   EXPECT_EQ(count("| law | 1/1 | 0/1 | 0/0 | 1/1 | 0/0 | 0/1 |\n"), 1U) << text;
   EXPECT_EQ(count("| law | - | 11 | - | - | - | 12 |\n"), 1U) << text;
+}
+
+// The wind floor's equilibrium, by hand: m 0.1 kg, k 0.006 N s^2/m^2, air 4 m/s along +x: drag
+// k |w| w = 0.096 N along +x beside the weight 0.980665 N, so the cable leans downwind by
+// atan(0.096 / 0.980665) = atan(0.0978927) = 0.097582 rad (5.59 deg): alpha_x > 0 (payload offset +x), alpha_y 0;
+// along +y it is alpha_y = asin(0.096 / hypot(0.096, 0.980665)) = 0.097582 rad. From rest, a step
+// of the air is followed critically damped at w0 = sqrt(g / L) = 4.0428 rad/s (L 0.6 m):
+// y(t) / y_eq = 1 - (1 + w0 t) exp(-w0 t), 0.9115 at t = 1 s, and never above y_eq.
+TEST(WindFloor, HangsThePayloadAtItsDragAndWeightAndFollowsAChangeCriticallyDamped) {
+  const WindFloor probe(0.1, 0.6, 0.006);
+  EXPECT_NEAR(probe.equilibrium({4.0, 0.0, 0.0}).x(), 0.097582, 1e-6);
+  EXPECT_NEAR(probe.equilibrium({4.0, 0.0, 0.0}).y(), 0.0, 1e-12);
+  EXPECT_NEAR(probe.equilibrium({0.0, 4.0, 0.0}).x(), 0.0, 1e-12);
+  EXPECT_NEAR(probe.equilibrium({0.0, 4.0, 0.0}).y(), 0.097582, 1e-6);
+  EXPECT_NEAR(probe.equilibrium({-4.0, 0.0, 0.0}).x(), -0.097582, 1e-6);
+  EXPECT_EQ(probe.equilibrium(Vector3d::Zero()), Vector2d::Zero());
+
+  WindFloor f(0.1, 0.6, 0.006);
+  EXPECT_EQ(f.step(0.001, Vector3d::Zero()), Vector2d::Zero());  // starts at rest
+  const double y_eq = 0.097582, w0 = std::sqrt(9.80665 / 0.6);
+  double y = 0.0, y_max = 0.0;
+  for (int k = 1; k <= 3000; ++k) {
+    y = f.step(0.001, {4.0, 0.0, 0.0}).x();
+    y_max = std::max(y_max, y);
+    if (k == 1000) EXPECT_NEAR(y / y_eq, 1.0 - (1.0 + w0) * std::exp(-w0), 2e-3);
+  }
+  EXPECT_LE(y_max, y_eq + 1e-9);  // no overshoot
+  EXPECT_NEAR(y, y_eq * (1.0 - (1.0 + 3.0 * w0) * std::exp(-3.0 * w0)), 1e-4);
+  EXPECT_THROW(WindFloor(0.0, 0.6, 0.006), std::invalid_argument);
+  EXPECT_THROW(WindFloor(0.1, 0.0, 0.006), std::invalid_argument);
+  EXPECT_THROW(WindFloor(0.1, 0.6, -1.0), std::invalid_argument);
+}
+
+// The report counts the wind-bound cases (wind floor above 2 deg) apart and lists the seeds of
+// the other misses. Worked by hand:
+//   seed 20: floor 3.0 deg, never settled       -> wind-bound, not settled
+//   seed 21: floor 1.0 deg, settled in 2 s      -> not wind-bound, settled
+//   seed 22: floor 0.5 deg, settled in 5 s      -> not wind-bound, not settled: listed
+//   seed 23: diverged                           -> left out
+//   seed 24: floor 2.5 deg, settled in 1 s      -> wind-bound, settled
+//   seed 25: floor 2.0 deg (not above), never   -> not wind-bound, not settled: listed
+TEST(Envelope, TheReportCountsTheWindBoundCasesApartAndListsTheOtherMisses) {
+  EnvelopeConfig env;
+  std::vector<EnvelopeCase> cases(6);
+  std::vector<CaseMetrics> ms(6);
+  const double floor_deg[6] = {3.0, 1.0, 0.5, NAN, 2.5, 2.0}, settle[6] = {NAN, 2.0, 5.0, NAN, 1.0, NAN};
+  for (std::size_t i = 0; i < 6; ++i) {
+    cases[i].seed = 20 + i;
+    cases[i].kind = "pushes";
+    cases[i].scenario.duration = 10.0;
+    ms[i].wind_floor_deg = floor_deg[i];
+    ms[i].settling = settle[i];
+  }
+  ms[3].diverged = true;
+  ms[3].t_diverged = 4.0;
+  EXPECT_TRUE(wind_bound(ms[0]));
+  EXPECT_FALSE(wind_bound(ms[5]));
+  EXPECT_FALSE(wind_bound(ms[3]));  // NaN: no floor
+  const std::string text = envelope_report(env, cases, {{"law", ms}});
+  EXPECT_NE(text.find("| controller | wind-bound | not wind-bound | not wind-bound, not settled (seeds) |\n"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("| law | 1/2 | 1/3 | 22 25 |\n"), std::string::npos) << text;
+}
+
+// run_case measures the wind floor from the air the simulator flew: zero in still air, above
+// the settled band for a light payload in strong turbulence, and the same for any controller
+// (a property of the case, not of the flight).
+TEST(Envelope, TheWindFloorIsTheCasesAirNotTheControllers) {
+  auto env = config::load_file<EnvelopeConfig>(repo_file("config/envelope/eval.yaml"));
+  env.classes = EnvelopeClasses{};
+  env.classes.hover_empty = 0.0;
+  env.classes.clasp = env.classes.unclasp = env.classes.gust = 0.0;  // pushes only
+  env.classes.settle_window = 6.0;
+  env.ranges.mocap_dropout = {0.0, 0.0};
+  env.ranges.mocap_burst_probability = {0.0, 0.0};
+  env.ranges.payload_mass = {0.06, 0.06};
+  const sim::VehicleParams nominal;
+  RunOptions run;
+  run.root = ANTISWING_SOURCE_DIR;
+  const auto lqr = config::load_file<control::ControllerConfig>(repo_file("config/controller/lqr.yaml"));
+  const auto pid = config::load_file<control::ControllerConfig>(repo_file("config/controller/pid.yaml"));
+
+  env.ranges.wind_speed = {0.0, 0.0};
+  env.ranges.turbulence = {0.0, 0.0};
+  const EnvelopeCase still = draw_case(env, nominal, 3);
+  const CaseMetrics s = run_case(still, "lqr", lqr, run);
+  ASSERT_FALSE(s.diverged) << s.reason << " " << still.summary;
+  EXPECT_EQ(s.wind_floor_deg, 0.0);
+
+  env.ranges.wind_speed = {5.0, 5.0};
+  env.ranges.turbulence = {1.0, 1.0};
+  const EnvelopeCase gusty = draw_case(env, nominal, 3);
+  const CaseMetrics a = run_case(gusty, "lqr", lqr, run);
+  const CaseMetrics b = run_case(gusty, "pid", pid, run);
+  ASSERT_FALSE(a.diverged) << a.reason << " " << gusty.summary;
+  ASSERT_FALSE(b.diverged) << b.reason << " " << gusty.summary;
+  EXPECT_GT(a.wind_floor_deg, kSettleDeg);
+  EXPECT_TRUE(wind_bound(a));
+  EXPECT_EQ(a.wind_floor_deg, b.wind_floor_deg);
+  EXPECT_NE(envelope_csv({gusty}, {{"lqr", {a}}}).find(fmt::format(",{:.2f}\n", a.wind_floor_deg)), std::string::npos);
 }
 
 // A diverged case's reason carries the failsafe's reasons, with commas and quotes: the CSV

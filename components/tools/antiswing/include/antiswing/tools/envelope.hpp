@@ -133,7 +133,19 @@ struct CaseMetrics {
   double effort = 0.0;                    ///< RMS rotor-speed deviation from hover, rad/s
   double max_kappa = 0.0;                 ///< max kappa_hat_i over the run (anti-swing laws)
   double max_pos_err = 0.0;               ///< m
+  /// The wind floor (WindFloor, metrics.hpp) of the case: the largest ||floor - floor_ref|| from
+  /// kSettleGoal after the last disturbance's end on, deg, floor_ref its mean over the last 1 s
+  /// (as settling's alpha_ref). Above kSettleDeg the air alone keeps a payload hung from a point
+  /// held still off the settled band: the case is wind-bound. NaN: no payload at the end, or
+  /// diverged.
+  double wind_floor_deg = std::numeric_limits<double>::quiet_NaN();
 };
+
+/// The product's settling goal (issue 11): the swing below kSettleDeg within this after the
+/// last disturbance, s.
+inline constexpr double kSettleGoal = 3.0;
+/// A case whose wind floor leaves the settled band (wind_floor_deg > kSettleDeg).
+bool wind_bound(const CaseMetrics& m);
 
 /// Flies one case with one controller setting.
 /// `run`: the graph flown and where it is (root, graph), `mcap` (non-empty: the flight's bus

@@ -79,7 +79,9 @@ class GraphFlight {
   [[nodiscard]] bool done() const;
   [[nodiscard]] double time() const;  ///< scenario time, s (0 at arming)
   [[nodiscard]] const State8& truth() const;
-  [[nodiscard]] Vector4d rotor_speeds() const;                                       ///< rad/s
+  [[nodiscard]] Vector4d rotor_speeds() const;  ///< rad/s
+  /// The air velocity of the simulator's last step (steady wind, turbulence, gust), m/s, world.
+  [[nodiscard]] Vector3d wind_W() const;
   [[nodiscard]] const Vector4d& hover_rotor_speeds() const { return omega_hover_; }  ///< rad/s
   [[nodiscard]] const Setpoint& setpoint() const { return sp_; }
   [[nodiscard]] double u1() const { return u1_; }  ///< last commanded thrust, N

@@ -64,6 +64,31 @@ struct Errors {
 };
 Errors errors(const State8& x, const Setpoint& sp);
 
+/// The wind floor of a payload: the swing (alpha_x, alpha_y) the air alone gives a payload of
+/// mass `payload_mass` on a cable of `cable_length` hung from a point held still, with its swing
+/// critically damped. Each step takes the payload's equilibrium in the instantaneous air
+/// velocity w (at rest, its drag k |w| w beside its weight: equilibrium()) through a critically
+/// damped pendulum at sqrt(g / L). A controller that holds the vehicle still cannot keep the
+/// swing nearer to its mean than this; one can only by letting the vehicle go with the air.
+class WindFloor {
+ public:
+  /// `drag_quad` is the payload's quadratic drag coefficient (N s^2/m^2, VehicleParams'
+  /// drag_quad_payload). @throws std::invalid_argument unless mass and cable > 0, drag >= 0.
+  WindFloor(double payload_mass, double cable_length, double drag_quad);
+  /// Advances the filter by dt (s) with the air velocity `wind_W` (m/s, world) and returns its
+  /// swing, rad. The first call starts it at rest at that equilibrium.
+  Vector2d step(double dt, const Vector3d& wind_W);
+  /// The swing at which the cable of a payload at rest in air velocity `wind_W` hangs (its
+  /// tension balances weight and drag), rad, in the plant's convention (payload offset
+  /// L (sin ax cos ay, sin ay, -cos ax cos ay)).
+  [[nodiscard]] Vector2d equilibrium(const Vector3d& wind_W) const;
+
+ private:
+  double mass_, omega_, drag_;
+  bool started_ = false;
+  Vector2d y_ = Vector2d::Zero(), yd_ = Vector2d::Zero();
+};
+
 /// Accumulates the Metrics of one flight from the true state after every simulation step.
 class MetricsAccumulator {
  public:
