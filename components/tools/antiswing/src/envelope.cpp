@@ -571,10 +571,13 @@ void swing_peak_tables(std::ostringstream& o, const std::vector<EnvelopeCase>& c
 
 /// The misses the air explains: per controller, settled within kSettleGoal / cases among the
 /// wind-bound cases (wind_bound) and among the others, over the cases with a payload at the end
-/// that did not diverge, and the seeds of the others that did not settle.
+/// that did not diverge, and the seeds of the others that did not settle; then when those others
+/// settle (3-4, 4-6, 6-10, 10 s and more, never): near misses against swings the law leaves.
 void wind_floor_table(std::ostringstream& o, const std::vector<EnvelopeCase>& cases,
                       const std::vector<std::pair<std::string, std::vector<CaseMetrics>>>& results) {
   static constexpr std::size_t kSeedsShown = 24;
+  static constexpr std::array<double, 4> kLate{kSettleGoal, 4.0, 6.0, 10.0};  // bin edges, s
+  std::string late;
   o << "\nWind-bound cases: the air alone moves a payload hung from a point held still, its swing critically "
        "damped, more than 2 deg from its final mean after 3 s (the wind floor, docs/eval.md); cases with a payload "
        "at the end that did not diverge, settled within 3 s / cases:\n\n"
@@ -595,12 +598,28 @@ void wind_floor_table(std::ostringstream& o, const std::vector<EnvelopeCase>& ca
         if (!ok) missed.push_back(cases[i].seed);
       }
     }
+    std::array<int, kLate.size() + 1> when{};  // the last bin: never settled
+    for (std::size_t i = 0; i < ms.size(); ++i) {
+      const CaseMetrics& m = ms[i];
+      if (m.diverged || !m.has_swing || wind_bound(m) || (std::isfinite(m.settling) && m.settling <= kSettleGoal))
+        continue;
+      std::size_t b = kLate.size();
+      if (std::isfinite(m.settling)) {
+        b = 0;
+        while (b + 1 < kLate.size() && m.settling >= kLate[b + 1]) ++b;
+      }
+      ++when[b];
+    }
+    late += fmt::format("| {} | {} |\n", name, fmt::join(when, " | "));
     const std::size_t shown = std::min(missed.size(), kSeedsShown);
     std::string cell =
         fmt::format("{}", fmt::join(missed.begin(), missed.begin() + static_cast<std::ptrdiff_t>(shown), " "));
     if (missed.size() > shown) cell += fmt::format(" +{}", missed.size() - shown);
     o << fmt::format("| {} | {}/{} | {}/{} | {} |\n", name, okw, nw, okr, nr, cell.empty() ? "-" : cell);
   }
+  o << "\nWhen the misses that are not wind-bound settle, s after the last disturbance (cases):\n\n"
+       "| controller | 3-4 s | 4-6 s | 6-10 s | 10 s and more | never |\n|---|---|---|---|---|---|\n"
+    << late;
 }
 
 }  // namespace

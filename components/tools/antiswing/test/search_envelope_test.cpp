@@ -473,6 +473,9 @@ TEST(Envelope, TheReportCountsTheWindBoundCasesApartAndListsTheOtherMisses) {
             std::string::npos)
       << text;
   EXPECT_NE(text.find("| law | 1/2 | 1/3 | 22 25 |\n"), std::string::npos) << text;
+  // When the two misses that are not wind-bound settle: 22 at 5 s (4-6 s), 25 never.
+  EXPECT_NE(text.find("| controller | 3-4 s | 4-6 s | 6-10 s | 10 s and more | never |\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("| law | 0 | 1 | 0 | 0 | 1 |\n"), std::string::npos) << text;
 }
 
 // run_case measures the wind floor from the air the simulator flew: zero in still air, above
