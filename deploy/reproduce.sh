@@ -195,12 +195,14 @@ margins_run() {  # [-1 | -t] ARGS...: the command as shown, then its output from
 # are read at the online cable-length estimate (2.6'''), against checks/as_margin_table (lateral
 # rows from the linear margins, shipped until 2026-12-22 afternoon), checks/as_swing_schedule (only
 # the swing gains scheduled, shipped until 2026-12-22 noon) and checks/as_fixed_swing (the fixed
-# pair, shipped until 2026-12-22 morning): the schedule search that gave the shipped rows, margins
+# pair, shipped until 2026-12-22 morning), and two candidates that did not ship (2026-12-25:
+# checks/as_stiff_attitude, a stiffer inner attitude PD and b_hat x,y 0.5; checks/as_low_b_hat, b_hat
+# x,y 0.5 alone): the schedule search that gave the shipped rows, margins
 # by cable (the estimate held at each cable) over eval.yaml and margins_nominal.yaml, and the
 # checks on the evaluation and the tuning cases (anti_swing's rows there are the blocks envelope
 # and robust_sweep).
 schedule_controllers=(--controller checks/as_margin_table --controller checks/as_swing_schedule
-  --controller checks/as_fixed_swing)
+  --controller checks/as_fixed_swing --controller checks/as_stiff_attitude --controller checks/as_low_b_hat)
 "$tool" --log-level warn eval "${envelope_all_args[@]}" "${schedule_controllers[@]}" --out "$out/schedule_eval" > /dev/null
 "$tool" --log-level warn eval "${tune_check_args[@]}" "${schedule_controllers[@]}" --out "$out/schedule_tune" > /dev/null
 {
@@ -211,15 +213,15 @@ schedule_controllers=(--controller checks/as_margin_table --controller checks/as
   "$tool" --log-level warn schedule-search "${schedule_search_args[@]}"
   echo
   for e in eval margins_nominal; do
-    for c in anti_swing checks/as_margin_table checks/as_swing_schedule checks/as_fixed_swing; do
+    for c in anti_swing checks/as_margin_table checks/as_swing_schedule checks/as_fixed_swing checks/as_stiff_attitude; do
       margins_run -t --controller "$c" --envelope "config/envelope/$e.yaml" "${schedule_margins_args[@]}"
     done
   done
-  echo "Evaluation cases (\`antiswing eval --envelope config/envelope/eval.yaml --cases 200 --controller checks/as_margin_table --controller checks/as_swing_schedule --controller checks/as_fixed_swing\`; anti_swing: block envelope):"
+  echo "Evaluation cases (\`antiswing eval --envelope config/envelope/eval.yaml --cases 200 --controller checks/as_margin_table --controller checks/as_swing_schedule --controller checks/as_fixed_swing --controller checks/as_stiff_attitude --controller checks/as_low_b_hat\`; anti_swing: block envelope):"
   echo
   cat "$out/schedule_eval/envelope.md"
   echo
-  echo "Tuning cases (\`antiswing eval --envelope config/envelope/tune_check.yaml --cases 200 --controller checks/as_margin_table --controller checks/as_swing_schedule --controller checks/as_fixed_swing\`; anti_swing: block robust_sweep):"
+  echo "Tuning cases (\`antiswing eval --envelope config/envelope/tune_check.yaml --cases 200 --controller checks/as_margin_table --controller checks/as_swing_schedule --controller checks/as_fixed_swing --controller checks/as_stiff_attitude --controller checks/as_low_b_hat\`; anti_swing: block robust_sweep):"
   echo
   cat "$out/schedule_tune/envelope.md"
 } > "$out/schedule.md"

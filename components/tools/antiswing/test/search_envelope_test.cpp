@@ -434,7 +434,9 @@ TEST(WindFloor, HangsThePayloadAtItsDragAndWeightAndFollowsAChangeCriticallyDamp
   for (int k = 1; k <= 3000; ++k) {
     y = f.step(0.001, {4.0, 0.0, 0.0}).x();
     y_max = std::max(y_max, y);
-    if (k == 1000) EXPECT_NEAR(y / y_eq, 1.0 - (1.0 + w0) * std::exp(-w0), 2e-3);
+    if (k == 1000) {
+      EXPECT_NEAR(y / y_eq, 1.0 - (1.0 + w0) * std::exp(-w0), 2e-3);
+    }
   }
   EXPECT_LE(y_max, y_eq + 1e-9);  // no overshoot
   EXPECT_NEAR(y, y_eq * (1.0 - (1.0 + 3.0 * w0) * std::exp(-3.0 * w0)), 1e-4);
