@@ -217,11 +217,11 @@ schedule_controllers=(--controller checks/as_margin_table --controller checks/as
       margins_run -t --controller "$c" --envelope "config/envelope/$e.yaml" "${schedule_margins_args[@]}"
     done
   done
-  echo "Evaluation cases (\`antiswing eval --envelope config/envelope/eval.yaml --cases 200 --controller checks/as_margin_table --controller checks/as_swing_schedule --controller checks/as_fixed_swing --controller checks/as_stiff_attitude --controller checks/as_low_b_hat\`; anti_swing: block envelope):"
+  echo "Evaluation cases (\`antiswing eval --envelope config/envelope/eval.yaml --cases 200 ${schedule_controllers[*]}\`; anti_swing: block envelope):"
   echo
   cat "$out/schedule_eval/envelope.md"
   echo
-  echo "Tuning cases (\`antiswing eval --envelope config/envelope/tune_check.yaml --cases 200 --controller checks/as_margin_table --controller checks/as_swing_schedule --controller checks/as_fixed_swing --controller checks/as_stiff_attitude --controller checks/as_low_b_hat\`; anti_swing: block robust_sweep):"
+  echo "Tuning cases (\`antiswing eval --envelope config/envelope/tune_check.yaml --cases 200 ${schedule_controllers[*]}\`; anti_swing: block robust_sweep):"
   echo
   cat "$out/schedule_tune/envelope.md"
 } > "$out/schedule.md"

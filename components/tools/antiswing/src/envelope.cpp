@@ -454,6 +454,17 @@ std::pair<double, int> quantile(std::vector<std::pair<double, int>> v, double q)
   return v[k];
 }
 
+/// Settled within the goal: below kSettleDeg within kSettleGoal after the last disturbance.
+bool settled_in_goal(const CaseMetrics& m) { return std::isfinite(m.settling) && m.settling <= kSettleGoal; }
+
+/// Seeds as a table cell: the first `shown` space-separated, then "+N" for the rest; "-" if none.
+std::string seed_cell(const std::vector<std::uint64_t>& v, std::size_t shown) {
+  shown = std::min(v.size(), shown);
+  std::string cell = fmt::format("{}", fmt::join(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(shown), " "));
+  if (v.size() > shown) cell += fmt::format(" +{}", v.size() - shown);
+  return cell.empty() ? std::string("-") : cell;
+}
+
 /// Diverged / cases, settled within kSettleGoal / cases with a payload at the end, summed case
 /// cost: the counts of the main table and one cell of the per-class and per-range tables.
 struct Tally {
@@ -466,7 +477,7 @@ struct Tally {
       ++diverged;
     } else if (m.has_swing) {
       ++with_swing;
-      if (std::isfinite(m.settling) && m.settling <= kSettleGoal) ++settled;
+      if (settled_in_goal(m)) ++settled;
     }
   }
 };
@@ -541,18 +552,14 @@ void swing_peak_tables(std::ostringstream& o, const std::vector<EnvelopeCase>& c
       std::size_t b = 0;
       while (b + 1 < kBins && m.peak_swing_deg >= kEdges[b + 1]) ++b;
       ++n[b];
-      if (std::isfinite(m.settling) && m.settling <= kSettleGoal) ++ok[b];
+      if (settled_in_goal(m)) ++ok[b];
       else missed[b].push_back(cases[i].seed);
     }
     counts += "| " + name + " |";
     seeds += "| " + name + " |";
     for (std::size_t b = 0; b < kBins; ++b) {
       counts += fmt::format(" {}/{} |", ok[b], n[b]);
-      const auto& v = missed[b];
-      const std::size_t shown = std::min(v.size(), kSeedsShown);
-      std::string cell = fmt::format("{}", fmt::join(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(shown), " "));
-      if (v.size() > shown) cell += fmt::format(" +{}", v.size() - shown);
-      seeds += " " + (cell.empty() ? std::string("-") : cell) + " |";
+      seeds += " " + seed_cell(missed[b], kSeedsShown) + " |";
     }
     counts += "\n";
     seeds += "\n";
@@ -585,24 +592,22 @@ void wind_floor_table(std::ostringstream& o, const std::vector<EnvelopeCase>& ca
   for (const auto& [name, ms] : results) {
     int nw = 0, okw = 0, nr = 0, okr = 0;
     std::vector<std::uint64_t> missed;
-    for (std::size_t i = 0; i < ms.size(); ++i) {
-      const CaseMetrics& m = ms[i];
-      if (m.diverged || !m.has_swing) continue;
-      const bool ok = std::isfinite(m.settling) && m.settling <= kSettleGoal;
-      if (wind_bound(m)) {
-        ++nw;
-        okw += ok ? 1 : 0;
-      } else {
-        ++nr;
-        okr += ok ? 1 : 0;
-        if (!ok) missed.push_back(cases[i].seed);
-      }
-    }
     std::array<int, kLate.size() + 1> when{};  // the last bin: never settled
     for (std::size_t i = 0; i < ms.size(); ++i) {
       const CaseMetrics& m = ms[i];
-      if (m.diverged || !m.has_swing || wind_bound(m) || (std::isfinite(m.settling) && m.settling <= kSettleGoal))
+      if (m.diverged || !m.has_swing) continue;
+      const bool ok = settled_in_goal(m);
+      if (wind_bound(m)) {
+        ++nw;
+        okw += ok ? 1 : 0;
         continue;
+      }
+      ++nr;
+      if (ok) {
+        ++okr;
+        continue;
+      }
+      missed.push_back(cases[i].seed);
       std::size_t b = kLate.size();
       if (std::isfinite(m.settling)) {
         b = 0;
@@ -611,11 +616,7 @@ void wind_floor_table(std::ostringstream& o, const std::vector<EnvelopeCase>& ca
       ++when[b];
     }
     late += fmt::format("| {} | {} |\n", name, fmt::join(when, " | "));
-    const std::size_t shown = std::min(missed.size(), kSeedsShown);
-    std::string cell =
-        fmt::format("{}", fmt::join(missed.begin(), missed.begin() + static_cast<std::ptrdiff_t>(shown), " "));
-    if (missed.size() > shown) cell += fmt::format(" +{}", missed.size() - shown);
-    o << fmt::format("| {} | {}/{} | {}/{} | {} |\n", name, okw, nw, okr, nr, cell.empty() ? "-" : cell);
+    o << fmt::format("| {} | {}/{} | {}/{} | {} |\n", name, okw, nw, okr, nr, seed_cell(missed, kSeedsShown));
   }
   o << "\nWhen the misses that are not wind-bound settle, s after the last disturbance (cases):\n\n"
        "| controller | 3-4 s | 4-6 s | 6-10 s | 10 s and more | never |\n|---|---|---|---|---|---|\n"
